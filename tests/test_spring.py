@@ -492,3 +492,32 @@ def test_register_validates():
         register("", lambda: None)
     with pytest.raises(ms.InputError, match="must be callable"):
         register("x-test", 3)
+
+
+def test_equilibrium_is_solved_once_per_load_and_replays_its_warnings(monkeypatch):
+    # simulate() asks for the static gap on every run: the immutable spring memoises the root per (m, sign, g)
+    s = MagneticSpring(**PAPER)
+    calls = []
+    solve = MagneticSpring._solve_equilibrium
+
+    def counting(self, m, sign, g):
+        calls.append((m, sign, g))
+        if m == 300.0:
+            warnings.warn("several stable equilibria (test)", ms.PhysicsWarning, stacklevel=2)
+        return solve(self, m, sign, g)
+
+    monkeypatch.setattr(MagneticSpring, "_solve_equilibrium", counting)
+    y1 = s.equilibrium(400.0)
+    y2 = s.equilibrium(400.0)
+    assert y1 == y2 and len(calls) == 1
+    assert s.equilibrium(400.0, gravity_sign=1) != y1 and len(calls) == 2  # another key, another solve
+    fresh = MagneticSpring(**PAPER)  # memo per instance, same answer
+    assert fresh.equilibrium(400.0) == y1 and len(calls) == 3
+    for _ in range(2):  # the warning of the first solve is given again on the memoised call
+        with pytest.warns(ms.PhysicsWarning, match="several stable"):
+            s.equilibrium(300.0)
+    assert len(calls) == 4
+    with pytest.raises(ms.PhysicsError):  # failures are not memoised: they raise every time
+        s.equilibrium(1e7)
+    with pytest.raises(ms.PhysicsError):
+        s.equilibrium(1e7)

@@ -313,6 +313,22 @@ class MagneticSpring:
         gval = check_positive("g", g, "[m/s^2]")
         if isinstance(gravity_sign, (bool, np.bool_)) or gravity_sign not in (-1, 1):
             raise InputError(f"gravity_sign must be -1 or +1, got {gravity_sign!r}")
+        # the spring is immutable: solve once per (mass, sign, g) and replay any warning on later calls (every
+        # simulate() asks for the static gap; each solve costs tens of exact force evaluations)
+        memo = self.__dict__.setdefault("_equilibrium_memo", {})
+        key = (m, int(gravity_sign), gval)
+        if key not in memo:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                y0 = self._solve_equilibrium(m, int(gravity_sign), gval)
+            memo[key] = (y0, [(w.message, w.category) for w in caught])
+        y0, said = memo[key]
+        for message, category in said:
+            warnings.warn(message, category, stacklevel=2)
+        return y0
+
+    def _solve_equilibrium(self, m: float, gravity_sign: int, gval: float) -> float:
+        """:meth:`equilibrium` without the memo (validated arguments)."""
         w = m * gval
         L = float(self.travel)
         cap = self.max_load

@@ -823,8 +823,13 @@ def _forensics_text(ds) -> str:
         parts = []
         for q, label in (("both", "both columns"), ("power", "power alone"), ("accel", "acceleration alone")):
             b = best_match(ds, quantity=q)
+            # the shape beside the magnitude: a reading can win on decades while being flat in speed
+            shape = [f"{w} ~ v^{n:.2f}" for w, n in (("power", _scalar(ds, "power_exponent", interpretation=b.name)),
+                                                     ("accel", _scalar(ds, "accel_exponent", interpretation=b.name)))
+                     if n is not None and math.isfinite(n)]
             parts.append(f"best for {label}: {b.name} (RMS error {fmt_num(b.score, 3)} decades"
-                         + (f", {b.n_invalid} invalid rows" if b.n_invalid else "") + ")")
+                         + (f", {b.n_invalid} invalid rows" if b.n_invalid else "")
+                         + (f"; {', '.join(shape)}" if shape else "") + ")")
         body = "; ".join(parts) + ". "
         base = "feature-sine/eq11-base-abs/chain/mean-abs"
         if "interpretation" in ds.coords and base in [str(x) for x in ds["interpretation"].values]:

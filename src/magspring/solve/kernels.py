@@ -213,6 +213,8 @@ def pair_force(g, p, tab):
         t3 = t2 * t
         return ((2 * t3 - 3 * t2 + 1) * tab[0, i] + (t3 - 2 * t2 + t) * du * tab[1, i]
                 + (-2 * t3 + 3 * t2) * tab[0, i + 1] + (t3 - t2) * du * tab[1, i + 1])
+    if g == 0.0:
+        return math.inf  # both dipole-type laws diverge at contact (the event logic then reports it)
     k = p[P_K]
     h1 = p[P_H1]
     h2 = p[P_H2]
@@ -453,17 +455,18 @@ def rhs_hot(model, t, s, ds, p, tab, ex, exa, exv, exd):
 
 @njit(cache=True, nogil=True, inline="always")
 def _rhs_1dof(t, s, ds, p, tab, ex, exa):
-    _rhs_1dof_aux(t, s, ds, p, tab, ex, exa)
+    _rhs_1dof_aux(s, ds, p, tab, excite_acc(t, ex, exa))
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _rhs_1dof_aux(t, s, ds, p, tab, ex, exa):
-    """1-DOF right-hand side; returns (net magnetic force [N], Eq. 9 radicand [1/s^2], damping [N s/m])."""
+def _rhs_1dof_aux(s, ds, p, tab, a_exc):
+    """1-DOF right-hand side for the excitation acceleration a_exc [m/s^2] (as it enters the equation, before
+    the sign P_FSIGN); returns (net magnetic force [N], Eq. 9 radicand [1/s^2], damping [N s/m])."""
     m = p[P_MASS]
     y = p[P_Y0] + s[S1_X]
     v = s[S1_V]
     fmag, rad = spring_force(y, p, tab)
-    forcing = p[P_FSIGN] * excite_acc(t, ex, exa)
+    forcing = p[P_FSIGN] * a_exc
     c, share = damping(y, rad, p)
     fb, pen, prate = bump(y, v, p)
     constant = int(p[P_DLAW]) == DAMP_CONSTANT
@@ -556,7 +559,7 @@ def observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
         obs[k] = 0.0
     acc, vel, dis = excite(t, ex, exa, exv, exd)
     if model == MODEL_1DOF:
-        fmag, rad, c = _rhs_1dof_aux(t, s, work, p, tab, ex, exa)
+        fmag, rad, c = _rhs_1dof_aux(s, work, p, tab, acc)
         m = p[P_MASS]
         x = s[S1_X]
         y = p[P_Y0] + x

@@ -443,13 +443,8 @@ def _run_road(system, road: str, table, speed: float, duration: float | None, se
 
     sig = _ROAD_BUILDERS[road](table, speed, duration, ctx)
     dur = sig.duration if duration is None else min(float(duration), sig.duration)
-    try:
-        res = simulate(system, sig, dur, store=False, output_rate=OUTPUT_RATE, settle=min(settle, 0.5 * dur))
-        status, summary = res.status, res.summary
-    except ZeroDivisionError:
-        # engine defect (reported): a run that ends in contact exactly at gap 0 (or L) evaluates the 1/g
-        # potential of the paper/dipole force laws in the energy ledger and raises instead of returning "contact"
-        status, summary = "contact (engine ZeroDivisionError in the ledger)", {}
+    res = simulate(system, sig, dur, store=False, output_rate=OUTPUT_RATE, settle=min(settle, 0.5 * dur))
+    status, summary = res.status, res.summary
     out: dict[str, Any] = {"status": status, "duration": float(dur)}
     ok = status == "ok"
     for k, key in _SIM_KEYS.items():
