@@ -170,3 +170,31 @@ def test_optimum_load_is_the_scan_maximum():
 def test_bad_input_quarter_car(call, match):
     with pytest.raises(ms.InputError, match=match):
         call()
+
+
+@pytest.mark.parametrize("kb", [5e5, 5e6])
+def test_rk4_local_step_control_resolves_the_end_stops(kb):
+    # The global RK4 step resolves the modes about the static point only; on the end stops the kernel subdivides
+    # each grid step so that omega h <= 0.25 at both of its ends (redoing a step that ran onto a stop). Checked
+    # against the adaptive DP5(4) at a tight tolerance on a rough road that drives the car onto the stops.
+    car = ms.QuarterCar.from_preset("medium-car", bump_stop=ms.BumpStop(stiffness=kb, clearance=0.02, damping=1e3))
+    sig = roads.iso8608_profile("F", length=300.0, dx=0.05, seed=3).at_speed(60, unit="km/h")
+    a = ms.simulate(car, sig, 5.0, method="rk4")  # (the soft stop lets the magnets touch at 5.2 s)
+    b = ms.simulate(car, sig, 5.0, method="dp54", rtol=1e-10, output_rate=1 / a.stats["output_interval_s"])
+    assert a.status == b.status == "ok"
+    assert a.summary["bump_stop_first_s"] is not None and a.ledger.bump_stops > 0
+    assert a.stats["local_substeps"] > 0  # omega h on the stops: ~0.27 (soft), ~0.7 (stiff) per grid step
+    for key in ("mean_electrical_power_W", "rms_dynamic_tyre_force_N", "a_w_m_s2"):
+        assert a.summary[key] == pytest.approx(b.summary[key], rel=2e-4)
+    # the stop's force has a kink at engagement, where fixed-step RK4 is only first-order: its energy (~0.4 % of
+    # the total here) scatters by 1-2.5 % even at 8x finer steps (measured), so it is checked against the total
+    assert abs(a.ledger.bump_stops - b.ledger.bump_stops) < 1e-3 * b.ledger.dissipated
+    assert np.max(np.abs(a["gap"] - b["gap"])) < 1e-3  # [m], against a 0.5 m travel
+
+
+def test_rk4_substep_count_is_not_negative_on_a_run_that_stops_early():
+    car = ms.QuarterCar.from_preset("medium-car")
+    sig = roads.iso8608_profile("F", length=300.0, dx=0.05, seed=3).at_speed(60, unit="km/h")
+    r = ms.simulate(car, sig, 15.0, method="rk4")
+    assert r.status == "contact"
+    assert r.stats["local_substeps"] >= 0

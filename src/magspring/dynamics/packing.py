@@ -256,8 +256,9 @@ def _pack_physical(m) -> PackedSystem:
     meta = m.describe()
     meta.update({"equilibrium_gap_m": y0, "natural_frequency_Hz": wn / (2 * math.pi),
                  "damping_ratio": m.total_damping / cc})
-    kb = m.bump_stop.stiffness if m.bump_stop is not None else 0.0
-    meta["fastest_frequency_Hz"] = math.sqrt((k_tan + kb) / mass) / (2 * math.pi)
+    # the global RK4 step resolves the modes about the static point; the end stops (engaged only near the ends of
+    # the travel) and the stiffening near the magnets are resolved by the kernel's local step control
+    meta["fastest_frequency_Hz"] = math.sqrt(k_tan / mass) / (2 * math.pi)
     return _finish_1dof(p, tab, y0, m.suspension_travel, wn, mass, meta,
                         inductance=m.coil is not None and m.coil.inductance > 0)
 
@@ -354,9 +355,9 @@ def _pack_quarter_car(qc) -> PackedSystem:
     meta = qc.describe()
     meta.update({"equilibrium_gap_m": y0, "natural_frequency_Hz": wn / (2 * math.pi),
                  "damping_ratio": qc.total_damping / cc})
-    kb = qc.bump_stop.stiffness if qc.bump_stop is not None else 0.0
+    # modes about the static point (wheel hop, body); the end stops are left to the kernel's local step control
     meta["fastest_frequency_Hz"] = max(
-        math.sqrt((k_tan + kb + float(qc.tyre_stiffness)) / mu), math.sqrt((k_tan + kb) / ms)
+        math.sqrt((k_tan + float(qc.tyre_stiffness)) / mu), math.sqrt(k_tan / ms)
     ) / (2 * math.pi)
     return PackedSystem(
         model=K.MODEL_2DOF,

@@ -200,8 +200,9 @@ def _wk_filter(fs: float) -> tuple[np.ndarray | None, str]:
 
 def _rk4_grid(step, pexc: PackedExcitation, f_exc: float, f_fast: float, dt_out: float) -> tuple[float, int]:
     """RK4 step: the user's, or the input's sample interval subdivided so that h <= 1 / (25 f_fast)
-    (omega h <= 0.25 on the fastest mode: RK4 amplitude error per cycle below 1e-5); for sinusoids
-    h = 1 / (100 max(f, f_fast))."""
+    (omega h <= 0.25 on the fastest mode about the static point: RK4 amplitude error per cycle below 1e-5); for
+    sinusoids h = 1 / (100 max(f, f_fast)). Where the spring is stiffer (near the magnets, on an end stop) the
+    kernel subdivides each grid step so that omega h <= 0.25 holds at both of its ends."""
     if step is not None:
         h = check_positive("step", step, "[s]")
         if pexc.sample_dt is not None:

@@ -523,8 +523,7 @@ def _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd):
     vu = s[S2_VU]
     y = p[P_Y0] + xs - xu
     v = vs - vu
-    fmag, rad = spring_force(y, p, tab)
-    _c, _share = damping(y, rad, p)
+    fmag, _rad = spring_force(y, p, tab)
     fb, pen, prate = bump(y, v, p)
     _acc, vel, dis = excite(t, ex, exa, exv, exd)
     ft, defl, _contact = tyre_force(dis, vel, xu, vu, p)
@@ -1087,86 +1086,116 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     t = 0.0
     h_full = h
     nsub_total = 0
+    y_start = np.empty(n)
+    wl_next = -1.0  # local omega at the current state, when already known [rad/s]
+    t_fail = 0.0
+    ngrid = 0  # grid steps begun
     for step in range(nsteps):
+        ngrid += 1
         t = step * h_full
         h_grid = h_full if step < nfull else rem
         if (step & 4095) == 0:
             info[I_PROGRESS] = t
         # local step control: subdivide this grid step where the spring is much stiffer than at equilibrium
-        # (near the magnets, on the end stops) so that omega_local * h <= 0.25 on every substep
-        wl = local_omega(model, y, p, tab)
+        # (near the magnets, on the end stops) so that omega_local * h <= 0.25 on every substep. omega is taken
+        # at both ends of the grid step: the start (known) and the end of a first attempt; when the end is stiffer
+        # than the substep allows (the step ran onto an end stop), the grid step is redone from its start with
+        # finer substeps, until both ends satisfy the bound
+        for i in range(n):
+            y_start[i] = y[i]
+        if wl_next < 0.0:
+            wl_next = local_omega(model, y, p, tab)
+        wl = wl_next
         nsub = 1
         if wl * h_grid > 0.25:
             nsub = int(math.ceil(wl * h_grid / 0.25))
+        while True:
             if nsub > 100000:
                 nsub = 100000
-        h = h_grid / nsub
-        nsub_total += nsub
-        ev = -1
-        for sub in range(nsub):
-            ts = t + sub * h
-            for stage in range(4):
-                if stage == 0:
-                    for i in range(n):
-                        tmp[i] = y[i]
-                    tt = ts
-                elif stage == 3:
-                    for i in range(n):
-                        tmp[i] = y[i] + h * k3[i]
-                    tt = ts + h
-                elif stage == 1:
-                    for i in range(n):
-                        tmp[i] = y[i] + 0.5 * h * k1[i]
-                    tt = ts + 0.5 * h
-                else:
-                    for i in range(n):
-                        tmp[i] = y[i] + 0.5 * h * k2[i]
-                    tt = ts + 0.5 * h
-                rhs_hot(model, tt, tmp, work, p, tab, ex, exa, exv, exd)
-                kk = k1 if stage == 0 else (k2 if stage == 1 else (k3 if stage == 2 else k4))
-                for i in range(n):
-                    kk[i] = work[i]
-            for i in range(n):
-                tmp[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-            if not _check_finite(tmp, n):
-                status = ST_NONFINITE
-                t = ts + h
-                break
-            # events at the substep end
-            for which in range(3):
-                if which == 2 and not rule_stop:
-                    continue
-                if _event_value(model, tmp, p, tab, which) <= 0.0:
-                    ev = which
-                    break
-            if ev >= 0:
-                # locate the crossing on the cubic Hermite interpolant of the state over the substep
-                rhs(model, ts + h, tmp, k4, p, tab, ex, exa, exv, exd)
-                lo = 0.0
-                hi = 1.0
-                for _it in range(80):
-                    mid = 0.5 * (lo + hi)
-                    _hermite_state(y, k1, tmp, k4, h, mid, work)
-                    if _event_value(model, work, p, tab, ev) <= 0.0:
-                        hi = mid
+            h = h_grid / nsub
+            nsub_total += nsub
+            ev = -1
+            for sub in range(nsub):
+                ts = t + sub * h
+                for stage in range(4):
+                    if stage == 0:
+                        for i in range(n):
+                            tmp[i] = y[i]
+                        tt = ts
+                    elif stage == 3:
+                        for i in range(n):
+                            tmp[i] = y[i] + h * k3[i]
+                        tt = ts + h
+                    elif stage == 1:
+                        for i in range(n):
+                            tmp[i] = y[i] + 0.5 * h * k1[i]
+                        tt = ts + 0.5 * h
                     else:
-                        lo = mid
-                    if hi - lo < 1e-16:
-                        break
-                _hermite_state(y, k1, tmp, k4, h, hi, work)
+                        for i in range(n):
+                            tmp[i] = y[i] + 0.5 * h * k2[i]
+                        tt = ts + 0.5 * h
+                    rhs_hot(model, tt, tmp, work, p, tab, ex, exa, exv, exd)
+                    kk = k1 if stage == 0 else (k2 if stage == 1 else (k3 if stage == 2 else k4))
+                    for i in range(n):
+                        kk[i] = work[i]
                 for i in range(n):
-                    y[i] = work[i]
-                t = ts + hi * h
+                    tmp[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                if not _check_finite(tmp, n):
+                    status = ST_NONFINITE
+                    t_fail = ts + h
+                    break
+                # events at the substep end
+                for which in range(3):
+                    if which == 2 and not rule_stop:
+                        continue
+                    if _event_value(model, tmp, p, tab, which) <= 0.0:
+                        ev = which
+                        break
+                if ev >= 0:
+                    # locate the crossing on the cubic Hermite interpolant of the state over the substep
+                    rhs(model, ts + h, tmp, k4, p, tab, ex, exa, exv, exd)
+                    lo = 0.0
+                    hi = 1.0
+                    for _it in range(80):
+                        mid = 0.5 * (lo + hi)
+                        _hermite_state(y, k1, tmp, k4, h, mid, work)
+                        if _event_value(model, work, p, tab, ev) <= 0.0:
+                            hi = mid
+                        else:
+                            lo = mid
+                        if hi - lo < 1e-16:
+                            break
+                    _hermite_state(y, k1, tmp, k4, h, hi, work)
+                    for i in range(n):
+                        y[i] = work[i]
+                    t_fail = ts + hi * h
+                    status = ST_RADICAND if ev == 2 else ST_CONTACT
+                    break
+                for i in range(n):
+                    y[i] = tmp[i]
+            if status == ST_OK:
+                wl_next = local_omega(model, y, p, tab)
+                w_chk = wl_next
+            elif status == ST_NONFINITE:
+                w_chk = local_omega(model, y, p, tab)  # at the last finite state: was the substep too coarse?
+            else:
+                break  # contact / radicand event, located on the substep's interpolant
+            if nsub >= 100000 or not math.isfinite(w_chk) or w_chk * h <= 0.25 * (1.0 + 1e-12):
+                break
+            # the end of this attempt is stiffer than its substeps allow (it ran onto an end stop or towards a
+            # magnet): redo the grid step from its start, at least twice as finely
+            nsub = max(2 * nsub, int(math.ceil(w_chk * h_grid / 0.25)))
+            status = ST_OK
+            wl_next = -1.0
+            for i in range(n):
+                y[i] = y_start[i]
+        if status != ST_OK:
+            t = t_fail
+            if status == ST_CONTACT or status == ST_RADICAND:
                 info[I_EVENT_T] = t
                 info[I_EVENT_V] = _relvel(model, y)
-                if ev == 2:
-                    status = ST_RADICAND
-                else:
-                    status = ST_CONTACT
+                if status == ST_CONTACT:
                     info[I_EVENT_SIDE] = -1.0 if ev == 0 else 1.0
-                break
-            for i in range(n):
-                y[i] = tmp[i]
         if status != ST_OK:
             break
         t = (step + 1) * h_full if step < nfull else t_end
@@ -1179,7 +1208,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     info[I_STATUS] = status
     info[I_T] = t
     info[I_NSTEP] = nsub_total
-    info[I_SUBSTEPS] = nsub_total - nsteps
+    info[I_SUBSTEPS] = nsub_total - ngrid
     info[I_NFEV] = 4 * nsub_total
     for i in range(n):
         s_final[i] = y[i]
