@@ -234,3 +234,14 @@ def test_info(capsys):
     assert main(["info"]) == 0
     out = capsys.readouterr().out
     assert "presets" in out and "numba cache" in out and "medium-car" in out
+
+
+def test_quarter_car_json_has_total_dissipation_and_contact_events(capsys):
+    argv = ["simulate", "--system", "quarter-car", "--iso", "C", "--speed", "100km/h", "--duration", "8",
+            "--seed", "1", "--load-resistance", "4ohm", "--json"]
+    assert main(argv) == 0
+    out = _json(capsys)
+    for key in ("road_bound_W", "mean_total_dissipation_W", "mean_electrical_power_W", "tyre_liftoff_events",
+                "bump_stop_events", "ledger_residual_rel"):
+        assert key in out, key
+    assert 0 < out["mean_electrical_power_W"] < out["mean_total_dissipation_W"]

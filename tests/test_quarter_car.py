@@ -86,12 +86,25 @@ def test_road_bound_scales_linearly_with_speed_and_level():
 
 def test_tyre_liftoff_and_bump_stops_on_severe_road():
     prof = roads.iso8608_profile("G", length=400.0, dx=0.05, seed=3)
-    r = ms.simulate(CAR, prof.at_speed(90, unit="km/h"), 10.0)
+    r = ms.simulate(CAR, prof.at_speed(90, unit="km/h"), 10.0, settle=0.0)
     s = r.summary
     assert s["tyre_liftoff_samples"] > 0 and s["tyre_liftoff_first_s"] is not None
-    assert s["bump_stop_first_s"] is not None or r.status == "contact"
-    if r.status == "contact":
-        assert s["contact_time_s"] > 0 and s["contact_speed_m_per_s"] > 0
+    # this input drives the car onto its end stops (0.82 s) and then through them onto the magnets (0.93 s)
+    assert s["bump_stop_first_s"] is not None and r.status == "contact"
+    assert s["contact_time_s"] > s["bump_stop_first_s"] and s["contact_speed_m_per_s"] > 0
+    # event counts against the stored trajectories (rising edges of "off the road" and "on a stop")
+    from magspring.dynamics.packing import pack_system
+    from magspring.solve import kernels as K
+
+    p = pack_system(CAR).p
+    off = r["tyre_contact"] < 0.5
+    on = (r["gap"] < p[K.P_CLR]) | (r["gap"] > p[K.P_L] - p[K.P_CLR])
+
+    def edges(x):
+        return int(x[0]) + int(np.sum(x[1:] & ~x[:-1]))
+
+    assert s["tyre_liftoff_samples"] == int(off.sum()) and s["tyre_liftoff_events"] == edges(off) > 1
+    assert s["bump_stop_samples"] == int(on.sum()) and s["bump_stop_events"] == edges(on) >= 1
     # lift-off: the tyre force never pulls
     assert np.min(r["tyre_force"] + CAR.static_tyre_load) >= -1e-9
     assert np.any(r["tyre_contact"] < 0.5)
@@ -198,3 +211,25 @@ def test_rk4_substep_count_is_not_negative_on_a_run_that_stops_early():
     r = ms.simulate(car, sig, 15.0, method="rk4")
     assert r.status == "contact"
     assert r.stats["local_substeps"] >= 0
+
+
+def test_event_counts_agree_between_compiled_and_reference_engines():
+    prof = roads.iso8608_profile("G", length=400.0, dx=0.05, seed=3)
+    sig = prof.at_speed(90, unit="km/h")
+    a, b = (ms.simulate(CAR, sig, 0.9, settle=0.0, method=m, output_rate=400.0) for m in ("dp54", "reference"))
+    for key in ("tyre_liftoff_events", "tyre_liftoff_samples", "bump_stop_events", "bump_stop_samples"):
+        assert a.summary[key] == b.summary[key]
+    assert a.summary["bump_stop_events"] >= 1 and a.summary["tyre_liftoff_events"] >= 1
+
+
+def test_total_dissipation_is_every_damper_and_compare_is_public():
+    prof = roads.iso8608_profile("C", length=800.0, dx=0.05, seed=2)
+    r = ms.simulate(CAR, prof.at_speed(100, unit="km/h"), 20.0)
+    s, led = r.summary, r.ledger
+    parts = (s["mean_mechanical_power_W"] + s["mean_electrical_power_W"] + s["mean_tyre_dissipation_W"]
+             + led.bump_stops / led.duration)
+    assert s["mean_total_dissipation_W"] == pytest.approx(parts, rel=1e-12)
+    assert s["mean_total_dissipation_W"] == s["mean_dissipated_power_W"]
+    from magspring.studies.compare import compare
+
+    assert ms.compare is compare and "compare" in ms.__all__

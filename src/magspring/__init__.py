@@ -49,6 +49,7 @@ __all__ = [
     "WhiteNoise",
     "__version__",
     "combine",
+    "compare",
     "contact_force",
     "get_preset",
     "magnet_force",
@@ -56,3 +57,13 @@ __all__ = [
     "preset_names",
     "simulate",
 ]
+
+
+def __getattr__(name: str):
+    # magspring.compare (studies.compare.compare) is loaded on first use: it imports pandas, which `import
+    # magspring` does not need
+    if name == "compare":
+        from magspring.studies.compare import compare
+
+        return compare
+    raise AttributeError(f"module 'magspring' has no attribute {name!r}")

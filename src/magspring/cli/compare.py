@@ -32,7 +32,7 @@ def compare_cmd(
     speed: Annotated[str, typer.Option(help="vehicle speed, e.g. 100km/h or 27.8m/s")],
     road: Annotated[Optional[str], typer.Option(help="road profile file (CSV/TXT: station, elevation)")] = None,  # noqa: UP045
     iso: Annotated[Optional[str], typer.Option(help="synthetic ISO 8608 road class A-H")] = None,  # noqa: UP045
-    length: Annotated[str, typer.Option(help="length of a synthetic road, e.g. 2km")] = "2km",
+    length: Annotated[Optional[str], typer.Option(help="length of a synthetic road, e.g. 2km (default: 2 km, or longer to cover --duration)")] = None,  # noqa: UP045, E501
     seed: Annotated[int, typer.Option(help="seed of a synthetic road")] = 1,
     elevation_unit: Annotated[Optional[str], typer.Option(help="elevation unit of --road (m or mm)")] = None,  # noqa: UP045
     duration: Annotated[Optional[str], typer.Option(help="simulated time, e.g. 60s (default: the whole road)")] = None,  # noqa: UP045
@@ -48,11 +48,16 @@ def compare_cmd(
     v = q(speed, "speed")
     if v is None or not v > 0:
         raise InputError(f"--speed must be > 0, got {speed!r}")
-    L = q(length, "length")
-    if not L > 0:
-        raise InputError(f"--length must be > 0, got {length!r}")
-    prof = _road(road, iso, L, seed, 0.05, elevation_unit)
     dur = q(duration, "time") if duration is not None else None
+    if dur is not None and not dur > 0:
+        raise InputError(f"--duration must be > 0, got {duration!r}")
+    if length is None:
+        L = 2000.0 if dur is None else max(2000.0, math.ceil(v * (dur + 1.0)))  # 1 s beyond the run
+    else:
+        L = q(length, "length")
+        if L is None or not L > 0:
+            raise InputError(f"--length must be > 0, got {length!r}")
+    prof = _road(road, iso, L, seed, 0.05, elevation_unit)
     names = tuple(b.strip() for b in baselines.split(",") if b.strip())
     car = QuarterCar.from_preset(preset)
     df = compare(car, prof, speed=v, unit="m/s", duration=dur, baselines=names)
@@ -71,7 +76,8 @@ def compare_cmd(
             ("share of bound", "harvested_share_of_bound", "{:.1%}"), ("a_w [m/s^2]", "a_w_m_s2", "{:.3g}"),
             ("ISO comfort", "iso_comfort_band", "{}"), ("max travel [m]", "max_travel_m", "{:.3g}"),
             ("tyre load rms/static", "tyre_load_ratio_rms", "{:.3f}"),
-            ("lift-off samples", "tyre_liftoff_samples", "{}"), ("ledger residual", "ledger_residual_rel", "{:.1e}")]
+            ("lift-offs", "tyre_liftoff_events", "{}"), ("end-stop hits", "bump_stop_events", "{}"),
+            ("ledger residual", "ledger_residual_rel", "{:.1e}")]
     t.add_column("suspension")
     for label, _, _ in cols:
         t.add_column(label, justify="right")

@@ -389,6 +389,11 @@ class _Ctx:
         return self.labels.get((table, key), f"[{table}] {key}")
 
 
+def _set_true(label: str) -> str:
+    """How to switch a boolean on where it came from: a CLI flag as it is, a TOML key as ``key = true``."""
+    return label if label.startswith("--") else f"{label} = true"
+
+
 def _suggest(key: str, valid: tuple[str, ...] | list[str]) -> str:
     close = difflib.get_close_matches(key, list(valid), n=1)
     return f" (did you mean {close[0]!r}?)" if close else ""
@@ -826,7 +831,7 @@ def _road(ctx: _Ctx, vals: dict[str, Any], duration: float | None) -> tuple[Any,
             raise ConfigError(
                 f"road {prof.name!r} is {prof.length:.6g} m long: {sig.duration:.6g} s at {v * 3.6:.4g} km/h, "
                 f"shorter than the requested {w('run', 'duration')} {duration:g} s; shorten the run, lower the "
-                f"speed, use a longer road, or loop it ({w('excitation', 'repeat')} = true)"
+                f"speed, use a longer road, or loop it ({_set_true(w('excitation', 'repeat'))})"
             )
     return sig, prof, duration
 

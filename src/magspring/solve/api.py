@@ -303,6 +303,9 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
     out["mean_mechanical_power_W"] = rate(im)
     diss = [rate(i) for i in (im, ie, ib, it) if i is not None]
     out["mean_dissipated_power_W"] = float(sum(diss)) if None not in diss else None
+    # the same total under the name the road bound is stated for: suspension (mechanical + electrical + end stops)
+    # and tyre damping; on an ISO 8608 road its mean cannot exceed metrics.bound.road_bound
+    out["mean_total_dissipation_W"] = out["mean_dissipated_power_W"]
     if it is not None:
         out["mean_tyre_dissipation_W"] = rate(it)
     p = psys.p
@@ -355,6 +358,7 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
             out["tyre_load_ratio_rms"] = float(rms[ti] / (p[K.P_KTYRE] * p[K.P_XU0]))
             out["tyre_liftoff_samples"] = int(raw.info[K.I_LIFTOFF_N])
             out["tyre_liftoff_first_s"] = float(raw.info[K.I_LIFTOFF_T]) if raw.info[K.I_LIFTOFF_T] >= 0 else None
+            out["tyre_liftoff_events"] = int(raw.info[K.I_LIFTOFF_EV])
         wi = _NAMES.index("weighted_body_acceleration")
         if raw.filt_ok:
             dt = float(raw.dt_out)
@@ -374,6 +378,10 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
                            if out["contact_time_s"] is not None else None)
     out["radicand_negative_time_s"] = ev_t if int(raw.info[K.I_STATUS]) == K.ST_RADICAND else None
     out["bump_stop_first_s"] = float(raw.info[K.I_BUMP_T]) if raw.info[K.I_BUMP_T] >= 0 else None
+    # contact events in the averaging window, counted on the output samples (an engagement shorter than one output
+    # interval can be missed; bump_stop_first_s is from every integration step)
+    out["bump_stop_samples"] = int(raw.info[K.I_BUMP_N])
+    out["bump_stop_events"] = int(raw.info[K.I_BUMP_EV])
     out["equilibrium_gap_m"] = psys.y0
     if int(psys.p[K.P_DLAW]) == K.DAMP_EQ9 and n > 0:
         out["eq9_radicand_negative_fraction"] = float(raw.info[K.I_RADNEG_N] / n)

@@ -80,7 +80,8 @@ def _prepare(pt: BatchPoint, duration: float, method: str, rtol: float, output_r
     psys = replace(psys, s0=initial_state(psys, pexc))
     if pexc.duration_limit is not None and duration > pexc.duration_limit * (1 + 1e-9) + 1e-12:
         raise InputError(
-            f"an excitation record covers {pexc.duration_limit:.6g} s but the batch duration is {duration:.6g} s"
+            f"an excitation record covers {pexc.duration_limit:.6g} s but the batch duration is {duration:.6g} s; "
+            f"shorten the duration or give a longer record (a longer road, or a lower speed)"
         )
     m = method if method != "auto" else ("dp54" if pexc.kind == "sine" else "rk4")
     if m == "reference":

@@ -148,7 +148,11 @@ I_SETTLE_T = 13  # time of the state snapshot at the start of the averaging wind
 I_PROGRESS = 14  # simulated time reached so far [s] (updated during the run, for progress bars)
 I_SUBSTEPS = 15  # RK4 substeps added by the local step control (beyond one per grid step)
 I_RADNEG_N = 16  # averaged output samples at which the paper's Eq. 9 radicand was negative
-I_SIZE = 20
+I_LIFTOFF_EV = 17  # separate tyre lift-offs in the averaging window (counted on the output samples)
+I_BUMP_N = 18  # averaged output samples on an end stop
+I_BUMP_EV = 19  # separate end-stop engagements in the averaging window (counted on the output samples)
+I_FLAGS = 20  # previous averaged sample: 1 tyre off the road, 2 on an end stop (for the event counts)
+I_SIZE = 24
 
 # 1-DOF state layout
 S1_X, S1_V, S1_WIN, S1_EM, S1_EE, S1_EB, S1_I = 0, 1, 2, 3, 4, 5, 6
@@ -760,10 +764,22 @@ def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, stor
             s_settle[j] = s[j]
     if obs[O_RADIC] < 0.0 and t >= settle:
         info[I_RADNEG_N] += 1
-    if model == MODEL_2DOF and obs[O_CONTACT] < 0.5 and t >= settle:
-        info[I_LIFTOFF_N] += 1
-        if info[I_LIFTOFF_T] < 0.0:
-            info[I_LIFTOFF_T] = t
+    if t >= settle:
+        prev = int(info[I_FLAGS])
+        flags = 0
+        if model == MODEL_2DOF and obs[O_CONTACT] < 0.5:
+            flags |= 1
+            info[I_LIFTOFF_N] += 1
+            if info[I_LIFTOFF_T] < 0.0:
+                info[I_LIFTOFF_T] = t
+            if (prev & 1) == 0:
+                info[I_LIFTOFF_EV] += 1
+        if p[P_KB] > 0.0 and (obs[O_GAP] < p[P_CLR] or obs[O_GAP] > p[P_L] - p[P_CLR]):
+            flags |= 2
+            info[I_BUMP_N] += 1
+            if (prev & 2) == 0:
+                info[I_BUMP_EV] += 1
+        info[I_FLAGS] = flags
     info[I_NACC] += _accumulate(obs, acc, t, settle)
     if store:
         out_t[k] = t

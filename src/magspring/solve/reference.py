@@ -295,10 +295,22 @@ def run_reference(sys: PackedSystem, exc: PackedExcitation, duration: float, *, 
             info[K.I_NACC] += 1
             if o[K.O_RADIC] < 0:
                 info[K.I_RADNEG_N] += 1
+            prev = int(info[K.I_FLAGS])
+            flags = 0
             if sys.model == K.MODEL_2DOF and o[K.O_CONTACT] < 0.5:
+                flags |= 1
                 info[K.I_LIFTOFF_N] += 1
                 if info[K.I_LIFTOFF_T] < 0:
                     info[K.I_LIFTOFF_T] = tk
+                if not prev & 1:
+                    info[K.I_LIFTOFF_EV] += 1
+            p = sys.p
+            if p[K.P_KB] > 0 and (o[K.O_GAP] < p[K.P_CLR] or o[K.O_GAP] > p[K.P_L] - p[K.P_CLR]):
+                flags |= 2
+                info[K.I_BUMP_N] += 1
+                if not prev & 2:
+                    info[K.I_BUMP_EV] += 1
+            info[K.I_FLAGS] = flags
     info[K.I_STATUS] = status
     info[K.I_T] = t_final
     info[K.I_NSTEP] = sol.t.size

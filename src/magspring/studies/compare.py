@@ -139,6 +139,12 @@ def _at_speed(road, speed, unit, duration):
     else:
         raise InputError(f"road must be a RoadProfile or a road at speed (SampledSignal), got {type(road).__name__}")
     dur = exc.duration if duration is None else check_positive("duration", duration, "[s]")
+    if dur > exc.duration * (1 + 1e-9):
+        raise InputError(
+            f"the road covers {exc.duration:.6g} s at {v * 3.6:.4g} km/h ({v * exc.duration:.6g} m), shorter than "
+            f"the requested duration {dur:g} s; use a road of at least {math.ceil(v * dur) + 1:d} m or a shorter "
+            f"duration"
+        )
     return exc, v, dur
 
 
@@ -193,6 +199,7 @@ def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str = "k
             "mean_load_power_W": load,
             "mean_electrical_power_W": s.get("mean_electrical_power_W"),
             "mean_dissipated_power_W": s.get("mean_dissipated_power_W"),
+            "mean_total_dissipation_W": s.get("mean_total_dissipation_W"),
             "road_bound_W": bound,
             "harvested_share_of_bound": (load / bound) if load is not None else None,
             "a_w_m_s2": s.get("a_w_m_s2"),
@@ -202,6 +209,8 @@ def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str = "k
             "rms_dynamic_tyre_force_N": s.get("rms_dynamic_tyre_force_N"),
             "tyre_load_ratio_rms": s.get("tyre_load_ratio_rms"),
             "tyre_liftoff_samples": s.get("tyre_liftoff_samples"),
+            "tyre_liftoff_events": s.get("tyre_liftoff_events"),
+            "bump_stop_events": s.get("bump_stop_events"),
             "bump_stop_first_s": s.get("bump_stop_first_s"),
             "contact_time_s": s.get("contact_time_s"),
             "ledger_residual_rel": s.get("ledger_residual_rel"),

@@ -1123,6 +1123,12 @@ def _excitations(profile, speeds: Sequence[float], duration: float) -> list:
     out = []
     for v in speeds:
         dt = 0.25 / _PPW / v  # sample interval of RoadProfile.at_speed with the defaults below
+        need = v * (duration + 2.0 * dt)
+        if need > profile.length * (1 + 1e-9):
+            raise InputError(
+                f"road {profile.name!r} is {profile.length:g} m long, but {duration:g} s at {v * 3.6:.4g} km/h needs "
+                f"{need:.6g} m; shorten the simulated time per speed (duration, --duration) or use a longer profile"
+            )
         out.append(profile.at_speed(v, unit="m/s", duration=duration + 2.0 * dt, points_per_wavelength=_PPW))
     return out
 

@@ -174,6 +174,10 @@ def _metric_catalogue() -> dict[str, tuple[str, str]]:
         "radicand_negative_time_s": ("s", "time the paper's Eq. (9) radicand turned negative (rule 'stop')"),
         "eq9_radicand_negative_fraction": ("1", "share of samples with a negative Eq. (9) radicand"),
         "bump_stop_first_s": ("s", "first time on an end stop"),
+        "bump_stop_samples": ("1", "averaged samples on an end stop"),
+        "bump_stop_events": ("1", "separate end-stop engagements (counted on the output samples)"),
+        "mean_total_dissipation_W": ("W", "mean total dissipation: suspension (mechanical, electrical, end stops) "
+                                          "and tyre damping; what the road bound limits"),
         "equilibrium_gap_m": ("m", "static gap"),
         "paper_comfort_band": ("", "paper Table 1 band of mean |y''|"),
         "iso_comfort_band": ("", "ISO 2631-1 band of a_w"),
@@ -185,6 +189,7 @@ def _metric_catalogue() -> dict[str, tuple[str, str]]:
         "tyre_load_ratio_rms": ("1", "RMS dynamic tyre force / static load (quarter car)"),
         "tyre_liftoff_samples": ("1", "samples with the tyre off the road (quarter car)"),
         "tyre_liftoff_first_s": ("s", "first tyre lift-off (quarter car)"),
+        "tyre_liftoff_events": ("1", "separate tyre lift-offs (quarter car; counted on the output samples)"),
     })
     return cat
 
@@ -197,7 +202,8 @@ STRING_METRICS: tuple[str, ...] = ("contact_side", "paper_comfort_band", "iso_co
 """Metrics stored as strings (empty where the summary has None)."""
 
 QUARTER_CAR_METRICS: tuple[str, ...] = ("mean_tyre_dissipation_W", "rms_dynamic_tyre_force_N", "static_tyre_load_N",
-                                        "tyre_load_ratio_rms", "tyre_liftoff_samples", "tyre_liftoff_first_s")
+                                        "tyre_load_ratio_rms", "tyre_liftoff_samples", "tyre_liftoff_first_s",
+                                        "tyre_liftoff_events")
 """Metrics only the quarter car has."""
 
 DERIVED_METRICS: dict[str, tuple[str, str]] = {
