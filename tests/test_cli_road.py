@@ -90,3 +90,10 @@ def test_road_mm_file_needs_unit(tmp_path, capsys):
     assert "--unit mm" in capsys.readouterr().err
     assert main(["road", str(f), "--unit", "mm", "--json"]) == 0
     assert _json(capsys)["meta"]["elevation_unit"] == "mm"
+
+
+def test_a_failing_synthesis_writes_no_file(tmp_path, capsys):
+    out = tmp_path / "c.csv"
+    assert main(["road", "--iso", "C", "--length", "5m", "--seed", "1", "--out", str(out)]) != 0
+    assert "at least 11 m" in capsys.readouterr().err
+    assert not out.exists()

@@ -241,7 +241,8 @@ def test_pareto_front_and_plot(tiny):
     assert not pf.empty and pf.a_w_m_s2.is_monotonic_increasing and pf.mean_load_power_W.is_monotonic_increasing
     ok = tiny.evaluations[tiny.evaluations.feasible_but_comfort]
     for _, r in ok.iterrows():  # nothing beats the front on both objectives
-        assert not ((pf.a_w_m_s2 > r.a_w_m_s2) & (pf.mean_load_power_W < r.mean_load_power_W)).all() or True
+        # r dominates no point of the front (lower a_w and more power than it)
+        assert not ((pf.a_w_m_s2 > r.a_w_m_s2) & (pf.mean_load_power_W < r.mean_load_power_W)).any()
         dominated_by = (ok.a_w_m_s2 <= r.a_w_m_s2) & (ok.mean_load_power_W > r.mean_load_power_W)
         on_front = ((pf.radius_m == r.radius_m) & (pf.k_t_N_per_A == r.k_t_N_per_A)).any()
         assert not (on_front and dominated_by.any())
@@ -390,6 +391,20 @@ def test_cli_design_infeasible_and_bad_input(capsys, tmp_path):
     assert "not a folder" in _err(capsys)
     assert main(["design", "--mass", "-1", "--feasibility"]) == 2
     assert "mass" in _err(capsys)
+    # options are checked in every mode
+    assert main(["design", "--mass", "400", "--feasibility", "--max-aw", "-1"]) == 2
+    assert "--max-aw must be > 0" in _err(capsys)
+    assert main(["design", "--mass", "400", "--feasibility", "--speeds", "0:130"]) == 2
+    _err(capsys)
+    # --json on an infeasible request: one JSON object that says so on stdout, the one-line error, exit 3
+    assert main([*args, "--json"]) == 3
+    cap = capsys.readouterr()
+    rep = json.loads(cap.out)
+    assert rep["feasible"] is False and "binding: a_w <= 0.315" in rep["message"]
+    assert cap.err.strip().startswith("magspring: error: ") and len(cap.err.strip().splitlines()) == 1
+    assert main(["design", "--mass", "400", "--feasibility", "--frequency", "1.5", "--max-radius", "150mm",
+                 "--json"]) == 3
+    assert json.loads(capsys.readouterr().out)["feasible"] is False
 
 
 def test_isclose_constants():

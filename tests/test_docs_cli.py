@@ -153,3 +153,13 @@ def test_hand_written_command_lines_use_real_options(where, command, flags):
     valid = {o for p in COMMANDS[command].params for o in p.opts}
     bad = [f for f in flags if f not in valid]
     assert not bad, f"{where}: 'magspring {command}' has no option {', '.join(bad)}; it has {sorted(valid)}"
+
+
+def test_getting_started_quotes_the_readme_commands():
+    # the README opens with the two commands a new user runs; the user guide must not drift from them
+    readme = (ROOT / "README.md").read_text()
+    blocks = re.findall(r"```bash\n(.*?)\n```", readme, flags=re.S)
+    main_cmd, test_cmd = blocks[0].strip(), blocks[1].strip()
+    assert "magspring reproduce" in main_cmd and "pytest" in test_cmd
+    page = (DOCS / "getting-started.md").read_text()
+    assert main_cmd in page and test_cmd in page

@@ -14,6 +14,7 @@ from magspring.io.roads import _brisbane_like_iri
 from magspring.roads import (
     BUNDLED_ROADS,
     iri,
+    iso8608_profile,
     load_brisbane_like_table,
     load_sorel_profile,
     read_iri_table,
@@ -237,3 +238,22 @@ def test_read_opencrg_one_wheel_track(tmp_path):
         read_opencrg(tmp_path / "t.crg", v=5.0)
     with pytest.raises(InputError, match="not found"):
         read_opencrg(tmp_path / "none.crg")
+
+
+@pytest.mark.parametrize(("iso", "dx", "step_mm"), [("A", 0.05, 1.0), ("A", 0.1, 1.0), ("B", 0.025, 1.0),
+                                                    ("C", 0.01, 0.1)])
+def test_millimetres_rounded_to_the_recorder_step_are_refused(tmp_path, iso, dx, step_mm):
+    # whole-millimetre (or 0.1 mm) records at fine spacing: most sample-to-sample differences are 0, so the slope
+    # test looks over a ~1 m baseline; read as metres this would be a road 1000x too rough
+    prof = iso8608_profile(iso, length=200.0, dx=dx, seed=4)
+    mm = np.round(prof.elevation * 1e3 / step_mm) * step_mm
+    f = tmp_path / "mm.txt"
+    f.write_text("".join(f"{x:.4f} {z:g}\n" for x, z in zip(prof.distance, mm, strict=True)))
+    with pytest.raises(InputError, match="look like millimetres"):
+        read_profile(f)
+    p = read_profile(f, elevation_unit="mm")
+    assert np.max(np.abs(p.elevation - prof.elevation)) <= 0.5e-3 * step_mm + 1e-12
+    # the same road in metres, with a steep 20 % grade, is read without complaint
+    g = tmp_path / "m.txt"
+    g.write_text("".join(f"{x:.4f} {z + 0.2 * x:.6f}\n" for x, z in zip(prof.distance, prof.elevation, strict=True)))
+    assert read_profile(g).n == prof.n

@@ -1,5 +1,6 @@
 """Pair force laws against closed forms, limits, scaling and an independent Bessel-integral computation."""
 
+import itertools
 import math
 
 import numpy as np
@@ -47,6 +48,27 @@ def test_exact_unequal_magnets_match_bessel_integral(g):
     ours = float(magnet_force(g, radius=0.01, thickness=0.008, fixed_radius=0.015, fixed_thickness=0.02))
     ref = bessel_force(g, 0.01, 0.008, 0.015, 0.02)
     assert ours == pytest.approx(ref, rel=1e-6)
+
+
+def bessel_contact_force(a, h, br=BR, kmax_a=3000.0):
+    """Independent contact force (g = 0) of identical magnets: the Bessel integral of :func:`bessel_force` with
+    e^0 = 1, whose integrand J1(ka)^2/k [1 - e^-kh]^2 decays only like 1/k^2: integrated between the zeros'
+    spacing pi/a up to k a = kmax_a, plus the tail of its mean 1/(pi a k^2)."""
+    m2 = (br / MU_0) ** 2
+
+    def f(k):
+        return special.j1(k * a) ** 2 / k * (1.0 - math.exp(-k * h)) ** 2
+
+    edges = np.arange(0.0, kmax_a / a + 1e-9, math.pi / a)
+    val = sum(integrate.quad(f, lo, hi, epsabs=0, epsrel=1e-12, limit=200)[0]
+              for lo, hi in itertools.pairwise(edges))
+    return MU_0 * m2 * math.pi * a * a * (val + 1.0 / (math.pi * a * edges[-1]))
+
+
+@pytest.mark.parametrize(("a", "h"), [(R, H), (0.12, 0.12), (0.02, 0.005)])
+def test_contact_force_closed_form_against_bessel_integral(a, h):
+    # the closed form (elliptic integrals) against an independent quadrature at contact
+    assert contact_force(radius=a, thickness=h, remanence=BR) == pytest.approx(bessel_contact_force(a, h), rel=1e-6)
 
 
 def test_contact_force_closed_form_and_finite():

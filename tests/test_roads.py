@@ -310,3 +310,14 @@ def test_bundled_roads_hit_frequency_values():
     fb = feature_hit_frequency(bris, [50, 130])
     assert fb[1] / fb[0] == pytest.approx(2.6)
     assert 15.0 < fb[0] < 25.0
+
+
+def test_negative_seeds_are_refused_clearly():
+    import magspring as ms
+    from magspring.cli import main
+
+    with pytest.raises(InputError, match="seed must be >= 0"):
+        iso8608_profile("C", length=100.0, dx=0.1, seed=-1)
+    with pytest.raises(InputError, match="seed must be >= 0"):
+        ms.WhiteNoise(psd=0.1, band=100.0, seed=-3)
+    assert main(["road", "--iso", "C", "--length", "1km", "--seed", "-1"]) != 0

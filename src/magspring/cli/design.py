@@ -214,40 +214,46 @@ def design_cmd(
             raise InputError(f"--out {out!r} exists and is not a folder; give a folder for the design files")
         if not d.parent.is_dir():
             raise InputError(f"folder {str(d.parent)!r} for --out does not exist; create it first")
+    # every option is checked whatever the mode (a typo under --feasibility must not pass silently)
+    sp, wts = parse_speeds(speeds, weights)
+    aw_limit = q(max_aw, "acceleration") if max_aw is not None else 1.6
+    if aw_limit is None or not aw_limit > 0:
+        raise InputError(f"--max-aw must be > 0 [m/s^2], got {max_aw!r}; e.g. 0.315 or 1.6")
     if feasibility_only:
         rep = feasibility(m, frequency=band if band is not None else (1.0, 2.0), grade=grade,
                           load_margin=load_margin, min_stroke=0.05, max_radius=rmax, max_thickness=hmax,
                           max_travel=lmax, max_magnet_mass=mmax)
         if out is not None:
             _write_feasibility(rep, Path(out))
+        if json_out:  # also when infeasible: the object says so, and the exit status is non-zero
+            print_json({**rep.to_dict(), "wall_time_s": time.perf_counter() - t0})
         if not rep.feasible:
             raise PhysicsError(rep.message)
         if json_out:
-            print_json({**rep.to_dict(), "wall_time_s": time.perf_counter() - t0})
             return
         print_table("magspring design --feasibility", _feasibility_rows(rep))
         console.print(rep.message)
         return
-    sp, wts = parse_speeds(speeds, weights)
     defaults = DesignBounds()
     bounds = DesignBounds(radius=(min(defaults.radius[0], 0.5 * rmax), rmax),
                           thickness=(min(defaults.thickness[0], 0.5 * hmax), hmax),
                           travel=(min(defaults.travel[0], 0.5 * lmax), lmax))
     res = optimise_design(
-        m, road, sp, wts, grade=grade, max_aw=q(max_aw, "acceleration") if max_aw is not None else 1.6,
+        m, road, sp, wts, grade=grade, max_aw=aw_limit,
         aw_measure=aw_measure, max_tyre_ratio=max_tyre_ratio, travel_margin=q(travel_margin, "length"),
         load_margin=load_margin, max_magnet_mass=mmax, frequency=band, bounds=bounds,
         base=_base_car(unsprung_mass, tyre_stiffness), duration=q(duration, "time"), seed=seed, popsize=popsize,
         maxiter=maxiter, allow_infeasible=True,
     )
     written = res.write(out) if out is not None else {}
-    if not res.feasible:
-        raise PhysicsError(res.message)
     rep = res.to_dict()
     rep["wall_time_s"] = time.perf_counter() - t0
     rep["written"] = written
-    if json_out:
+    if json_out:  # also when infeasible ("feasible": false, the binding constraint), with a non-zero exit
         print_json(rep)
+    if not res.feasible:
+        raise PhysicsError(res.message)
+    if json_out:
         return
     _print_design(res, written, rep["wall_time_s"])
 

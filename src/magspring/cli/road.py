@@ -170,10 +170,9 @@ def road_cmd(
                 raise InputError(f"{opt} applies to synthesis (--iso/--gd0) only")
         prof = _read(file, unit, columns, v, resample)
     seg = q(segment, "length")
-    written = str(write_profile(prof, out)) if out is not None else None
-    rep = road_report(prof, segment_length=seg, convention=convention)
-    if written:
-        rep["out"] = written
+    rep = road_report(prof, segment_length=seg, convention=convention)  # first: a failing run writes nothing
+    if out is not None:
+        rep["out"] = str(write_profile(prof, out))
     if plot is not None:
         rep["plot"] = str(_plot(prof, rep, plot))
     if json_out:
@@ -195,8 +194,8 @@ def road_cmd(
         ("roughness features", f"{dens_txt} (mean hit frequency V x density)"),
         ("paper Table 2 road types", ", ".join(rep["road_types"]) or "none (IRI beyond the table's 0-20 m/km)"),
     ]
-    if written:
-        rows.append(("written", written))
+    if out is not None:
+        rows.append(("written", rep["out"]))
     if plot is not None:
         rows.append(("plot", rep["plot"]))
     print_table("magspring road", rows)

@@ -224,7 +224,7 @@ def _check_for_iri(profile: RoadProfile, car: GoldenCar, max_dx: float, what: st
         raise InputError(
             f"road {profile.name!r} is sampled every {dx:g} m, coarser than max_dx = {md:g} m (the ASTM E950 "
             f"class-3 limit 0.3 m): the golden car's 1.3-30 m wavelength band is not resolved; use a finer "
-            f"profile or pass max_dx explicitly to accept it"
+            f"profile, or pass max_dx explicitly to accept it (Python API; the CLI keeps the ASTM limit)"
         )
     if profile.length < car.init_length * (1 - 1e-9):
         raise InputError(

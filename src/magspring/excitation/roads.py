@@ -767,6 +767,8 @@ def _rng(seed: Any) -> np.random.Generator:
         return seed
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
         raise InputError(f"seed must be an int or a numpy.random.Generator, got {seed!r}; e.g. seed=1")
+    if seed < 0:
+        raise InputError(f"seed must be >= 0, got {seed!r}; e.g. seed=1")
     return np.random.default_rng(int(seed))
 
 

@@ -275,6 +275,8 @@ class WhiteNoise(Excitation):
                 )
         if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer, np.random.Generator)):
             raise InputError(f"seed must be an int or a numpy.random.Generator, got {self.seed!r}")
+        if not isinstance(self.seed, np.random.Generator) and self.seed < 0:
+            raise InputError(f"seed must be >= 0, got {self.seed!r}; e.g. seed=1")
 
     @classmethod
     def from_g2(cls, level_g2_per_hz: float, band: float, seed, sample_rate: float | None = None) -> WhiteNoise:

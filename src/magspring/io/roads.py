@@ -152,7 +152,8 @@ def _floats(rows: list[tuple[int, list[str]]], cols: Sequence[int], label: str, 
         if ncol_expected is not None and len(cells) != ncol_expected:
             raise InputError(
                 f"{label!r} line {line}: expected {ncol_expected} columns, found {len(cells)} ({' | '.join(cells)}); "
-                f"fix the row (or pass columns=(station, elevation) to pick two of several columns)"
+                f"fix the row (or pick two of several columns: columns=(station, elevation), CLI --columns "
+                f"station,elevation)"
             )
         for k, c in enumerate(cols):
             if c >= len(cells):
@@ -251,15 +252,24 @@ def read_profile(
                 f"{label!r}: the elevation column header {header[cols[1]]!r} says {hdr_unit!r}; confirm the unit "
                 f"with elevation_unit={hdr_unit!r} (CLI: --unit {hdr_unit})"
             )
-        d = np.diff(st)
-        ok = d != 0
-        if np.any(ok):
-            med = float(np.median(np.abs(np.diff(el)[ok] / (d[ok] * _length_factor(station_unit, "station")))))
+        # the slope over a baseline of ~1 m (not sample to sample: elevations rounded to whole millimetres at
+        # fine spacing have mostly zero step differences). Read as metres, a real road's slope is below 0.3
+        # (grade) plus ~1e-3 (roughness: even ISO class A changes by ~2 mm per metre); millimetres read as metres
+        # give slopes of order 1 and more
+        xs = st * _length_factor(station_unit, "station")
+        dd = np.abs(np.diff(xs))
+        if np.any(dd > 0):
+            dxm = float(np.median(dd[dd > 0]))
+            base = min(1.0, 0.25 * float(np.max(xs) - np.min(xs)))
+            k = max(1, min(st.size - 1, int(round(base / dxm))))
+            dz, dxk = el[k:] - el[:-k], xs[k:] - xs[:-k]
+            ok = dxk != 0
+            med = float(np.median(np.abs(dz[ok] / dxk[ok]))) if np.any(ok) else 0.0
             if med > 0.5:
                 raise InputError(
-                    f"{label!r}: elevations look like millimetres, not metres (median |dz/dx| = {med:.3g} m/m, "
-                    f"impossible for a road); pass elevation_unit='mm' (CLI: --unit mm), or elevation_unit='m' if "
-                    f"they really are metres"
+                    f"{label!r}: elevations look like millimetres, not metres (median |dz/dx| = {med:.3g} m/m over "
+                    f"{k * dxm:.3g} m, impossible for a road); pass elevation_unit='mm' (CLI: --unit mm), or "
+                    f"elevation_unit='m' if they really are metres"
                 )
         ez = 1.0
         unit_used = "m (assumed)"

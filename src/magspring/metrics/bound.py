@@ -19,7 +19,8 @@ independent of the suspension's spring, damper, masses and (for the spring) its 
 L. Zuo and P.-S. Zhang, "Energy harvesting, ride comfort, and road handling of regenerative vehicle suspensions",
 J. Vib. Acoust. 135 (2013) 011002, written here in the ISO 8608 convention (one-sided, per cycle/m). Written with a
 PSD per rad/m (``Omega = 2 pi n``) or a two-sided PSD, the same number carries a different power of pi - the
-"factor of pi" that is easy to lose. magspring checks this form against simulation (tests/test_bound.py).
+"factor of pi" that is easy to lose. magspring checks this form against simulation
+(tests/test_quarter_car.py::test_linear_quarter_car_dissipation_matches_road_bound).
 
 White-noise base acceleration on a 1-DOF system
 ------------------------------------------------
