@@ -35,6 +35,12 @@ def test_fig3_all_springs_agree_at_small_displacement_and_magnet_is_stiffest(qui
     for s in ds["spring"].values:
         np.testing.assert_allclose(f.sel(spring=s).values[small], x[small], rtol=0.05, atol=1e-12)
     assert f.sel(spring="magnetic").values[-1] > f.sel(spring="duffing").values[-1]
+    # Eq. (1) as printed (dipole-type, 1/g^2 at contact) stiffens far faster than the exact charge model, and has
+    # no value at contact; the exact force is finite there
+    eq1, exact = f.sel(spring="magnetic_eq1").values, f.sel(spring="magnetic").values
+    assert np.isnan(eq1[-1]) and np.isfinite(exact[-1])
+    mid = (x > 0.6) & (x < 0.99)
+    assert np.all(eq1[mid] > exact[mid])
 
 
 def test_fig5_shapes_and_physical_invariants(quick):

@@ -523,6 +523,10 @@ def ours_for(pv: PV.PaperValue, datasets: Mapping[str, Any]) -> Ours:
         v = getattr(Efficiency(), key.split(".")[1])
         phys: Value = "coil model split instead (DESIGN.md section 4)" if key == "sec31.matching" else v
         return Ours(v, phys, note="magspring.physics.transducer.Efficiency")
+    if key == "fig3.equivalent":
+        f3 = d.get("fig3")
+        return Ours(_fig3_spread(f3, "magnetic_eq1"), _fig3_spread(f3, "magnetic"),
+                    note="spread of the nonlinear curves at x = 0.25")
     if key == "sec31.freq":
         r = _hit_range(f9)
         return Ours(r, "(same road)" if r is not None else None, note="Fig. 9 hit frequency, all definitions")
@@ -652,20 +656,29 @@ def ours_for(pv: PV.PaperValue, datasets: Mapping[str, Any]) -> Ours:
 # ------------------------------------------------------------------------------------------------------------------
 # explanations (facts measured by the magspring team; each says where it comes from)
 # ------------------------------------------------------------------------------------------------------------------
+def _fig3_spread(ds, magnetic: str) -> float | None:
+    """(max - min) / max of the second-order, Duffing and ``magnetic`` curves at x = 0.25 [-]."""
+    f = _num(ds, "force") if ds is not None else None
+    if f is None or "x" not in f.dims or "spring" not in f.dims:
+        return None
+    try:
+        at = f.sel(x=0.25, method="nearest")
+        vals = np.array([float(at.sel(spring=n)) for n in ("second_order", "duffing", magnetic)])
+    except (KeyError, ValueError, TypeError):
+        return None
+    if not (np.all(np.isfinite(vals)) and np.max(np.abs(vals)) > 0):
+        return None
+    return float((vals.max() - vals.min()) / np.max(np.abs(vals)))
+
+
 def _fig3_text(ds) -> str:
     extra = ""
-    f = _num(ds, "force")
-    if f is not None and "x" in f.dims and "spring" in f.dims:
-        names = [str(s) for s in ds["spring"].values if str(s) != "linear"]
-        try:
-            at = f.sel(x=0.25, method="nearest")
-            vals = np.array([float(at.sel(spring=n)) for n in names])
-            if vals.size and np.all(np.isfinite(vals)) and np.max(np.abs(vals)) > 0:
-                spread = (vals.max() - vals.min()) / np.max(np.abs(vals))
-                extra = (f" In this run the nonlinear springs differ by {100 * spread:.0f} % of the largest of "
-                         f"them at x = 0.25 (the paper: \"roughly equivalent\" within ~25 %).")
-        except (KeyError, ValueError, TypeError):
-            pass
+    s_exact, s_eq1 = _fig3_spread(ds, "magnetic"), _fig3_spread(ds, "magnetic_eq1")
+    if s_exact is not None:
+        extra = (f" In this run the second-order, Duffing and exact magnetic curves differ by {100 * s_exact:.0f} % "
+                 f"of the largest of them at x = 0.25" + (f" ({100 * s_eq1:.0f} % with the magnetic curve of Eq. (1) "
+                                                           f"as printed)" if s_eq1 is not None else "")
+                 + " (the paper: \"roughly equivalent\" within 25 % of normalised displacement).")
     return ("Fig. 3 compares normalised force shapes, so its curves carry no physical scale. The magnetic curve "
             "rests on the paper's Eq. (1), which prints +2/(y+h)^2 where the dipole law between coaxial cylinders "
             "(Vokoun et al., 2009) has -2/(y+h)^2; both dipole forms diverge at contact, whereas the exact "

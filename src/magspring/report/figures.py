@@ -236,9 +236,17 @@ def plot_fig3(ds) -> list[Figure]:
         return [fig]
     x = np.asarray(ds["x"].values, dtype=float)
     springs = [s.item() for s in ds["spring"].values] if "spring" in f.dims else [None]
+    names = {"linear": "linear", "second_order": "2nd order (x + x^2)", "duffing": "Duffing (x + x^3)",
+             "magnetic": "magnetic, exact charge model", "magnetic_eq1": "magnetic, Eq. (1) as printed"}
+    top = 0.0
     for s in springs:
-        y = f.sel(spring=s) if s is not None else f
-        ax.plot(x, np.asarray(y.values, dtype=float), lw=1.5, label=_t(s) if s is not None else None)
+        y = np.asarray((f.sel(spring=s) if s is not None else f).values, dtype=float)
+        ax.plot(x, y, lw=1.5, ls="--" if s == "magnetic_eq1" else "-",
+                label=_t(names.get(str(s), s)) if s is not None else None)
+        if s != "magnetic_eq1" and np.isfinite(y).any():
+            top = max(top, float(np.nanmax(y)))
+    if top > 0:  # Eq. (1) diverges at contact: keep the scale of the finite curves (it leaves the frame)
+        ax.set_ylim(min(0.0, float(np.nanmin(f.values))) - 0.05 * top, 1.15 * top)
     lo = -0.25 if np.nanmin(x) < 0 else 0.0
     ax.axvspan(lo, 0.25, color="0.9", zorder=0, label="|x| < 25 % (paper: roughly equivalent)")
     ax.set_xlabel(_label(ds["x"], "normalised displacement x [-]"))

@@ -271,6 +271,12 @@ PAPER_VALUES: tuple[PaperValue, ...] = (
     # --- section 2.2 -----------------------------------------------------------------------------------------
     _v("eq1.mu0", "permeability of free space", "1.26 × 10^-6", "H/m", "section 2.2, below Eq. (1)", "Eq. (1)",
        "input", si=1.26e-6, si_unit="H/m", note="CODATA: 1.25663706212 × 10^-6 H/m"),
+    # --- section 2.1 -----------------------------------------------------------------------------------------
+    _v("fig3.equivalent", "normalised displacement within which all higher-order nonlinear springs are roughly "
+       "equivalent", "25%", "", "section 2.1; Fig. 3", "Fig. 3 (the paper gives no equations for the nonlinear "
+       "springs)", "claim", relation="text", si=0.25, si_unit="share", study="fig3",
+       note="ours: the spread (max - min) / max of the second-order, Duffing and magnetic curves at x = 0.25; "
+            "paper model: the magnetic curve from Eq. (1) as printed; physical: the exact charge model"),
     # --- section 3.1 -----------------------------------------------------------------------------------------
     _v("sec31.mass", "mass on one suspension", "400", "kg", "section 3.1; Fig. 12 caption", "Eq. (2), m",
        "input", si=400.0, si_unit="kg", study="table3",

@@ -125,11 +125,25 @@ def _var(data, dims, units: str, long_name: str):
     return (dims, np.asarray(data), {"units": units, "long_name": long_name})
 
 
-def _paper_choices(model: PaperModel) -> dict[str, Any]:
-    return {"paper_model": model.describe(), "preset": PRESET,
-            "average_acceleration": "mean |y''| of the relative acceleration",
-            "paper_recoverable_power": "0.1125 x mean |Eq. 11| (Eq. 11 as printed; chain 0.5 x 0.9 x 0.25)",
-            "physical_recoverable_power": "0.1125 x electrical dissipation c_e v^2 (1-DOF)"}
+def _paper_choices(model: PaperModel, physical: str = "1dof") -> dict[str, Any]:
+    """The interpretation choices every paper study shares: the magnets and mass (the paper does not size them),
+    the damping, the average and the power definitions, and the physical model beside it (``"1dof"`` or
+    ``"quarter-car"``)."""
+    sp = model.spring
+    out = {"paper_model": model.describe(), "preset": PRESET,
+           "magnets": {"radius_m": float(sp.radius), "thickness_m": float(sp.thickness),
+                       "travel_m": float(sp.travel), "remanence_T": float(sp.remanence), "grade": "N52",
+                       "source": "chosen: the paper gives no magnet size or travel (magspring.presets)"},
+           "mass_kg": float(model.mass),
+           "average_acceleration": "mean |y''| of the relative acceleration",
+           "paper_recoverable_power": "0.1125 x mean |Eq. 11| (Eq. 11 as printed; chain 0.5 x 0.9 x 0.25)"}
+    if physical == "quarter-car":
+        out["physical_model"] = quarter_car().describe()
+        out["physical_recoverable_power"] = "load power i^2 R_L of the medium-car coil (2-DOF quarter car)"
+    else:
+        out["physical_model"] = physical_model().describe()
+        out["physical_recoverable_power"] = "0.1125 x electrical dissipation c_e v^2 (1-DOF)"
+    return out
 
 
 def _paper_power(summary: dict) -> float:
@@ -155,9 +169,21 @@ def fig3_restoring_force(*, points: int = 201) -> xr.Dataset:
     xarray.Dataset
         ``force`` [-] over ``spring`` x ``x`` (compression towards the bottom magnet over the static gap [-]).
     """
+    from dataclasses import replace as _replace
+
     pr = physical_model()
     c = fig3_curves(pr.spring, pr.mass, points=points)
-    springs = ["linear", "second_order", "duffing", "magnetic"]
+    # the same magnets with the paper's Eq. (1) as printed: its own static gap and tangent stiffness; the law
+    # diverges at contact, so x = 1 has no value (NaN)
+    sp1 = _replace(pr.spring, model="paper")
+    y1 = sp1.equilibrium(pr.mass)
+    k1 = float(sp1.stiffness(y1))
+    x = c["x"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        eq1 = np.where(x < 1.0, (sp1.force(y1 * (1.0 - np.minimum(x, 1.0 - 1e-12))) - float(sp1.force(y1)))
+                       / (k1 * y1), np.nan)
+    c["magnetic_eq1"] = eq1
+    springs = ["linear", "second_order", "duffing", "magnetic", "magnetic_eq1"]
     force = np.vstack([c[s] for s in springs])
     return xr.Dataset(
         {"force": _var(force, ("spring", "x"), "-", "restoring force / (k y0)")},
@@ -166,7 +192,9 @@ def fig3_restoring_force(*, points: int = 201) -> xr.Dataset:
                      {"normalisation": "x = compression / static gap y0; force / (k y0), k the magnetic spring's "
                                        "tangent stiffness at y0 (unit slope at 0 for every curve)",
                       "second_order": "x + x^2 (unit coefficient: the paper gives none)",
-                      "duffing": "x + x^3 (unit coefficient)", "magnetic": "exact charge model, paper-n52"}),
+                      "duffing": "x + x^3 (unit coefficient)", "magnetic": "exact charge model, paper-n52",
+                      "magnetic_eq1": "the same magnets with Eq. (1) as printed (+2/(y+h)^2), normalised at its "
+                                      "own static gap; NaN at contact, where it diverges"}),
     )
 
 
@@ -540,7 +568,7 @@ def fig10_road_response(*, speed: float = 50.0, length: float | None = None, zoo
          "power": _var(pw, ("model", "time"), "W", "recoverable (paper) / load (physical) power")},
         coords={"model": ["paper", "physical"], "time": ("time", t, {"units": "s"})},
         attrs=_attrs("fig10", f"Road response at {speed:g} km/h", "Figs. 10-11, section 3.3",
-                     {**_paper_choices(paper_model()), **_road_choices(rd),
+                     {**_paper_choices(paper_model(), "quarter-car"), **_road_choices(rd),
                       "physical_power": "load power i^2 R_L of the medium-car coil"}, **attrs),
     )
 
@@ -610,7 +638,7 @@ def table3_speed_sweep(*, speeds=TABLE3_SPEEDS, length: float | None = None, wor
          "physical_status": (dims, np.array(status["physical"], dtype=str))},
         coords={"speed": ("speed", sp, {"units": "km/h"})},
         attrs=_attrs("table3", "Speed sweep on the road (Table 3, Fig. 12)", "Table 3 and Fig. 12, section 3.3",
-                     {**_paper_choices(paper_model()), **_road_choices(rd),
+                     {**_paper_choices(paper_model(), "quarter-car"), **_road_choices(rd),
                       "physical_power": "load power i^2 R_L of the medium-car coil"}),
     )
 
@@ -678,7 +706,7 @@ def fig13_mass_sweep(*, masses=(100.0, 200.0, 400.0, 800.0, 1200.0, 1600.0, 2000
          "road_bound": _var(bd, dims, "W", "road bound")},
         coords={"speed": ("speed", sp, {"units": "km/h"}), "mass": ("mass", ms_, {"units": "kg"})},
         attrs=_attrs("fig13", "Mass on one corner", "Fig. 13, section 3.3",
-                     {**_paper_choices(paper_model()), **_road_choices(rd),
+                     {**_paper_choices(paper_model(), "quarter-car"), **_road_choices(rd),
                       "mass_sweep": "same magnets (paper-n52) for every mass; sprung mass of the quarter car"}),
     )
 
