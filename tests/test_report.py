@@ -357,6 +357,20 @@ def test_report_has_every_table3_and_section32_number_as_printed(report):
         assert want in md_cells, want
 
 
+def test_summary_lists_every_published_number_as_printed(report):
+    # every number the paper prints (PAPER_VALUES: Table 3, section 3.2 and Figs. 5-7, the captions, ...) is a row
+    # of the summary in both report formats, exactly as printed with its printed unit
+    files, _ = report
+    cells = _cells(_text(files.html))
+    md = _text(files.markdown)
+    md_cells = [c.strip() for line in md.splitlines() if line.startswith("|") for c in line.strip("|").split(" | ")]
+    md_cells = [html.unescape(c) for c in md_cells]
+    missing = [pv.key for pv in PV.PAPER_VALUES if pv.display not in cells or pv.display not in md_cells]
+    assert not missing, missing
+    for key in ("sec32.zoom", "fig5.freq", "fig5.amp", "fig6.amp", "fig6.freq", "fig3.equivalent"):
+        assert key in {pv.key for pv in PV.PAPER_VALUES}, key
+
+
 def test_summary_shows_ours_and_the_ratio(report, datasets):
     files, _ = report
     md = _text(files.markdown)

@@ -182,3 +182,18 @@ def test_cli_reproduce_quick_end_to_end_on_the_real_studies(tmp_path, capsys):
     for s in speeds:
         row = next(ln for ln in md.splitlines() if f"| {PV.TABLE3_PRINTED[s][1]} kW |" in ln)
         assert row.split(" | ")[3] != "not computed", row
+    # the real report (every study's figures) in a real browser: it loads and no image is broken
+    import re
+
+    from test_report_browser import CHECKER, _chromium, _run
+
+    browser = _chromium()
+    check = out / "report_check.html"
+    check.write_text(page.replace("</body>", CHECKER + "\n</body>"), encoding="utf-8")
+    res = _run(browser, tmp_path, "--virtual-time-budget=15000", "--dump-dom", check.as_uri())
+    assert res.returncode == 0, res.stderr[-2000:]
+    head = re.search(r"<html[^>]*>", res.stdout)
+    assert head, res.stdout[:500]
+    attrs = dict(re.findall(r'(data-[a-z]+)="([^"]*)"', head.group(0)))
+    assert attrs.get("data-loaded") == "1" and attrs["data-images"] == str(len(pngs))
+    assert attrs["data-broken"] == "0"
