@@ -257,3 +257,17 @@ def test_millimetres_rounded_to_the_recorder_step_are_refused(tmp_path, iso, dx,
     g = tmp_path / "m.txt"
     g.write_text("".join(f"{x:.4f} {z + 0.2 * x:.6f}\n" for x, z in zip(prof.distance, prof.elevation, strict=True)))
     assert read_profile(g).n == prof.n
+
+
+@pytest.mark.parametrize(("header", "scale"), [("Start (m),End (m),IRI (m/km)", 1.0),
+                                               ("Start Chainage (km),End Chainage (km),IRI", 1e-3),
+                                               ("start [m];end [m];IRI [m/km]", 1.0)])
+def test_read_iri_table_headers_with_bracketed_units_and_spaces(tmp_path, header, scale):
+    sep = ";" if ";" in header else ","
+    rows = [(0.0, 100.0, 2.5), (100.0, 200.0, 3.1)]
+    f = tmp_path / "t.csv"
+    f.write_text(header + "\n" + "".join(f"{a * scale:g}{sep}{b * scale:g}{sep}{i:g}\n" for a, b, i in rows))
+    t = read_iri_table(f)
+    np.testing.assert_allclose(t.start, [0.0, 100.0])
+    np.testing.assert_allclose(t.end, [100.0, 200.0])
+    np.testing.assert_allclose(t.iri, [2.5, 3.1])

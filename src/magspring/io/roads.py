@@ -415,11 +415,18 @@ _ALIASES = {
 }
 
 
+def _normal_header(h: str) -> str:
+    """'Start Chainage (km)' -> 'start_chainage_km', 'IRI [m/km]' -> 'iri_m/km': a bracketed unit becomes a
+    suffix, spaces and dashes become underscores."""
+    t = re.sub(r"\s*[\(\[]\s*([^\)\]]*?)\s*[\)\]]\s*", r"_\1", h.strip().lower())
+    return re.sub(r"[\s\-]+", "_", t).strip("_")
+
+
 def _auto_column(header: list[str], role: str) -> int | None:
-    low = [h.strip().lower() for h in header]
-    for a in _ALIASES[role]:
-        if a in low:
-            return low.index(a)
+    for low in ([h.strip().lower() for h in header], [_normal_header(h) for h in header]):
+        for a in _ALIASES[role]:
+            if a in low:
+                return low.index(a)
     return None
 
 
@@ -436,7 +443,8 @@ def read_iri_table(
 
     Column mapping: by default the header is matched against common survey names (start: ``start``,
     ``start_m``, ``from``, ``start_chainage``, ``station_from``, ``km_from``...; end: ``end``, ``to``,
-    ``end_chainage``...; IRI: ``iri``, ``iri_m_per_km``, ``mri``, ``iri_avg``...). Layouts with left/right wheel
+    ``end_chainage``...; IRI: ``iri``, ``iri_m_per_km``, ``mri``, ``iri_avg``...), case-insensitively and also
+    with a bracketed unit or spaces (``Start Chainage (km)`` matches ``start_chainage_km``). Layouts with left/right wheel
     paths (``iri_left``, ``iri_right``) are read as their mean when no single IRI column exists, and recorded in
     ``meta``. Without a header the first three columns are start, end, IRI.
 
