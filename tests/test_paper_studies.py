@@ -64,6 +64,10 @@ def test_fig5_shapes_and_physical_invariants(quick):
     small = pw[:, amp < 7.0]
     assert np.all(np.diff(small, axis=1) > 0)
     assert ds.attrs["comfort_threshold_m_s2"] == 0.315
+    # every completed physical run accounts for its energy: the engine's ledger closes to ~rtol (<= 1e-6 at the
+    # default 1e-8, tests/test_engine.py); here at the study's rtol, max 13 rtol measured, bound 100 rtol
+    rtol = json.loads(ds.attrs["choices"])["rtol"]
+    assert np.nanmax(phys["ledger_residual"].values[ok]) < 100 * rtol
 
 
 def test_fig7_physical_power_matches_white_noise_law(quick):
@@ -97,6 +101,7 @@ def test_table3_physical_power_below_road_bound_and_rising_with_speed(quick):
     assert np.all(phys > 0) and np.all(np.diff(phys) > 0)
     assert np.all(ds["physical_dissipated"].values < 1.3 * ds["road_bound"].values)
     assert np.all(ds["physical_power"].values < ds["physical_dissipated"].values)
+    assert np.all(ds["physical_ledger_residual"].values < 1e-4)  # RK4 on the road's sample grid
     np.testing.assert_allclose(ds["paper_power"].values, [2260.0, 43080.0, 183320.0])  # printed kW x 1e3
     # the paper's printed power exceeds what the road can deliver by orders of magnitude
     assert np.all(ds["paper_power"].values > 100 * ds["road_bound"].values)

@@ -444,9 +444,9 @@ def read_iri_table(
     Column mapping: by default the header is matched against common survey names (start: ``start``,
     ``start_m``, ``from``, ``start_chainage``, ``station_from``, ``km_from``...; end: ``end``, ``to``,
     ``end_chainage``...; IRI: ``iri``, ``iri_m_per_km``, ``mri``, ``iri_avg``...), case-insensitively and also
-    with a bracketed unit or spaces (``Start Chainage (km)`` matches ``start_chainage_km``). Layouts with left/right wheel
-    paths (``iri_left``, ``iri_right``) are read as their mean when no single IRI column exists, and recorded in
-    ``meta``. Without a header the first three columns are start, end, IRI.
+    with a bracketed unit or spaces (``Start Chainage (km)`` matches ``start_chainage_km``). Layouts with
+    left/right wheel paths (``iri_left``, ``iri_right``) are read as their mean when no single IRI column exists,
+    and recorded in ``meta``. Without a header the first three columns are start, end, IRI.
 
     Parameters
     ----------

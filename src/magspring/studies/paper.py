@@ -244,6 +244,7 @@ def fig5_sinusoid_maps(*, n_frequency: int = 40, n_amplitude: int = 40, duration
         r.summary.get("mean_electrical_power_W")) for i, r in enumerate(res)]).reshape(shape)
     status = np.array([r.status for r in res], dtype=object).reshape(shape).astype(str)
     neg = np.array([_num(r.summary.get("eq9_radicand_negative_fraction")) for r in res]).reshape(shape)
+    led = np.array([_num(r.summary.get("ledger_residual_rel")) for r in res]).reshape(shape)
     ds = xr.Dataset(
         {
             "mean_abs_relative_acceleration": _var(acc, ("model", "frequency", "amplitude"), "m/s^2",
@@ -256,6 +257,8 @@ def fig5_sinusoid_maps(*, n_frequency: int = 40, n_amplitude: int = 40, duration
                                      "mean electrical dissipation"),
             "radicand_negative_fraction": _var(neg, ("model", "frequency", "amplitude"), "-",
                                                "share of samples where Eq. 9's radicand was negative"),
+            "ledger_residual": _var(led, ("model", "frequency", "amplitude"), "-",
+                                    "relative residual of the energy ledger of each run"),
             "status": (("model", "frequency", "amplitude"), status),
         },
         coords={"model": list(systems), "frequency": ("frequency", fs, {"units": "Hz"}),
@@ -606,7 +609,7 @@ def table3_speed_sweep(*, speeds=TABLE3_SPEEDS, length: float | None = None, wor
         pts.append(((paper_model(), exc), (qc, exc)))
         durs.append(exc.duration)
     # the road is driven once at every speed: durations differ, so each speed is its own batch of two
-    out = {k: np.full(sp.size, np.nan) for k in ("pa", "pp", "qa", "qacc", "qp", "qd")}
+    out = {k: np.full(sp.size, np.nan) for k in ("pa", "pp", "qa", "qacc", "qp", "qd", "pl", "ql")}
     status = {"paper": [], "physical": []}
     for i, (pair, dur) in enumerate(zip(pts, durs, strict=True)):
         r_p, r_q = run_batch(list(pair), dur, settle=min(2.0, 0.1 * dur), workers=workers)
@@ -616,6 +619,8 @@ def table3_speed_sweep(*, speeds=TABLE3_SPEEDS, length: float | None = None, wor
         out["qacc"][i] = _num(r_q.summary.get("mean_abs_relative_acceleration_m_s2"))
         out["qp"][i] = _num(r_q.summary.get("mean_load_power_W"))
         out["qd"][i] = _num(r_q.summary.get("mean_dissipated_power_W"))
+        out["pl"][i] = _num(r_p.summary.get("ledger_residual_rel"))
+        out["ql"][i] = _num(r_q.summary.get("ledger_residual_rel"))
         status["paper"].append(r_p.status)
         status["physical"].append(r_q.status)
     paper_a = np.array([PAPER_TABLE3[int(v)][0] if int(v) in PAPER_TABLE3 else np.nan for v in sp])
@@ -632,6 +637,8 @@ def table3_speed_sweep(*, speeds=TABLE3_SPEEDS, length: float | None = None, wor
          "physical_accel": _var(out["qacc"], dims, "m/s^2", "quarter car: mean |y''| of the suspension"),
          "physical_power": _var(out["qp"], dims, "W", "quarter car: mean load power"),
          "physical_dissipated": _var(out["qd"], dims, "W", "quarter car: mean total dissipation"),
+         "paper_model_ledger_residual": _var(out["pl"], dims, "-", "paper model: relative energy-ledger residual"),
+         "physical_ledger_residual": _var(out["ql"], dims, "-", "quarter car: relative energy-ledger residual"),
          "road_bound": _var(bound, dims, "W", "road bound pi^2 k_t Gd n0^2 V"),
          "propulsion_power": _var(prop, dims, "W", "propulsion power of a 1600 kg car"),
          "paper_model_status": (dims, np.array(status["paper"], dtype=str)),
