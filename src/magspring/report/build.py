@@ -1005,19 +1005,30 @@ def _forensics_blocks(ds) -> list[Any]:
     except Exception as exc:
         return [_P(f"Ranking {NOT_COMPUTED} ({type(exc).__name__}: {exc}).", "nc")]
     rows = tuple((str(i + 1), n, str(bad), fmt_num(score, 3)) for i, (n, bad, score) in enumerate(b.ranking[:10]))
-    per = b.per_row
-    prow = []
-    for j, s in enumerate(per["speed"].values):
-        prow.append((fmt_num(float(s), 3), fmt_num(per["paper_accel"].values[j]), fmt_num(per["accel"].values[j]),
-                     fmt_num(per["ratio_accel"].values[j], 3), fmt_num(per["paper_power"].values[j] / 1e3),
-                     fmt_num(per["power"].values[j] / 1e3), fmt_num(per["ratio_power"].values[j], 3)))
-    return [
-        _Table(("Rank", "Interpretation (road/power/efficiency/average)", "Invalid rows", "RMS log10 error"), rows,
-               caption="The ten best interpretations (both columns)"),
-        _Table(("Speed [km/h]", "Published accel. [m/s^2]", "Best reading [m/s^2]", "Ratio",
-                "Published power [kW]", "Best reading [kW]", "Ratio"), tuple(prow),
-               caption=f"Best interpretation row by row: {b.name}"),
-    ]
+    out = [_Table(("Rank", "Interpretation (road/power/efficiency/average)", "Invalid rows", "RMS log10 error"),
+                  rows, caption="The ten best interpretations (both columns)")]
+    # row by row: the best reading for both columns, and the best for each column alone (a reading can win on
+    # both columns with the right magnitude and the wrong speed dependence)
+    seen = set()
+    for q, label in (("both", "both columns"), ("power", "power alone"), ("accel", "acceleration alone")):
+        try:
+            bq = b if q == "both" else best_match(ds, quantity=q)
+        except Exception:  # a partial dataset: the table is left out, the ranking above stands
+            continue
+        if bq.name in seen:
+            continue
+        seen.add(bq.name)
+        per = bq.per_row
+        prow = []
+        for j, s in enumerate(per["speed"].values):
+            prow.append((fmt_num(float(s), 3), fmt_num(per["paper_accel"].values[j]),
+                         fmt_num(per["accel"].values[j]), fmt_num(per["ratio_accel"].values[j], 3),
+                         fmt_num(per["paper_power"].values[j] / 1e3), fmt_num(per["power"].values[j] / 1e3),
+                         fmt_num(per["ratio_power"].values[j], 3)))
+        out.append(_Table(("Speed [km/h]", "Published accel. [m/s^2]", "Best reading [m/s^2]", "Ratio",
+                           "Published power [kW]", "Best reading [kW]", "Ratio"), tuple(prow),
+                          caption=f"Best interpretation for {label}, row by row: {bq.name}"))
+    return out
 
 
 def _anchor(name: str) -> str:

@@ -14,6 +14,7 @@ panel then says how many values were not shown.
 from __future__ import annotations
 
 import math
+import textwrap
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -270,7 +271,8 @@ def _map(ax, da, xdim: str, ydim: str, *, threshold: float | None = None, log: b
     norm = LogNorm(vmin=pos.min(), vmax=pos.max()) if log else None
     zz = np.where(np.isfinite(z) & (z > 0), z, np.nan) if log else z
     mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(zz), shading="nearest", norm=norm, cmap="viridis")
-    cb = ax.figure.colorbar(mesh, ax=ax, label=_label(da, str(da.name)), shrink=0.9)
+    units = da.attrs.get("units")  # the quantity is in the panel title: the bar carries only the unit
+    cb = ax.figure.colorbar(mesh, ax=ax, label=_t(f"[{units}]") if units else None, shrink=0.9)
     cb.ax.minorticks_off()
     if threshold is not None and x.size > 1 and y.size > 1 and np.nanmin(z) < threshold < np.nanmax(z):
         cs = ax.contour(x, y, np.ma.masked_invalid(z), levels=[threshold], colors="w", linewidths=1.2)
@@ -295,7 +297,9 @@ def _grid_figure(ds, label: str, title: str, rows: Sequence[tuple[str, float | N
                 _not_computed(ax, v if m is None else f"{v} ({m})")
                 continue
             _map(ax, da, "frequency", "amplitude", threshold=thr)
-            ax.set_title(_t(f"{_mlabel(m)}: {v}") if m is not None else _t(v), fontsize=9)
+            what = str(da.attrs.get("long_name") or v)
+            head = f"{_mlabel(m)}: {what}" if m is not None else what
+            ax.set_title(_t(textwrap.fill(head, 60)), fontsize=9)
     return fig
 
 
