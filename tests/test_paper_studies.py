@@ -43,6 +43,26 @@ def test_fig3_all_springs_agree_at_small_displacement_and_magnet_is_stiffest(qui
     assert np.all(eq1[mid] > exact[mid])
 
 
+def test_fig6_responses_follow_the_10_hz_drive(quick):
+    # far above the spring's ~2-3 Hz, both models respond at the drive frequency: the relative acceleration's
+    # spectral peak is at 10 Hz, and (well above resonance) it is nearly the drive itself, y'' ~ -a (physical
+    # frame) or +a (paper, which adds +a(t)) - i.e. the magnet stays almost still in space
+    ds = quick["fig6"]
+    t = ds["time"].values
+    dt = t[1] - t[0]
+    for m in ("paper", "physical"):
+        y = ds["relative_acceleration"].sel(model=m).values
+        late = t >= 0.5
+        spec = np.abs(np.fft.rfft(y[late] - y[late].mean()))
+        f = np.fft.rfftfreq(int(late.sum()), dt)
+        assert abs(f[np.argmax(spec)] - ds.attrs["frequency_Hz"]) <= f[1]
+        assert np.all(np.isfinite(y)) and np.max(np.abs(y)) < 3 * ds.attrs["amplitude_m_s2"]
+        a = ds["excitation"].sel(model=m).values[late]
+        r = np.corrcoef(y[late], a)[0, 1]
+        assert (r > 0.98) if m == "paper" else (r < -0.98)  # the paper adds +a(t); the physical frame is -u''
+        assert np.std(y[late]) == pytest.approx(np.std(a), rel=0.15)  # transmissibility ~1 well above f_n
+
+
 def test_fig5_shapes_and_physical_invariants(quick):
     ds = quick["fig5"]
     assert ds["mean_abs_relative_acceleration"].dims == ("model", "frequency", "amplitude")
