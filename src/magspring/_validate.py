@@ -78,6 +78,23 @@ def check_choice(name: str, value: Any, choices: Iterable[str]) -> str:
     return value
 
 
+def check_seed(seed: Any, *, name: str = "seed") -> Any:
+    """A random seed: an int >= 0 or a ``numpy.random.Generator`` (returned unchanged) [-]."""
+    if isinstance(seed, np.random.Generator):
+        return seed
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise InputError(f"{name} must be an int or a numpy.random.Generator, got {seed!r}; e.g. {name}=1")
+    if seed < 0:
+        raise InputError(f"{name} must be >= 0, got {seed!r}; e.g. {name}=1")
+    return seed
+
+
+def rng_from_seed(seed: Any) -> np.random.Generator:
+    """The generator of a seed checked by :func:`check_seed` (a Generator is used as it is) [-]."""
+    seed = check_seed(seed)
+    return seed if isinstance(seed, np.random.Generator) else np.random.default_rng(int(seed))
+
+
 def as_finite_array(name: str, value: Any, unit: str = "") -> np.ndarray:
     """Return ``value`` as a float64 array, refusing strings, booleans, complex numbers, None, NaN and inf.
 

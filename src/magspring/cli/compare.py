@@ -52,7 +52,9 @@ def compare_cmd(
     if dur is not None and not dur > 0:
         raise InputError(f"--duration must be > 0, got {duration!r}")
     if length is None:
-        L = 2000.0 if dur is None else max(2000.0, math.ceil(v * (dur + 1.0)))  # 1 s beyond the run
+        from magspring.io.config import synthetic_road_length
+
+        L = synthetic_road_length(v, dur, minimum=2000.0)
     else:
         L = q(length, "length")
         if L is None or not L > 0:

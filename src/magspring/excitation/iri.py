@@ -47,13 +47,12 @@ from typing import Any
 
 import numpy as np
 
-from magspring._validate import check_choice, check_positive, check_real
+from magspring._validate import check_choice, check_positive, check_real, rng_from_seed
 from magspring.errors import InputError, PhysicsWarning
 from magspring.excitation.roads import (
     N0,
     RoadProfile,
     _finite_1d,
-    _rng,
     iso8608_profile,
 )
 
@@ -648,7 +647,7 @@ def profile_from_iri(
     bl = min(5.0, lmin / 4.0) if blend is None else float(check_real("blend", blend, "[m]"))
     if bl < 0 or bl > lmin:
         raise InputError(f"blend must be in [0, shortest segment = {lmin:g} m], got {bl:g}")
-    rng = _rng(seed)
+    rng = rng_from_seed(seed)
     h = L / max(1, round(L / h))  # a grid that ends exactly at the table's last end
     base = iso8608_profile(gd0=1.0, length=L, dx=h, seed=rng, band=band)
     n1, n2 = base.meta["band_cycle_per_m"]

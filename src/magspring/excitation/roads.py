@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from magspring._validate import check_choice, check_nonnegative, check_positive, check_real
+from magspring._validate import check_choice, check_nonnegative, check_positive, check_real, rng_from_seed
 from magspring.errors import InputError
 from magspring.excitation.signals import SampledSignal
 from magspring.units import UNITS
@@ -762,16 +762,6 @@ class SpeedProfile:
 # --------------------------------------------------------------------------------------------------------------
 
 
-def _rng(seed: Any) -> np.random.Generator:
-    if isinstance(seed, np.random.Generator):
-        return seed
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-        raise InputError(f"seed must be an int or a numpy.random.Generator, got {seed!r}; e.g. seed=1")
-    if seed < 0:
-        raise InputError(f"seed must be >= 0, got {seed!r}; e.g. seed=1")
-    return np.random.default_rng(int(seed))
-
-
 def _band(band: Sequence[float] | None, lo_limit: float, hi_limit: float, what: str) -> tuple[float, float]:
     """Band [n1, n2] in cycle/m: the ISO band clipped to what the record resolves, or a user band checked."""
     if band is None:
@@ -855,7 +845,7 @@ def iso8608_profile(
         raise InputError(f"length/dx gives only {n} points; need at least 16 (length {L:g} m, dx {h:g} m)")
     if n > 50_000_000:
         raise InputError(f"length/dx gives {n} points (> 5e7); use a coarser dx or a shorter profile")
-    rng = _rng(seed)
+    rng = rng_from_seed(seed)
     dn = 1.0 / (n * h)
     n1, n2 = _band(band, dn, 0.5 / h, "profile")
     k = np.arange(n // 2 + 1)

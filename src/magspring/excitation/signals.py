@@ -17,7 +17,14 @@ from typing import Any
 import numpy as np
 from scipy import fft as sp_fft
 
-from magspring._validate import as_finite_array, check_nonnegative, check_positive, check_real
+from magspring._validate import (
+    as_finite_array,
+    check_nonnegative,
+    check_positive,
+    check_real,
+    check_seed,
+    rng_from_seed,
+)
 from magspring.constants import G
 from magspring.errors import InputError
 
@@ -273,10 +280,7 @@ class WhiteNoise(Excitation):
                     f"band {self.band:g} Hz is above the Nyquist rate of the sample rate {fs:g} Hz "
                     f"(Nyquist {fs / 2:g} Hz); raise sample_rate above {2 * self.band:g} Hz or lower the band"
                 )
-        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer, np.random.Generator)):
-            raise InputError(f"seed must be an int or a numpy.random.Generator, got {self.seed!r}")
-        if not isinstance(self.seed, np.random.Generator) and self.seed < 0:
-            raise InputError(f"seed must be >= 0, got {self.seed!r}; e.g. seed=1")
+        check_seed(self.seed)
 
     @classmethod
     def from_g2(cls, level_g2_per_hz: float, band: float, seed, sample_rate: float | None = None) -> WhiteNoise:
@@ -330,7 +334,7 @@ class WhiteNoise(Excitation):
         dur = check_positive("duration", duration, "[s]")
         fs = self.fs
         n = math.ceil(dur * fs) + 1
-        rng = self.seed if isinstance(self.seed, np.random.Generator) else np.random.default_rng(int(self.seed))
+        rng = rng_from_seed(self.seed)
         # synthesise on an FFT-friendly length and keep the first n samples (the process is stationary)
         nfft = sp_fft.next_fast_len(n, real=True)
         x = rng.standard_normal(nfft)

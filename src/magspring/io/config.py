@@ -389,6 +389,14 @@ class _Ctx:
         return self.labels.get((table, key), f"[{table}] {key}")
 
 
+def synthetic_road_length(speed: float, duration: float | None, minimum: float = DEFAULT_ROAD_LENGTH) -> float:
+    """Length of a synthetic road that covers ``duration`` [s] at ``speed`` [m/s] with the record margin
+    (1 s beyond the run), and at least ``minimum`` [m]; ``duration`` None gives ``minimum``."""
+    if duration is None:
+        return float(minimum)
+    return float(max(minimum, math.ceil(speed * (duration + _ROAD_MARGIN_S))))
+
+
 def _set_true(label: str) -> str:
     """How to switch a boolean on where it came from: a CLI flag as it is, a TOML key as ``key = true``."""
     return label if label.startswith("--") else f"{label} = true"
@@ -811,9 +819,7 @@ def _road(ctx: _Ctx, vals: dict[str, Any], duration: float | None) -> tuple[Any,
         _positive(ctx, "excitation", "gd0", vals.get("gd0"), "[m^3]")
         length = vals.get("length")
         if length is None:
-            length = DEFAULT_ROAD_LENGTH
-            if duration is not None and duration > 0:
-                length = max(length, math.ceil(v * (duration + _ROAD_MARGIN_S)))
+            length = synthetic_road_length(v, duration if duration is not None and duration > 0 else None)
         src_label = w("excitation", "iso" if "iso" in vals else "gd0")
         prof = _build(src_label, iso8608_profile, vals.get("iso"), gd0=vals.get("gd0"), length=length,
                       dx=vals.get("dx", DEFAULT_ROAD_DX), seed=vals["seed"])
