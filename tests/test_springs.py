@@ -168,3 +168,14 @@ def test_fig3_bad_input(kwargs, exc, match):
     args.update(kwargs)
     with pytest.raises(exc, match=match):
         fig3_curves(args.pop("spring"), args.pop("mass"), **args)
+
+
+def test_fig3_curves_on_a_given_grid():
+    p = ms.get_preset("paper-n52")
+    c = fig3_curves(p.spring, p.mass, points=11)
+    same = fig3_curves(p.spring, p.mass, x=c["x"])
+    np.testing.assert_array_equal(same["magnetic"], c["magnetic"])
+    d = fig3_curves(p.spring.with_model("dipole"), p.mass, x=c["x"])
+    assert np.isnan(d["magnetic"][-1]) and np.all(np.isfinite(d["magnetic"][:-1]))  # diverges at contact only
+    with pytest.raises(ms.InputError, match=r"in \[0, 1\]"):
+        fig3_curves(p.spring, p.mass, x=np.array([0.0, 1.5]))

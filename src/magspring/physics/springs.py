@@ -192,7 +192,8 @@ def air_spring_coefficients(mass: float, frequency: float, *, pressure: float = 
     return float(k1), float(k2)
 
 
-def fig3_curves(spring, mass: float, *, points: int = 201, g: float = G) -> dict[str, np.ndarray]:
+def fig3_curves(spring, mass: float, *, points: int = 201, g: float = G,
+                x: np.ndarray | None = None) -> dict[str, np.ndarray]:
     """Restoring force of linear, 2nd-order, Duffing and magnetic springs vs normalised displacement (Fig. 3).
 
     The displacement ``x`` is the compression from the magnetic spring's static equilibrium ``y0`` towards the
@@ -211,6 +212,10 @@ def fig3_curves(spring, mass: float, *, points: int = 201, g: float = G) -> dict
         Number of points [-].
     g : float, optional
         Gravity [m/s^2].
+    x : numpy.ndarray, optional
+        Normalised displacements to evaluate at, in [0, 1] [-] (instead of ``points`` evenly spaced ones, which
+        stop at 0.999 for the dipole laws); where a dipole law diverges (x = 1, contact) the magnetic curve is
+        NaN.
 
     Returns
     -------
@@ -224,10 +229,17 @@ def fig3_curves(spring, mass: float, *, points: int = 201, g: float = G) -> dict
         raise InputError(f"points must be an integer >= 3, got {points!r}")
     y0 = spring.equilibrium(mass, g=g)
     k = float(spring.stiffness(y0))
-    xmax = 0.999 if spring.model != "exact" else 1.0
-    xn = np.linspace(0.0, xmax, int(points))
+    if x is None:
+        xmax = 0.999 if spring.model != "exact" else 1.0
+        xn = np.linspace(0.0, xmax, int(points))
+    else:
+        xn = np.asarray(x, dtype=float)
+        if xn.ndim != 1 or not np.all((xn >= 0.0) & (xn <= 1.0)):
+            raise InputError("x must be a 1-D array of normalised displacements in [0, 1]")
     f0 = float(spring.force(y0))
-    mag = (spring.force(y0 * (1.0 - xn)) - f0) / (k * y0)
+    diverges = (xn >= 1.0) & (spring.model != "exact")
+    mag = np.full(xn.shape, np.nan)
+    mag[~diverges] = (spring.force(y0 * (1.0 - xn[~diverges])) - f0) / (k * y0)
     return {
         "x": xn,
         "linear": xn.copy(),

@@ -169,20 +169,11 @@ def fig3_restoring_force(*, points: int = 201) -> xr.Dataset:
     xarray.Dataset
         ``force`` [-] over ``spring`` x ``x`` (compression towards the bottom magnet over the static gap [-]).
     """
-    from dataclasses import replace as _replace
-
     pr = physical_model()
     c = fig3_curves(pr.spring, pr.mass, points=points)
-    # the same magnets with the paper's Eq. (1) as printed: its own static gap and tangent stiffness; the law
-    # diverges at contact, so x = 1 has no value (NaN)
-    sp1 = _replace(pr.spring, model="paper")
-    y1 = sp1.equilibrium(pr.mass)
-    k1 = float(sp1.stiffness(y1))
-    x = c["x"]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        eq1 = np.where(x < 1.0, (sp1.force(y1 * (1.0 - np.minimum(x, 1.0 - 1e-12))) - float(sp1.force(y1)))
-                       / (k1 * y1), np.nan)
-    c["magnetic_eq1"] = eq1
+    # the same magnets with the paper's Eq. (1) as printed, normalised at its own static gap and tangent stiffness,
+    # on the same x grid (NaN at contact, where the law diverges)
+    c["magnetic_eq1"] = fig3_curves(pr.spring.with_model("paper"), pr.mass, x=c["x"])["magnetic"]
     springs = ["linear", "second_order", "duffing", "magnetic", "magnetic_eq1"]
     force = np.vstack([c[s] for s in springs])
     return xr.Dataset(
