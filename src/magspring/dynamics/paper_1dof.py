@@ -110,8 +110,15 @@ class PaperModel:
 
     @property
     def effective_spring(self) -> MagneticSpring:
-        """The spring with this model's force law and permeability."""
-        return replace(self.spring, model=self.force_law, mu0=self.mu0)
+        """The spring with this model's force law and permeability.
+
+        Built once per model (kept outside the dataclass fields, so equality, hashing and ``replace`` are
+        unaffected), so that the spring's own memo of its equilibrium serves every run of this model."""
+        sp = self.__dict__.get("_effective_spring")
+        if sp is None:
+            sp = replace(self.spring, model=self.force_law, mu0=self.mu0)
+            self.__dict__["_effective_spring"] = sp
+        return sp
 
     @property
     def equilibrium_gap(self) -> float:

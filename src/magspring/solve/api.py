@@ -238,7 +238,7 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     summary.update({"status": status, "duration_s": t_end,
                     "ledger_residual_rel": res_rel if math.isfinite(res_rel) else None})
     msg = _message(status, info, t_end, duration)
-    signals = {_NAMES[j]: raw.obs[:, c].copy() for c, j in enumerate(raw.sel)} if raw.time.size else {}
+    signals = {_NAMES[j]: raw.obs[c] for c, j in enumerate(raw.sel)} if raw.time.size else {}  # rows: no copy
     if signals:
         signals = {k: v for k, v in signals.items() if _relevant(k, psys)}
     stats = {"steps": int(info[K.I_NSTEP]), "rejected_steps": int(info[K.I_NREJ]),

@@ -23,7 +23,7 @@ class RawRun:
     time : numpy.ndarray
         Stored output times [s].
     obs : numpy.ndarray
-        Stored observables, shape (n_out, len(sel)), each column in its unit of
+        Stored observables, shape (len(sel), n_out): one row per signal, each in its unit of
         :data:`magspring.result.SIGNALS` [-].
     acc : numpy.ndarray
         Accumulators over the averaging window, shape (NACC, NOBS): sum, sum of squares, sum of absolute
@@ -47,7 +47,7 @@ class RawRun:
     """
 
     time: np.ndarray
-    obs: np.ndarray  # (n_out, len(sel)): the stored observables
+    obs: np.ndarray  # (len(sel), n_out): the stored observables, one row per signal
     acc: np.ndarray  # (NACC, NOBS): sum, sum of squares, sum of |.|, max, min, sum of 4th powers
     info: np.ndarray
     s_final: np.ndarray
@@ -61,10 +61,10 @@ class RawRun:
 def _buffers(store: bool, n_out: int, n_state: int, ncols: int):
     if store:
         out_t = np.zeros(n_out)
-        out_obs = np.zeros((n_out, ncols))
+        out_obs = np.zeros((ncols, n_out))
     else:
         out_t = np.zeros(1)
-        out_obs = np.zeros((1, max(ncols, 1)))
+        out_obs = np.zeros((max(ncols, 1), 1))
     return out_t, out_obs, np.zeros((K.NACC, K.NOBS)), np.zeros(K.I_SIZE), np.zeros(n_state), np.zeros(n_state)
 
 
@@ -97,6 +97,13 @@ def _run(fn, args, info, duration, progress: bool):
     if err:
         raise err[0]
     return _time.perf_counter() - t0
+
+
+def _stored(out_t: np.ndarray, out_obs: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+    """The first k stored samples (the buffers themselves when the run filled them, as it does unless it stopped)."""
+    if out_t.size == k and out_obs.shape[1] == k:
+        return out_t, out_obs
+    return out_t[:k].copy(), np.ascontiguousarray(out_obs[:, :k])
 
 
 def _sel(sel: np.ndarray | None) -> np.ndarray:
@@ -169,10 +176,10 @@ def run_dp54(sys: PackedSystem, exc: PackedExcitation, duration: float, *, rtol:
     args = (one["MODEL"], one["P"], one["TAB"], one["EX"], one["EXA"], one["EXV"], one["EXD"], one["S0"],
             float(duration), float(rtol), np.ascontiguousarray(atol, dtype=float)[None, :], float(max_step),
             np.array([float(dt_out)]), float(settle), bool(store), out_t, out_obs, one["ACC"], one["INFO"],
-            one["SF"], one["SS"], one["FILT"], sel, int(max_steps))
+            one["SF"], one["SS"], one["FILT"], sel, int(max_steps), K.workspace(sys.n))
     wall = _run(K.integrate_dp54, args, one["INFO"][0], duration, progress)
     k = int(one["INFO"][0][K.I_NOUT]) if store else 0
-    return RawRun(out_t[:k].copy(), out_obs[:k].copy(), one["ACC"][0], one["INFO"][0], one["SF"][0], one["SS"][0],
+    return RawRun(*_stored(out_t, out_obs, k), one["ACC"][0], one["INFO"][0], one["SF"][0], one["SS"][0],
                   wall, dt_out, sos is not None, sel)
 
 
@@ -235,9 +242,10 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
     one = _one_point(sys, exc, acc, info, s_final, s_settle, sos)
     args = (one["MODEL"], one["P"], one["TAB"], one["EX"], one["EXA"], one["EXV"], one["EXD"], one["S0"],
             float(duration), np.array([float(h)]), np.array([int(decim)], dtype=np.int64), float(settle),
-            bool(store), out_t, out_obs, one["ACC"], one["INFO"], one["SF"], one["SS"], one["FILT"], sel)
+            bool(store), out_t, out_obs, one["ACC"], one["INFO"], one["SF"], one["SS"], one["FILT"], sel,
+            K.workspace(sys.n))
     wall = _run(K.integrate_rk4, args, one["INFO"][0], duration, progress)
     info = one["INFO"][0]
     k = int(info[K.I_NOUT]) if store else 0
-    return RawRun(out_t[:k].copy(), out_obs[:k].copy(), one["ACC"][0], info, one["SF"][0], one["SS"][0], wall,
+    return RawRun(*_stored(out_t, out_obs, k), one["ACC"][0], info, one["SF"][0], one["SS"][0], wall,
                   h * decim, sos is not None, sel)

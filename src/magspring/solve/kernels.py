@@ -192,7 +192,7 @@ ACC_IDX = np.array([O_GAP, O_VREL, O_AREL, O_ABASE, O_ABODY, O_EXC, O_PELEC, O_P
 
 
 # ---------------------------------------------------------------------------------------------------------------
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _panel(g, du, n):
     """Table panel of gap g [m]: u = sqrt(g) [m^0.5], panel index i and local coordinate t in [0, 1] (the last
     panel is extended beyond the table; negative gaps clamp to contact)."""
@@ -206,7 +206,7 @@ def _panel(g, du, n):
     return u, i, x - i
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def pair_force(g, p, tab):
     """Repulsive pair force [N] at gap g [m] for the law in p."""
     law = int(p[P_LAW])
@@ -228,7 +228,7 @@ def pair_force(g, p, tab):
                 + 1.0 / ((g + h1 + h2) * (g + h1 + h2)))
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def pair_force_gradient(g, p, tab):
     """dF/dg of the pair force [N/m] (negative for repulsion)."""
     law = int(p[P_LAW])
@@ -250,7 +250,7 @@ def pair_force_gradient(g, p, tab):
     return -2.0 * k * (1.0 / g**3 - 1.0 / (g + h1) ** 3 - 1.0 / (g + h2) ** 3 + 1.0 / (g + h1 + h2) ** 3)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def spring_stiffness(y, p, tab):
     """Tangent stiffness -dF/dy of the suspension spring at gap y [N/m] (magnitude; end stops included)."""
     if int(p[P_LAW]) == LAW_POLY:
@@ -269,7 +269,7 @@ def spring_stiffness(y, p, tab):
     return k
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def local_omega(model, s, p, tab):
     """Fastest local angular frequency of the linearised system at state s [rad/s] (RK4 step control)."""
     if model == MODEL_1DOF:
@@ -280,7 +280,7 @@ def local_omega(model, s, p, tab):
     return max(math.sqrt((k + p[P_KTYRE]) / p[P_MU]), math.sqrt(k / p[P_MASS]))
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def pair_integral(g, p, tab):
     """An antiderivative Phi(g) of the pair force [J] (table: Int_0^g F; dipole laws: closed form)."""
     law = int(p[P_LAW])
@@ -309,7 +309,7 @@ def pair_integral(g, p, tab):
     return -k * (1.0 / g - 1.0 / (g + h1) - 1.0 / (g + h2) + 1.0 / (g + h1 + h2))
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def spring_force(y, p, tab):
     """Net spring force on the moving magnet, positive up [N], and the Eq. 9 radicand [1/s^2]."""
     if int(p[P_LAW]) == LAW_POLY:
@@ -323,7 +323,7 @@ def spring_force(y, p, tab):
     return fb - ft, rad
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def spring_potential(y, p, tab):
     """Potential energy of the spring force [J] (up to a constant)."""
     if int(p[P_LAW]) == LAW_POLY:
@@ -336,7 +336,7 @@ def spring_potential(y, p, tab):
     return -pair_integral(y, p, tab) - pair_integral(L - y, p, tab)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def bump(y, v, p):
     """Bump-stop force on the moving part (positive up) [N], penetration [m] and penetration rate [m/s]."""
     kb = p[P_KB]
@@ -361,7 +361,7 @@ def bump(y, v, p):
     return 0.0, 0.0, 0.0
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def excite(t, ex, exa, exv, exd):
     """Excitation at time t: (acceleration [m/s^2], velocity [m/s], displacement [m]) of the base."""
     kind = int(ex[X_KIND])
@@ -405,7 +405,7 @@ def excite(t, ex, exa, exv, exd):
     return acc, vel, dis
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def excite_acc(t, ex, exa):
     """Base acceleration only [m/s^2] (the 1-DOF right-hand side needs nothing else)."""
     kind = int(ex[X_KIND])
@@ -424,7 +424,7 @@ def excite_acc(t, ex, exa):
     return acc
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def damping(y, rad, p):
     """Total damping coefficient [N s/m] and its electrical share [-] (Eq. 9 or constant)."""
     if int(p[P_DLAW]) == DAMP_EQ9:
@@ -439,7 +439,7 @@ def damping(y, rad, p):
     return c, share
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def rhs(model, t, s, ds, p, tab, ex, exa, exv, exd):
     """Right-hand side of the 1-DOF (paper Eq. 10 / physical) or 2-DOF quarter-car equations."""
     if model == MODEL_1DOF:
@@ -448,7 +448,7 @@ def rhs(model, t, s, ds, p, tab, ex, exa, exv, exd):
         _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def rhs_hot(model, t, s, ds, p, tab, ex, exa, exv, exd):
     """:func:`rhs` inlined at the one call site of each integrator's stage loop (saves the call overhead)."""
     if model == MODEL_1DOF:
@@ -457,12 +457,12 @@ def rhs_hot(model, t, s, ds, p, tab, ex, exa, exv, exd):
         _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _rhs_1dof(t, s, ds, p, tab, ex, exa):
     _rhs_1dof_aux(s, ds, p, tab, excite_acc(t, ex, exa))
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _rhs_1dof_aux(s, ds, p, tab, a_exc):
     """1-DOF right-hand side for the excitation acceleration a_exc [m/s^2] (as it enters the equation, before
     the sign P_FSIGN); returns (net magnetic force [N], Eq. 9 radicand [1/s^2], damping [N s/m])."""
@@ -496,7 +496,7 @@ def _rhs_1dof_aux(s, ds, p, tab, a_exc):
     return fmag, rad, c
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def tyre_force(z_road, v_road, xu, vu, p):
     """Tyre force on the wheel (positive up, static load included) [N], deflection [m], contact flag [-].
 
@@ -516,7 +516,7 @@ def tyre_force(z_road, v_road, xu, vu, p):
     return p[P_KTYRE] * defl + p[P_CTYRE] * rate, defl, 1.0
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd):
     ms = p[P_MASS]
     mu = p[P_MU]
@@ -555,7 +555,7 @@ def _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd):
     ds[S2_ET] = ft * rate - (p[P_KTYRE] * defl * rate if elastic else 0.0)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     """Fill the observable vector obs (O_* indices) at (t, s); work is a scratch array of the state size."""
     for k in range(NOBS):
@@ -652,7 +652,7 @@ def observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     obs[O_PEQ13D] = e13 * (xs - xu) * (xs - xu)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def stored_energy(model, s, p, tab):
     """Stored (kinetic + spring + gravitational + inductive + bump + tyre) energy [J] at state s."""
     if model == MODEL_1DOF:
@@ -679,7 +679,7 @@ def stored_energy(model, s, p, tab):
     return e
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def tyre_elastic_energy(s, p, t, ex, exa, exv, exd):
     """Elastic energy stored in the tyre [J] (0 when lifted off): 0.5 k_t d^2 for deflection d > 0."""
     _acc, _vel, dis = excite(t, ex, exa, exv, exd)
@@ -689,21 +689,21 @@ def tyre_elastic_energy(s, p, t, ex, exa, exv, exd):
     return 0.5 * p[P_KTYRE] * defl * defl
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _gap(model, s, p):
     if model == MODEL_1DOF:
         return p[P_Y0] + s[S1_X]
     return p[P_Y0] + s[S2_XS] - s[S2_XU]
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _relvel(model, s):
     if model == MODEL_1DOF:
         return s[S1_V]
     return s[S2_VS] - s[S2_VU]
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _event_value(model, s, p, tab, which):
     """Event functions: which=0 gap (bottom contact at 0), 1 L - gap (top), 2 Eq. 9 radicand."""
     y = _gap(model, s, p)
@@ -715,7 +715,7 @@ def _event_value(model, s, p, tab, which):
     return rad
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def _accumulate(obs, acc, t, settle):
     if t < settle:
         return 0
@@ -734,7 +734,7 @@ def _accumulate(obs, acc, t, settle):
     return 1
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def _rms_norm(x, n):
     s = 0.0
     for i in range(n):
@@ -742,7 +742,7 @@ def _rms_norm(x, n):
     return math.sqrt(s / n)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def _weight(x, filt):
     """One sample through the weighting filter: rows [b0, b1, b2, a0, a1, a2, z0, z1] (DF-II transposed)."""
     for j in range(filt.shape[0]):
@@ -753,7 +753,7 @@ def _weight(x, filt):
     return x
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, k,
             s_settle, filt, sel):
     observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
@@ -784,11 +784,11 @@ def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, stor
     if store:
         out_t[k] = t
         for j in range(sel.size):
-            out_obs[k, j] = obs[sel[j]]
+            out_obs[j, k] = obs[sel[j]]
         info[I_NOUT] = k + 1
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def _check_finite(s, n):
     for i in range(n):
         if not math.isfinite(s[i]):
@@ -796,7 +796,7 @@ def _check_finite(s, n):
     return True
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def _bump_check(model, s, p, t, info):
     if p[P_KB] > 0.0 and info[I_BUMP_T] < 0.0:
         y = _gap(model, s, p)
@@ -804,7 +804,7 @@ def _bump_check(model, s, p, t, info):
             info[I_BUMP_T] = t
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def init_accumulators(acc, info):
     for k in range(NOBS):
         acc[0, k] = 0.0
@@ -822,9 +822,9 @@ def init_accumulators(acc, info):
 
 
 # ---------------------------------------------------------------------------------------------------------------
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_step, dt_out, settle,
-                   store, out_t, out_obs, acc, info, s_final, s_settle, filt, sel, max_steps):
+                store, out_t, out_obs, acc, info, s_final, s_settle, filt, sel, max_steps, ws):
     """Adaptive Dormand-Prince 5(4), a step-for-step clone of scipy's RK45 (module docstring).
 
     Outputs are the observables on the grid ``k * dt_out`` (dense output), accumulated (and stored if
@@ -833,17 +833,19 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     """
     n = s0.size
     init_accumulators(acc, info)
-    K = np.empty((7, n))
-    y = s0.copy()
-    f = np.empty(n)
-    work = np.empty(n)
-    obs = np.empty(NOBS)
-    ynew = np.empty(n)
-    ystage = np.empty(n)
-    err = np.empty(n)
-    scale = np.empty(n)
-    Q = np.empty((n, 4))
-    ytmp = np.empty(n)
+    y = ws[0, :n]
+    f = ws[1, :n]
+    work = ws[2, :n]
+    ynew = ws[3, :n]
+    ystage = ws[4, :n]
+    err = ws[5, :n]
+    scale = ws[6, :n]
+    ytmp = ws[7, :n]
+    obs = ws[8, :NOBS]
+    K = ws[9:16, :n]  # stages
+    Q = ws[16:20, :n]  # dense-output coefficients (transposed: Q[c, i])
+    for i in range(n):
+        y[i] = s0[i]
     t = 0.0
     rhs(model, t, y, f, p, tab, ex, exa, exv, exd)
     nfev = 1
@@ -979,7 +981,7 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
                 qq = 0.0
                 for j in range(7):
                     qq += K[j, i] * RK_P[j, c]
-                Q[i, c] = qq
+                Q[c, i] = qq
         # --- events on [t, t_new]
         ev_theta = 2.0
         ev_kind = -1
@@ -1050,7 +1052,7 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     return status
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def _ulp(t):
     """``|nextafter(t, +inf) - t|`` for t >= 0 (scipy's min_step uses 10 times this)."""
     if t == 0.0:
@@ -1059,20 +1061,20 @@ def _ulp(t):
     return math.ldexp(1.0, e - 53)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _dense(y, Q, h, theta, out):
     x1 = theta
     x2 = x1 * theta
     x3 = x2 * theta
     x4 = x3 * theta
     for i in range(y.size):
-        out[i] = y[i] + h * (Q[i, 0] * x1 + Q[i, 1] * x2 + Q[i, 2] * x3 + Q[i, 3] * x4)
+        out[i] = y[i] + h * (Q[0, i] * x1 + Q[1, i] * x2 + Q[2, i] * x3 + Q[3, i] * x4)
 
 
 # ---------------------------------------------------------------------------------------------------------------
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, store, out_t, out_obs, acc,
-                  info, s_final, s_settle, filt, sel):
+               info, s_final, s_settle, filt, sel, ws):
     """Classic fixed-step RK4 with step ``h`` [s]; observables every ``decim`` steps.
 
     Contact and the Eq. 9 stop rule are checked at every step; the crossing time is located on the cubic Hermite
@@ -1081,14 +1083,17 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     """
     n = s0.size
     init_accumulators(acc, info)
-    y = s0.copy()
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    tmp = np.empty(n)
-    work = np.empty(n)
-    obs = np.empty(NOBS)
+    y = ws[0, :n]
+    k1 = ws[1, :n]
+    k2 = ws[2, :n]
+    k3 = ws[3, :n]
+    k4 = ws[4, :n]
+    tmp = ws[5, :n]
+    work = ws[6, :n]
+    y_start = ws[7, :n]
+    obs = ws[8, :NOBS]
+    for i in range(n):
+        y[i] = s0[i]
     nfull = int(math.floor(t_end / h * (1.0 + 1e-12)))
     rem = t_end - nfull * h
     nsteps = nfull + 1 if rem > 1e-9 * h else nfull
@@ -1102,7 +1107,6 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     t = 0.0
     h_full = h
     nsub_total = 0
-    y_start = np.empty(n)
     wl_next = -1.0  # local omega at the current state, when already known [rad/s]
     t_fail = 0.0
     ngrid = 0  # grid steps begun
@@ -1231,7 +1235,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     return status
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _hermite_state(y0, f0, y1, f1, h, theta, out):
     t = theta
     t2 = t * t
@@ -1249,22 +1253,44 @@ def _hermite_state(y0, f0, y1, f1, h, theta, out):
 # run) and integrates them one after the other in compiled code; a single run is a batch of one. Results land in
 # ACC[k], INFO[k], SF[k] (final state) and SS[k] (state at the start of the averaging window); a failing point
 # (contact, divergence) only sets its own status in INFO[k]. Trajectories are stored only for a single point
-# (store=True). One compiled function per integrator serves single runs and batches alike.
-@njit(cache=True, nogil=True)
+# (store=True). One compiled function per integrator serves single runs and batches alike. FILT[k] holds the
+# weighting filter's coefficients and state of point k (zero state on entry; the kernel updates it). WS is scratch
+# space from :func:`workspace`: the kernels are compiled without numba's reference-counting runtime
+# (``_nrt=False``), whose atomic increments and decrements on every array handed between the inlined functions
+# cost the right-hand side three to five times its arithmetic; without it they cannot allocate, so the caller
+# passes the scratch arrays.
+@njit(cache=True, nogil=True, _nrt=False)
 def integrate_dp54(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, t_end, rtol, ATOL, max_step, DT_OUT, settle, store,
-                   out_t, out_obs, ACC, INFO, SF, SS, FILT, sel, max_steps):
+                   out_t, out_obs, ACC, INFO, SF, SS, FILT, sel, max_steps, WS):
     """Adaptive Dormand-Prince 5(4) (the scipy RK45 clone of :func:`_dp54_point`) over a batch of points."""
     for k in range(P.shape[0]):
-        filt = FILT[k].copy()
         _dp54_point(MODEL[k], P[k], TAB[k], EX[k], EXA[k], EXV[k], EXD[k], S0[k], t_end, rtol, ATOL[k], max_step,
-                    DT_OUT[k], settle, store, out_t, out_obs, ACC[k], INFO[k], SF[k], SS[k], filt, sel, max_steps)
+                    DT_OUT[k], settle, store, out_t, out_obs, ACC[k], INFO[k], SF[k], SS[k], FILT[k], sel, max_steps,
+                    WS)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def integrate_rk4(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, t_end, H, DECIM, settle, store, out_t, out_obs, ACC, INFO,
-                  SF, SS, FILT, sel):
+                  SF, SS, FILT, sel, WS):
     """Fixed-step RK4 with local step control (:func:`_rk4_point`) over a batch of points."""
     for k in range(P.shape[0]):
-        filt = FILT[k].copy()
         _rk4_point(MODEL[k], P[k], TAB[k], EX[k], EXA[k], EXV[k], EXD[k], S0[k], t_end, H[k], DECIM[k], settle,
-                   store, out_t, out_obs, ACC[k], INFO[k], SF[k], SS[k], filt, sel)
+                   store, out_t, out_obs, ACC[k], INFO[k], SF[k], SS[k], FILT[k], sel, WS)
+
+
+WS_ROWS = 20  # workspace rows: 9 vectors (8 of the state's size, one of NOBS), 7 stages, 4 dense-output rows
+
+
+def workspace(n_state: int) -> np.ndarray:
+    """Scratch array for one integrator call (one per concurrent call): shape (WS_ROWS, max(n_state, NOBS)).
+
+    Parameters
+    ----------
+    n_state : int
+        Size of the system's state vector [-].
+
+    Returns
+    -------
+    numpy.ndarray
+    """
+    return np.zeros((WS_ROWS, max(int(n_state), NOBS)))

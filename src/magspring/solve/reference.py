@@ -317,5 +317,6 @@ def run_reference(sys: PackedSystem, exc: PackedExcitation, duration: float, *, 
     info[K.I_NFEV] = sol.nfev
     info[K.I_NOUT] = sol.t.size if store else 0
     cols = np.arange(K.NOBS) if sel is None else np.asarray(sel, dtype=np.int64)
-    return RawRun(sol.t.copy() if store else np.zeros(0), obs[:, cols] if store else np.zeros((0, cols.size)), acc,
-                  info, s_final, s_settle, wall, dt_out, sos is not None, cols)
+    rows = np.ascontiguousarray(obs[:, cols].T) if store else np.zeros((cols.size, 0))  # one row per signal
+    return RawRun(sol.t.copy() if store else np.zeros(0), rows, acc, info, s_final, s_settle, wall, dt_out,
+                  sos is not None, cols)
