@@ -298,6 +298,23 @@ def test_result_api_and_exports():
     assert r.meta["magspring_version"] == ms.__version__
 
 
+def test_every_kernel_is_compiled_without_reference_counting():
+    """The kernels run without numba's NRT (``_nrt=False``): its atomic incref/decref on every array handed between
+    the inlined helpers cost the right-hand side 3-5x its arithmetic (measured; README Benchmarks). A kernel added
+    without it would compile and silently bring that cost back into every loop that calls it."""
+    import inspect
+    import re
+
+    from magspring.solve import kernels as K
+
+    src = inspect.getsource(K)
+    decorators = re.findall(r"^@njit\((.*)\)$", src, flags=re.M)
+    assert len(decorators) >= 30
+    assert [d for d in decorators if "_nrt=False" not in d] == []
+    ws = K.workspace(7)
+    assert ws.shape == (K.WS_ROWS, K.NOBS)  # the scratch rows the integrators slice (state of 7 < NOBS columns)
+
+
 def test_jit_cache_is_reused_by_a_second_process(tmp_path):
     """A second process must load the compiled kernels from numba's cache, not recompile them."""
     code = (

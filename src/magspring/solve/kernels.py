@@ -439,22 +439,20 @@ def damping(y, rad, p):
     return c, share
 
 
-@njit(cache=True, nogil=True, _nrt=False)
-def rhs(model, t, s, ds, p, tab, ex, exa, exv, exd):
-    """Right-hand side of the 1-DOF (paper Eq. 10 / physical) or 2-DOF quarter-car equations."""
-    if model == MODEL_1DOF:
-        _rhs_1dof(t, s, ds, p, tab, ex, exa)
-    else:
-        _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd)
-
-
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
 def rhs_hot(model, t, s, ds, p, tab, ex, exa, exv, exd):
-    """:func:`rhs` inlined at the one call site of each integrator's stage loop (saves the call overhead)."""
+    """Right-hand side of the 1-DOF (paper Eq. 10 / physical) or 2-DOF quarter-car equations, inlined at the one
+    call site of each integrator's stage loop (saves the call overhead); :func:`rhs` is the called version."""
     if model == MODEL_1DOF:
         _rhs_1dof(t, s, ds, p, tab, ex, exa)
     else:
         _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd)
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def rhs(model, t, s, ds, p, tab, ex, exa, exv, exd):
+    """Right-hand side of the 1-DOF (paper Eq. 10 / physical) or 2-DOF quarter-car equations (ds = ds/dt)."""
+    rhs_hot(model, t, s, ds, p, tab, ex, exa, exv, exd)
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
