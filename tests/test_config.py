@@ -139,6 +139,20 @@ def test_quarter_car_and_iso_road():
     assert whole.duration == pytest.approx(whole.excitation.duration) and whole.duration == pytest.approx(10, abs=0.01)
 
 
+def test_one_synthetic_road_serves_every_speed_of_a_sweep():
+    """Configs that differ only in speed share one synthesised road (and with it the road's spline and samples);
+    another seed is another road, and an unhashable recipe still gets the builder's error, not a TypeError."""
+    base = {"kind": "road", "iso": "C", "length": "400m", "seed": 5}
+    a = build_config({"system": {"kind": "quarter-car"}, "excitation": {**base, "speed": "50 km/h"}})
+    b = build_config({"system": {"kind": "quarter-car"}, "excitation": {**base, "speed": "90 km/h"}})
+    c = build_config({"system": {"kind": "quarter-car"}, "excitation": {**base, "seed": 6, "speed": "90 km/h"}})
+    assert a.road is b.road and c.road is not b.road
+    np.testing.assert_array_equal(a.road.elevation, iso8608_profile("C", length=400.0, dx=0.05, seed=5).elevation)
+    assert not np.array_equal(c.road.elevation, b.road.elevation)
+    with pytest.raises(ConfigError, match="iso"):
+        build_config({"system": {"kind": "quarter-car"}, "excitation": {**base, "iso": ["C"], "speed": "50 km/h"}})
+
+
 def test_noise_psd_units_and_default_duration():
     cfg = build_config({"excitation": {"kind": "noise", "psd": "9.8e-4 g2/Hz", "band": "2kHz", "seed": 7}})
     assert cfg.excitation.psd == pytest.approx(9.8e-4 * G * G, rel=1e-14)

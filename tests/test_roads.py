@@ -321,3 +321,31 @@ def test_negative_seeds_are_refused_clearly():
     with pytest.raises(InputError, match="seed must be >= 0"):
         ms.WhiteNoise(psd=0.1, band=100.0, seed=-3)
     assert main(["road", "--iso", "C", "--length", "1km", "--seed", "-1"]) != 0
+
+
+def test_at_speed_memo_changes_nothing_and_stays_out_of_pickles():
+    """A profile keeps its spline and its samples at x0 + k h between at_speed calls (a sweep over speeds builds
+    them once): every call must give exactly what a fresh profile gives, in any order of speeds and durations,
+    and a pickled profile (sent to Dask workers) must not carry the memo."""
+    import pickle
+
+    def fresh():
+        return iso8608_profile("C", length=1500.0, dx=0.05, seed=3)
+
+    road = fresh()
+    cases = [({}, 100), ({}, 30), ({"envelope": "moving_average"}, 30), ({"duration": 20.0}, 60),
+             ({"duration": 90.0, "repeat": True}, 100), ({"duration": 5.0}, 100), ({"shortest_wavelength": 0.5}, 10),
+             ({}, 130)]
+    for kw, v in cases:
+        a = road.at_speed(v, unit="km/h", **kw)
+        b = fresh().at_speed(v, unit="km/h", **kw)
+        assert a.time.size == b.time.size and a.dt == b.dt
+        for f in ("displacement", "velocity", "acceleration"):
+            assert np.array_equal(getattr(a, f), getattr(b, f)), (kw, v, f)
+        assert a.meta == b.meta
+    assert len(road.__dict__["_distance_memo"]) >= 3  # the memo was used (and is bounded)
+    assert len(road.__dict__["_distance_memo"]) <= 4
+    back = pickle.loads(pickle.dumps(road))
+    assert "_distance_memo" not in back.__dict__
+    assert len(pickle.dumps(road)) == len(pickle.dumps(fresh()))
+    assert np.array_equal(back.at_speed(50, unit="km/h").acceleration, fresh().at_speed(50, unit="km/h").acceleration)

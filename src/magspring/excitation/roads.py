@@ -239,6 +239,10 @@ class RoadProfile:
         object.__setattr__(self, "elevation", z)
         object.__setattr__(self, "meta", dict(self.meta))
 
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickle the fields only, not the memo of :meth:`at_speed` (it is rebuilt on demand)."""
+        return {k: v for k, v in self.__dict__.items() if not k.startswith("_")}
+
     # ---- basic properties -----------------------------------------------------------------------------------
     @property
     def n(self) -> int:
@@ -385,6 +389,78 @@ class RoadProfile:
         return self._replace(self.distance[m].copy(), self.elevation[m].copy(), segment_m=(a, b))
 
     # ---- road at speed ----------------------------------------------------------------------------------------
+    def _distance_spline(self, detrend: str, copies: int, envelope: str | None, contact_length: float,
+                         lam: float) -> dict[str, Any]:
+        """The detrended, looped (``copies``), enveloped and low-passed profile and its cubic spline in distance.
+
+        Memoised per profile (outside the dataclass fields; the arrays are read-only) so that a sweep over
+        speeds builds it once. Returns a dict with ``xs`` [m], ``spline``, ``d1``, ``d2`` (the spline and its
+        derivatives in distance) and ``meta`` (the repeat, envelope and low-pass records)."""
+        from scipy.interpolate import CubicSpline
+
+        dx = self.dx
+        k_env = max(1, math.floor(contact_length / dx + 0.5)) if envelope == "moving_average" else 0
+        key = (detrend, copies, envelope, k_env, lam)
+        memo: dict = self.__dict__.setdefault("_distance_memo", {})
+        if key in memo:
+            return memo[key]
+        prof = self.detrend(detrend)
+        x0 = prof.start
+        z = np.array(prof.elevation, dtype=float)
+        meta: dict[str, Any] = {}
+        if copies > 1:
+            chord = z[0] + (z[-1] - z[0]) * (prof.distance - x0) / self.length
+            zc = z - chord
+            z = np.concatenate([zc] + [zc[1:]] * (copies - 1))
+            meta["repeat"] = {"copies": copies, "joint": "end-to-start chord removed; elevation continuous"}
+        else:
+            meta["repeat"] = None
+        xs = x0 + dx * np.arange(z.size)
+        # ---- filters in distance -----------------------------------------------------------------------------
+        if envelope == "moving_average":
+            from scipy.ndimage import uniform_filter1d
+
+            if k_env > 1:
+                z = uniform_filter1d(z, size=k_env, mode="nearest")
+            meta["envelope"] = {"filter": "moving_average", "contact_length_m": contact_length, "samples": k_env,
+                                "effective_length_m": k_env * dx}
+        else:
+            meta["envelope"] = None
+        nyq = 0.5 / dx
+        nc = 1.0 / lam
+        if nc < nyq * (1 - 1e-9):
+            from scipy.signal import butter, sosfiltfilt
+
+            if z.size <= 30:
+                raise InputError(f"road {self.name!r} has too few points ({z.size}) for the low-pass filter")
+            sos = butter(4, nc / nyq, btype="low", output="sos")
+            z = sosfiltfilt(sos, z)
+            meta["lowpass"] = {"type": "butterworth order 4, zero-phase (sosfiltfilt)", "cutoff_cycle_per_m": nc}
+        else:
+            meta["lowpass"] = None
+        spl = CubicSpline(xs, z)
+        xs.setflags(write=False)
+        out = {"xs": xs, "spline": spl, "d1": spl.derivative(1), "d2": spl.derivative(2), "meta": meta,
+               "samples": {}}
+        if len(memo) >= 4:  # a few recipes per profile at most (each holds the looped profile and its spline)
+            memo.pop(next(iter(memo)))
+        memo[key] = out
+        return out
+
+    @staticmethod
+    def _uniform_samples(dist: dict[str, Any], h: float, nt: int) -> tuple[np.ndarray, ...]:
+        """Positions ``x0 + k h`` (k < nt, clamped to the profile's end) and the spline's z, z', z'' there.
+
+        The evaluation is kept per step ``h`` in the memo entry ``dist`` of :meth:`_distance_spline` and extended
+        when a longer drive asks for more samples; callers get copies (the memo stays intact)."""
+        got = dist["samples"].get(h)
+        if got is None or got[0].size < nt:
+            xs = dist["xs"]
+            x = np.minimum(xs[0] + h * np.arange(nt), xs[-1])
+            got = (x, dist["spline"](x), dist["d1"](x), dist["d2"](x))
+            dist["samples"][h] = got
+        return tuple(a[:nt].copy() for a in got)
+
     def at_speed(
         self,
         speed: float | SpeedProfile,
@@ -443,8 +519,6 @@ class RoadProfile:
             velocity gives the displacement, to interpolation accuracy). ``meta`` records the road, speed, sample
             rate choice, filters, detrend, looping and the speed-profile basis.
         """
-        from scipy.interpolate import CubicSpline
-
         self.require_uniform("at_speed")
         dx = self.dx
         ppw = points_per_wavelength
@@ -477,9 +551,7 @@ class RoadProfile:
             v_const = v_in * factor
         h = lam / ppw
 
-        prof = self.detrend(detrend)
-        x0 = prof.start
-        z = np.array(prof.elevation, dtype=float)
+        x0 = self.start
         meta: dict[str, Any] = {
             "road": self.name,
             "road_source": self.source,
@@ -509,38 +581,11 @@ class RoadProfile:
                     f"{dist_needed:.6g} m; shorten duration, or pass repeat=True to loop the profile"
                 )
             copies = math.ceil(dist_needed / self.length - 1e-12)
-            chord = z[0] + (z[-1] - z[0]) * (prof.distance - x0) / self.length
-            zc = z - chord
-            z = np.concatenate([zc] + [zc[1:]] * (copies - 1))
-            meta["repeat"] = {"copies": copies, "joint": "end-to-start chord removed; elevation continuous"}
         else:
-            meta["repeat"] = None
-        xs = x0 + dx * np.arange(z.size)
-        # ---- filters in distance -----------------------------------------------------------------------------
-        if envelope == "moving_average":
-            from scipy.ndimage import uniform_filter1d
-
-            k = max(1, math.floor(cl / dx + 0.5))
-            if k > 1:
-                z = uniform_filter1d(z, size=k, mode="nearest")
-            meta["envelope"] = {"filter": "moving_average", "contact_length_m": cl, "samples": k,
-                                "effective_length_m": k * dx}
-        else:
-            meta["envelope"] = None
-        nyq = 0.5 / dx
-        nc = 1.0 / lam
-        if nc < nyq * (1 - 1e-9):
-            from scipy.signal import butter, sosfiltfilt
-
-            if z.size <= 30:
-                raise InputError(f"road {self.name!r} has too few points ({z.size}) for the low-pass filter")
-            sos = butter(4, nc / nyq, btype="low", output="sos")
-            z = sosfiltfilt(sos, z)
-            meta["lowpass"] = {"type": "butterworth order 4, zero-phase (sosfiltfilt)", "cutoff_cycle_per_m": nc}
-        else:
-            meta["lowpass"] = None
-        spl = CubicSpline(xs, z)
-        d1, d2 = spl.derivative(1), spl.derivative(2)
+            copies = 1
+        dist = self._distance_spline(detrend, copies, envelope, cl, lam)
+        meta.update(dist["meta"])
+        xs, spl, d1, d2 = dist["xs"], dist["spline"], dist["d1"], dist["d2"]
         # ---- time grid -------------------------------------------------------------------------------------------
         dt = h / v_max
         if sp is None:
@@ -549,7 +594,6 @@ class RoadProfile:
             if nt < 2:
                 raise InputError(f"the drive is shorter than one sample ({t_total:g} s); lengthen duration")
             t = dt * np.arange(nt)
-            x = x0 + v_const * t
             v = np.full(nt, v_const)
             dvdt = np.zeros(nt)
             meta["speed_m_per_s"] = v_const
@@ -565,10 +609,15 @@ class RoadProfile:
             x = x0 + s
             meta["speed_m_per_s"] = {"min": float(v.min()), "max": float(v.max()), "mean": float(v.mean())}
             meta["speed_profile"] = {"basis": sp.basis, "interpolation": "piecewise linear, end value held"}
-        x = np.minimum(x, xs[-1])
-        zt = spl(x)
-        z1 = d1(x)
-        z2 = d2(x)
+        if sp is None:
+            # at constant speed the samples sit at x0 + k h whatever the speed: the profile and its distance
+            # derivatives there are evaluated once per profile and step and shared by every speed
+            x, zt, z1, z2 = self._uniform_samples(dist, h, nt)
+        else:
+            x = np.minimum(x, xs[-1])
+            zt = spl(x)
+            z1 = d1(x)
+            z2 = d2(x)
         vel = v * z1
         acc = v * v * z2 + dvdt * z1
         meta["sample_rate_Hz"] = 1.0 / dt

@@ -84,6 +84,7 @@ from __future__ import annotations
 
 import copy
 import difflib
+import functools
 import math
 import os
 from collections.abc import Mapping
@@ -483,6 +484,26 @@ def _fields(ctx: _Ctx, table: str, d: Mapping[str, Any], spec: _Spec, what: str 
     return {k: _parse(ctx, table, k, v, spec[k]) for k, v in d.items()}
 
 
+def _synthetic_road(road_class: Any, **kw: Any):
+    """:func:`~magspring.excitation.roads.iso8608_profile`, kept for the last two recipes: a sweep over speeds
+    on one synthetic road then synthesises it once, and the road's memo of its spline and samples
+    (:meth:`RoadProfile.at_speed`) serves every speed. The profile is immutable (read-only arrays)."""
+    from magspring.excitation.roads import iso8608_profile
+
+    try:
+        hash((road_class, *kw.items()))
+    except TypeError:  # not a valid recipe: let the builder say what is wrong with it
+        return iso8608_profile(road_class, **kw)
+    return _synthetic_road_cached(road_class, **kw)
+
+
+@functools.lru_cache(maxsize=2)
+def _synthetic_road_cached(road_class: Any, **kw: Any):
+    from magspring.excitation.roads import iso8608_profile
+
+    return iso8608_profile(road_class, **kw)
+
+
 def _build(label: str, fn, *args: Any, **kw: Any) -> Any:
     """Call a constructor, turning its InputError into a ConfigError that names the table."""
     try:
@@ -778,7 +799,6 @@ def _excitation(ctx: _Ctx, kind: str, d: dict[str, Any], duration: float | None,
 
 
 def _road(ctx: _Ctx, vals: dict[str, Any], duration: float | None) -> tuple[Any, Any, float]:
-    from magspring.excitation.roads import iso8608_profile
     from magspring.io.roads import read_opencrg, read_profile
 
     w = ctx.where
@@ -821,7 +841,7 @@ def _road(ctx: _Ctx, vals: dict[str, Any], duration: float | None) -> tuple[Any,
         if length is None:
             length = synthetic_road_length(v, duration if duration is not None and duration > 0 else None)
         src_label = w("excitation", "iso" if "iso" in vals else "gd0")
-        prof = _build(src_label, iso8608_profile, vals.get("iso"), gd0=vals.get("gd0"), length=length,
+        prof = _build(src_label, _synthetic_road, vals.get("iso"), gd0=vals.get("gd0"), length=length,
                       dx=vals.get("dx", DEFAULT_ROAD_DX), seed=vals["seed"])
     label = "[excitation] road"
     if duration is None:
