@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 import magspring as ms
+from magspring.io import config
 from magspring.solve import kernels as K
 from magspring.studies import sweep as S
 from magspring.studies.sweep import Parameter, SweepSpec, run_sweep
@@ -71,8 +72,11 @@ def grid_spec(n: int, rule: str = "abs") -> SweepSpec:
 
 
 def _fresh() -> None:
+    """Forget what an earlier run built (sweep builders, the synthetic-road cache and with it the roads' memos),
+    so that every timed run pays for its own road synthesis and splines."""
     S._BUILDERS.clear()
     S._SPECS.clear()
+    config._synthetic_road_cached.cache_clear()
 
 
 def _best(fn, repeat: int = 2):
