@@ -333,7 +333,8 @@ def test_at_speed_memo_changes_nothing_and_stays_out_of_pickles():
         return iso8608_profile("C", length=1500.0, dx=0.05, seed=3)
 
     road = fresh()
-    cases = [({}, 100), ({}, 30), ({"envelope": "moving_average"}, 30), ({"duration": 20.0}, 60),
+    cases = [({}, 100), ({}, 30), ({"envelope": "moving_average"}, 30),
+             ({"envelope": "moving_average", "contact_length": 0.26}, 30), ({"duration": 20.0}, 60),
              ({"duration": 90.0, "repeat": True}, 100), ({"duration": 5.0}, 100), ({"shortest_wavelength": 0.5}, 10),
              ({}, 130)]
     for kw, v in cases:
@@ -343,6 +344,9 @@ def test_at_speed_memo_changes_nothing_and_stays_out_of_pickles():
         for f in ("displacement", "velocity", "acceleration"):
             assert np.array_equal(getattr(a, f), getattr(b, f)), (kw, v, f)
         assert a.meta == b.meta
+    sig = road.at_speed(40, unit="km/h", envelope="moving_average")
+    sig.meta["envelope"]["samples"] = -1  # a caller's edit of its signal's records must not reach the memo
+    assert road.at_speed(40, unit="km/h", envelope="moving_average").meta["envelope"]["samples"] == 5
     assert len(road.__dict__["_distance_memo"]) >= 3  # the memo was used (and is bounded)
     assert len(road.__dict__["_distance_memo"]) <= 4
     back = pickle.loads(pickle.dumps(road))

@@ -24,6 +24,7 @@ factor of 2 in RMS elevation.
 
 from __future__ import annotations
 
+import copy
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -400,7 +401,7 @@ class RoadProfile:
 
         dx = self.dx
         k_env = max(1, math.floor(contact_length / dx + 0.5)) if envelope == "moving_average" else 0
-        key = (detrend, copies, envelope, k_env, lam)
+        key = (detrend, copies, envelope, contact_length if envelope else None, lam)
         memo: dict = self.__dict__.setdefault("_distance_memo", {})
         if key in memo:
             return memo[key]
@@ -584,7 +585,7 @@ class RoadProfile:
         else:
             copies = 1
         dist = self._distance_spline(detrend, copies, envelope, cl, lam)
-        meta.update(dist["meta"])
+        meta.update(copy.deepcopy(dist["meta"]))  # the signal's own records (the memo's stay intact)
         xs, spl, d1, d2 = dist["xs"], dist["spline"], dist["d1"], dist["d2"]
         # ---- time grid -------------------------------------------------------------------------------------------
         dt = h / v_max
