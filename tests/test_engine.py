@@ -301,8 +301,8 @@ def test_result_api_and_exports():
 def test_every_kernel_is_compiled_without_reference_counting():
     """The kernels run without numba's NRT (``_nrt=False``): its atomic incref/decref on every array handed between
     the inlined helpers cost the right-hand side 3-5x its arithmetic (measured; see the entry-point comment in
-    kernels.py). A kernel added
-    without it would compile and silently bring that cost back into every loop that calls it."""
+    kernels.py). A kernel added without it would compile and silently bring that cost back into every loop that
+    calls it."""
     import inspect
     import re
 
