@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import sys
 
-import click
 import typer
 
 from magspring.errors import InputError, PhysicsError, SolverError
@@ -18,21 +17,25 @@ app = typer.Typer(
     rich_markup_mode=None,
 )
 
-def _click_classes(name: str) -> tuple[type[BaseException], ...]:
-    """The click exception class ``name`` from click and from typer's vendored copy (typer >= 0.22)."""
-    out = [getattr(click.exceptions, name)]
-    try:
-        from typer._click import exceptions as tex  # type: ignore[import-not-found]
+def _typer_classes(name: str) -> tuple[type[BaseException], ...]:
+    """The exception class ``name`` as typer raises it, without importing click.
 
-        out.append(getattr(tex, name))
-    except (ImportError, AttributeError):
-        pass
-    return tuple(out)
+    typer < 0.22 re-exports click's ``Exit``/``Abort`` and raises click's ``ClickException``; typer >= 0.22 has its
+    own ``typer.Exit``/``typer.Abort`` and a vendored click (``typer._click``). Both are reached through typer's
+    public names, so click (not a declared dependency) is never imported here.
+    """
+    if name in ("Exit", "Abort"):
+        return (getattr(typer, name),)
+    # ClickException: the base of typer.BadParameter in either generation
+    out = tuple(c for c in typer.BadParameter.__mro__ if c.__name__ == name)
+    if not out:  # pragma: no cover - a future typer without the click hierarchy
+        raise RuntimeError(f"typer {getattr(typer, '__version__', '?')} has no {name}; please report this")
+    return out
 
 
-_ABORT = _click_classes("Abort")
-_EXIT = _click_classes("Exit")
-_CLICK = _click_classes("ClickException")
+_ABORT = _typer_classes("Abort")
+_EXIT = _typer_classes("Exit")
+_CLICK = _typer_classes("ClickException")
 
 EXIT_INPUT = 2
 EXIT_PHYSICS = 3
