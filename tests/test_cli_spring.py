@@ -18,6 +18,7 @@ SPRING_KEYS = {
     "natural_frequency_Hz", "max_load_N", "max_load_kg", "zeta", "tangent_damping_N_s_per_m",
     "paper_eq9_radicand_1_per_s2", "paper_eq9_natural_frequency_Hz", "paper_eq9_damping_N_s_per_m",
     "magnet_mass_kg", "moving_magnet_mass_kg", "contact_force_bottom_N", "contact_force_top_N",
+    "preset", "preset_kind", "magnets_preset",
 }
 
 
@@ -81,6 +82,40 @@ def test_spring_preset_json_equals_python_api(capsys):
     assert rep["paper_eq9_radicand_1_per_s2"] == pytest.approx(-ms.G / y0, rel=1e-10)
     assert rep["paper_eq9_natural_frequency_Hz"] is None
     assert rep["paper_eq9_damping_N_s_per_m"] is None
+
+
+def test_spring_accepts_a_quarter_car_preset_and_says_whose_magnets(capsys):
+    # issue 14: `spring --preset medium-car` said the preset has no magnetic spring
+    car = ms.QuarterCar.from_preset("medium-car")
+    rep = run_json(capsys, "spring", "--preset", "medium-car")
+    assert set(rep) == SPRING_KEYS
+    s = car.suspension_spring
+    assert s == ms.get_preset("paper-n52").spring
+    assert (rep["preset"], rep["preset_kind"], rep["magnets_preset"]) == ("medium-car", "quarter-car", "paper-n52")
+    assert rep["mass_kg"] == car.sprung_mass
+    assert rep["equilibrium_gap_m"] == s.equilibrium(car.sprung_mass)
+    assert rep["zeta"] == pytest.approx(car.damping_ratio, rel=1e-12)  # the car's suspension damping ratio
+    code, out, err = run(capsys, "spring", "--preset", "medium-car")
+    assert code == 0 and err == ""
+    first = out.splitlines()[0]
+    assert "medium-car is a quarter-car preset" in first and "paper-n52 magnets" in first and "400 kg" in first
+    code, out, err = run(capsys, "spring", "--preset", "medium-car", "--radius", "130mm", "--mass", "350kg")
+    assert code == 0 and "paper-n52 magnets as changed by the options" in out and "--mass 350 kg" in out
+    rep = run_json(capsys, "spring", "--preset", "bench")
+    assert (rep["preset"], rep["preset_kind"], rep["magnets_preset"]) == ("bench", "1-dof", "bench")
+    rep = run_json(capsys, "spring", "--radius", "0.01", "--thickness", "0.01", "--travel", "0.05", "--mass", "0.5")
+    assert (rep["preset"], rep["preset_kind"], rep["magnets_preset"]) == (None, None, "bench")
+
+
+def test_spring_preset_without_a_magnetic_spring_lists_those_with_one(capsys, monkeypatch):
+    from magspring import presets
+
+    car = ms.QuarterCar.from_preset("medium-car")
+    conventional = car.with_suspension(ms.PolynomialSpring(k1=5e4))
+    monkeypatch.setitem(presets._REGISTRY, "x-conventional", lambda: conventional)
+    code, out, err = run(capsys, "spring", "--preset", "x-conventional")
+    assert_one_line_error(code, out, err, "preset 'x-conventional' (quarter-car) has no magnetic spring",
+                          "PolynomialSpring", "paper-n52, bench, medium-car", exit_code=2)
 
 
 def test_spring_explicit_geometry_with_units_equals_preset(capsys):

@@ -177,7 +177,7 @@ def test_optimum_load_is_the_scan_maximum():
             100, unit="km/h"), 30.0), "covers"),
         (lambda: ms.QuarterCar(suspension_spring=PolynomialSpring(k1=1e4), sprung_mass=300.0, unsprung_mass=30.0,
                                tyre_stiffness=2e5), "travel"),
-        (lambda: ms.QuarterCar.from_preset("paper-n52"), "not a quarter car"),
+        (lambda: ms.QuarterCar.from_preset("paper-n52"), "paper-n52 is a 1-dof preset"),
     ],
 )
 def test_bad_input_quarter_car(call, match):
@@ -233,3 +233,37 @@ def test_total_dissipation_is_every_damper_and_compare_is_public():
     from magspring.studies.compare import compare
 
     assert ms.compare is compare and "compare" in ms.__all__
+
+
+# -- from_preset: wrong kind, typos, units (issue 14) -----------------------------------------------------------
+
+
+def test_from_preset_with_a_1dof_preset_says_which_class_takes_it():
+    with pytest.raises(ms.InputError) as exc:
+        ms.QuarterCar.from_preset("paper-n52")
+    msg = str(exc.value)
+    for text in ("paper-n52 is a 1-dof preset", "PaperModel.from_preset('paper-n52')",
+                 "PhysicalModel.from_preset('paper-n52')", "QuarterCar presets: medium-car"):
+        assert text in msg, (text, msg)
+    with pytest.raises(ms.InputError, match=r"unknown preset 'medium-cra' for QuarterCar \(did you mean 'medium-car'"):
+        ms.QuarterCar.from_preset("medium-cra")
+
+
+def test_from_preset_unknown_override_names_the_closest_field():
+    # was a TypeError from dataclasses.replace
+    with pytest.raises(ms.InputError) as exc:
+        ms.QuarterCar.from_preset("medium-car", sprung_masss=300)
+    msg = str(exc.value)
+    assert "unknown field 'sprung_masss' (did you mean 'sprung_mass'?)" in msg
+    assert "QuarterCar.from_preset('medium-car')" in msg and "unsprung_mass" in msg and "tyre_stiffness" in msg
+    car = ms.QuarterCar.from_preset("medium-car", sprung_mass=300.0)  # a valid override still works
+    assert car.sprung_mass == 300.0 and car.unsprung_mass == CAR.unsprung_mass
+
+
+def test_quarter_car_masses_in_grams_warn():
+    with pytest.warns(ms.UnitsWarning, match=r"sprung_mass = 400000 kg: did you mean 400000 g = 400 kg\?"):
+        ms.QuarterCar.from_preset("medium-car", sprung_mass=400e3)
+    with pytest.warns(ms.UnitsWarning, match="unsprung_mass = 400000 kg"):
+        ms.QuarterCar.from_preset("medium-car", unsprung_mass=400e3)
+    with pytest.warns(ms.UnitsWarning, match=r"clearance = 20 m: did you mean 20 mm = 0.02 m"):
+        ms.BumpStop(stiffness=5e5, clearance=20.0)

@@ -521,3 +521,28 @@ def test_equilibrium_is_solved_once_per_load_and_replays_its_warnings(monkeypatc
         s.equilibrium(1e7)
     with pytest.raises(ms.PhysicsError):
         s.equilibrium(1e7)
+
+
+# -- sizes in millimetres (issue 14) ------------------------------------------------------------------------
+
+
+def test_millimetres_typed_as_metres_warn_and_are_still_accepted():
+    with pytest.warns(ms.UnitsWarning) as rec:
+        s = MagneticSpring(radius=120, thickness=120, travel=500)
+    msgs = [str(w.message) for w in rec]
+    assert len(msgs) == 3
+    assert msgs[0].startswith("radius = 120 m: did you mean 120 mm = 0.12 m? magspring takes SI units")
+    assert msgs[1].startswith("thickness = 120 m: did you mean 120 mm = 0.12 m?")
+    assert msgs[2].startswith("travel = 500 m: did you mean 500 mm = 0.5 m?")
+    assert all(w.filename == __file__ for w in rec)  # points at the caller, not at magspring's internals
+    assert issubclass(ms.UnitsWarning, UserWarning) and s.radius == 120
+    with pytest.warns(ms.UnitsWarning, match="fixed_radius = 150 m"):
+        MagneticSpring(radius=0.1, thickness=0.1, travel=0.3, fixed_radius=150)
+
+
+def test_suspension_sizes_do_not_warn():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ms.UnitsWarning)
+        MagneticSpring(radius=2.0, thickness=0.5, travel=2.0)  # at the limit: no warning
+        MagneticSpring(**PAPER)
+        MagneticSpring(**BENCH)

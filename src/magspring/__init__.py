@@ -1,10 +1,17 @@
 """magspring: magnetic-spring vehicle suspensions with electromagnetic energy recovery.
 
 The paper's model as printed and the physically consistent model, side by side. SI units throughout.
+
+The public sub-modules are attributes of the package, loaded on first use (``import magspring as ms;
+ms.roads.iri(...)``), so ``import magspring`` does not import pandas, xarray or matplotlib: see
+:data:`SUBMODULES`.
 """
 
 from __future__ import annotations
 
+import importlib as _importlib
+
+from magspring._validate import UnitsWarning
 from magspring.constants import GRADES, MU_0, G
 from magspring.dynamics.common import BumpStop
 from magspring.dynamics.paper_1dof import PaperModel
@@ -16,7 +23,7 @@ from magspring.physics.magnets import ForceTable, contact_force, magnet_force, m
 from magspring.physics.spring import MagneticSpring
 from magspring.physics.springs import PolynomialSpring
 from magspring.physics.transducer import Coil, DampingSplit, Efficiency
-from magspring.presets import Preset, get_preset, preset_names
+from magspring.presets import Preset, get_preset, preset_kind, preset_names
 from magspring.result import EnergyLedger, SimulationResult
 from magspring.solve.api import simulate
 
@@ -46,6 +53,7 @@ __all__ = [
     "SimulationResult",
     "Sinusoid",
     "SolverError",
+    "UnitsWarning",
     "WhiteNoise",
     "__version__",
     "combine",
@@ -54,16 +62,47 @@ __all__ = [
     "get_preset",
     "magnet_force",
     "magnet_force_gradient",
+    "preset_kind",
     "preset_names",
     "simulate",
 ]
 
 
+SUBMODULES: tuple[str, ...] = (
+    "constants",
+    "dynamics",
+    "errors",
+    "excitation",
+    "io",
+    "metrics",
+    "physics",
+    "presets",
+    "report",
+    "result",
+    "roads",
+    "solve",
+    "studies",
+    "units",
+)
+"""Public sub-modules, reachable as attributes of the package (``magspring.roads``) and imported on first use."""
+
+
 def __getattr__(name: str):
-    # magspring.compare (studies.compare.compare) is loaded on first use: it imports pandas, which `import
-    # magspring` does not need
+    # PEP 562: public sub-modules and magspring.compare (studies.compare.compare) are loaded on first use; they
+    # import pandas, xarray or matplotlib, which `import magspring` does not need
     if name == "compare":
         from magspring.studies.compare import compare
 
         return compare
-    raise AttributeError(f"module 'magspring' has no attribute {name!r}")
+    if name in SUBMODULES:
+        module = _importlib.import_module(f"{__name__}.{name}")  # also binds it as a package attribute
+        globals()[name] = module
+        return module
+    raise AttributeError(
+        f"module 'magspring' has no attribute {name!r}; sub-modules: {', '.join(SUBMODULES)} "
+        f"(public names: magspring.__all__)"
+    )
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__) | set(SUBMODULES))

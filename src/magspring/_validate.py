@@ -6,24 +6,43 @@ hint, so a user never sees a traceback from deep inside numpy.
 
 from __future__ import annotations
 
+import dataclasses
+import difflib
 import math
+import os
+import sys
+import warnings
 from collections.abc import Iterable
 from numbers import Real
 from typing import Any
 
 import numpy as np
 
-from magspring.errors import InputError
+from magspring.errors import InputError, UnitsWarning
 
 __all__ = [
+    "MAX_PLAUSIBLE_LENGTH",
+    "MAX_PLAUSIBLE_MASS",
+    "UnitsWarning",
     "as_finite_array",
     "check_choice",
     "check_finite",
     "check_fraction",
+    "check_keywords",
     "check_nonnegative",
     "check_positive",
     "check_real",
+    "warn_if_implausible",
 ]
+
+MAX_PLAUSIBLE_LENGTH = 2.0
+"""Largest magnet size, travel or gap [m] a vehicle suspension has; larger ones warn (:func:`warn_if_implausible`)."""
+
+MAX_PLAUSIBLE_MASS = 1.0e5
+"""Largest mass [kg] a suspension corner carries (a loaded 40 t truck axle is ~1e4 kg); larger ones warn."""
+
+_PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
+_SKIP_FILES = (os.path.abspath(dataclasses.__file__),)  # dataclasses.replace builds the object for magspring
 
 
 def check_real(name: str, value: Any, unit: str = "") -> float:
@@ -139,6 +158,85 @@ def as_finite_array(name: str, value: Any, unit: str = "") -> np.ndarray:
         bad = arr[~np.isfinite(arr)].ravel()[0]
         raise InputError(f"{name} contains a non-finite value ({bad}); remove NaN/inf values")
     return arr
+
+
+def check_keywords(where: str, given: Iterable[str], valid: Iterable[str], *, what: str = "field") -> None:
+    """Refuse keyword arguments that are not in ``valid``, suggesting the closest valid name.
+
+    Parameters
+    ----------
+    where : str
+        What takes the keywords, e.g. ``"QuarterCar.from_preset('medium-car')"`` [-].
+    given : iterable of str
+        Keyword names passed [-].
+    valid : iterable of str
+        Keyword names accepted [-].
+    what : str, optional
+        What a keyword is called in the message ("field", "override") [-].
+
+    Raises
+    ------
+    InputError
+        Naming the unknown keyword(s), the closest valid one (``difflib.get_close_matches``) and every valid name.
+    """
+    valid = tuple(valid)
+    bad = [k for k in given if k not in valid]
+    if not bad:
+        return
+    hints = []
+    for k in bad:
+        close = difflib.get_close_matches(str(k), valid, n=1)
+        hints.append(f"{k!r} (did you mean {close[0]!r}?)" if close else repr(k))
+    s = "s" if len(bad) > 1 else ""
+    raise InputError(f"{where}: unknown {what}{s} {', '.join(hints)}; valid {what}s: {', '.join(valid)}")
+
+
+def _outside_stacklevel() -> int:
+    """``stacklevel`` for a warning raised in this module that points at the first caller outside magspring."""
+    level, frame = 1, sys._getframe(1)  # frame 1 is the function of this module that calls warnings.warn
+    while frame is not None:
+        fname = frame.f_code.co_filename
+        generated = fname.startswith("<") and frame.f_code.co_name == "__init__"  # a dataclass's __init__
+        if not (fname.startswith(_PACKAGE_DIR) or generated or fname in _SKIP_FILES):
+            break
+        frame = frame.f_back
+        level += 1
+    return level
+
+
+def warn_if_implausible(name: str, value: Any, kind: str) -> None:
+    """Warn (:class:`UnitsWarning`) if a length or mass is larger than any vehicle suspension's.
+
+    The usual cause is a value in millimetres or grams given where magspring takes metres and kilograms, e.g.
+    ``radius=120`` for a 120 mm magnet. The value is still accepted.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name used in the message [-].
+    value : float or None
+        The value, in SI units ([m] for ``kind="length"``, [kg] for ``kind="mass"``); None is ignored.
+    kind : {"length", "mass"}
+        What the value is [-]: a length warns above :data:`MAX_PLAUSIBLE_LENGTH` [m], a mass above
+        :data:`MAX_PLAUSIBLE_MASS` [kg].
+    """
+    if value is None or isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
+        return
+    v = float(value)
+    if kind == "length":
+        limit, unit, small, si = MAX_PLAUSIBLE_LENGTH, "m", "mm", "m"
+    elif kind == "mass":
+        limit, unit, small, si = MAX_PLAUSIBLE_MASS, "kg", "g", "kg"
+    else:
+        raise InputError(f"kind must be 'length' or 'mass', got {kind!r}")
+    if not (math.isfinite(v) and v > limit):
+        return
+    warnings.warn(
+        f"{name} = {v:g} {unit}: did you mean {v:g} {small} = {v / 1000.0:g} {si}? magspring takes SI units "
+        f"(no vehicle suspension has a {name} above {limit:g} {unit}); pass {v / 1000.0:g} to silence this",
+        UnitsWarning,
+        stacklevel=_outside_stacklevel(),
+    )
 
 
 def _u(unit: str) -> str:

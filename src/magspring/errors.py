@@ -6,7 +6,7 @@ Every error says what was wrong, the offending value, and how to fix it. They su
 
 from __future__ import annotations
 
-__all__ = ["ConfigError", "InputError", "PhysicsError", "PhysicsWarning", "SolverError"]
+__all__ = ["ConfigError", "InputError", "PhysicsError", "PhysicsWarning", "SolverError", "UnitsWarning"]
 
 
 class InputError(ValueError):
@@ -27,3 +27,7 @@ class SolverError(RuntimeError):
 
 class PhysicsWarning(UserWarning):
     """A result is computed but rests on a questionable physical assumption (e.g. the paper's Eq. 9 radicand)."""
+
+
+class UnitsWarning(UserWarning):
+    """A value is accepted but has a size no suspension has: probably typed in mm, g... instead of SI units."""

@@ -7,6 +7,7 @@ for a published number. Later modules register more presets (quarter cars) with 
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -16,7 +17,20 @@ from magspring.errors import InputError
 from magspring.physics.spring import MagneticSpring
 from magspring.physics.transducer import DampingSplit, Efficiency
 
-__all__ = ["Preset", "get_preset", "preset_names", "preset_source", "register"]
+__all__ = [
+    "PRESET_CLASSES",
+    "Preset",
+    "get_preset",
+    "get_preset_for",
+    "preset_kind",
+    "preset_names",
+    "preset_source",
+    "presets_of_kind",
+    "register",
+]
+
+PRESET_CLASSES: dict[str, tuple[str, ...]] = {"1-dof": ("PaperModel", "PhysicalModel"), "quarter-car": ("QuarterCar",)}
+"""Which classes' ``from_preset`` take a preset of each kind (:func:`preset_kind`) [-]."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -156,5 +170,106 @@ def get_preset(name: str) -> Any:
         A fresh preset object.
     """
     if not isinstance(name, str) or name not in _REGISTRY:
-        raise InputError(f"unknown preset {name!r}; valid presets: {', '.join(_REGISTRY)}")
+        raise InputError(f"unknown preset {name!r}{_did_you_mean(name, _REGISTRY)}; valid presets: "
+                         f"{', '.join(_REGISTRY)}")
     return _REGISTRY[name]()
+
+
+def _did_you_mean(name: Any, choices) -> str:
+    close = difflib.get_close_matches(name, list(choices), n=1) if isinstance(name, str) else []
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
+def _kind_of(obj: Any) -> str:
+    from magspring.dynamics.quarter_car import QuarterCar
+
+    if isinstance(obj, QuarterCar):
+        return "quarter-car"
+    if isinstance(obj, Preset):
+        return "1-dof"
+    return type(obj).__name__
+
+
+def preset_kind(name: str) -> str:
+    """The kind of preset ``name``: ``"1-dof"`` (a :class:`Preset`) or ``"quarter-car"`` (a QuarterCar) [-].
+
+    Parameters
+    ----------
+    name : str
+        Preset name (:func:`preset_names`) [-].
+
+    Returns
+    -------
+    str
+        The kind [-]; :data:`PRESET_CLASSES` says which classes take it. A registered object of another type
+        gives its class name.
+    """
+    return _kind_of(get_preset(name))
+
+
+def presets_of_kind(kind: str) -> tuple[str, ...]:
+    """Names of the presets of one kind (:func:`preset_kind`), in registration order.
+
+    Parameters
+    ----------
+    kind : str
+        ``"1-dof"`` or ``"quarter-car"`` [-].
+
+    Returns
+    -------
+    tuple of str
+        Preset names [-].
+    """
+    return tuple(n for n in _REGISTRY if preset_kind(n) == kind)
+
+
+def _use(name: str, kind: str) -> str:
+    classes = PRESET_CLASSES.get(kind, ())
+    if not classes:
+        return "no from_preset takes it"
+    return "use " + " or ".join(f"{c}.from_preset({name!r})" for c in classes)
+
+
+def get_preset_for(owner: str, name: Any) -> Any:
+    """Preset ``name`` for ``owner.from_preset``, refusing an unknown name or a preset of another kind.
+
+    Parameters
+    ----------
+    owner : str
+        The class asking, a key of the values of :data:`PRESET_CLASSES` (e.g. ``"PaperModel"``) [-].
+    name : str
+        Preset name [-].
+
+    Returns
+    -------
+    Preset or QuarterCar
+        A fresh preset object of the kind ``owner`` takes.
+
+    Raises
+    ------
+    InputError
+        If ``name`` is unknown (with the closest name) or of another kind: the message names the preset, its
+        kind, the class that takes it and the presets that fit ``owner``.
+    """
+    kinds = [k for k, classes in PRESET_CLASSES.items() if owner in classes]
+    if not kinds:
+        raise InputError(f"{owner!r} takes no presets; classes with presets: "
+                         f"{', '.join(c for cs in PRESET_CLASSES.values() for c in cs)}")
+    kind = kinds[0]
+    fits = presets_of_kind(kind)
+    others = "; ".join(
+        f"{'/'.join(cs)} presets: {', '.join(presets_of_kind(k)) or '-'}" for k, cs in PRESET_CLASSES.items()
+        if k != kind
+    )
+    if not isinstance(name, str) or name not in _REGISTRY:
+        raise InputError(
+            f"unknown preset {name!r} for {owner}{_did_you_mean(name, fits or _REGISTRY)}; {owner} presets: "
+            f"{', '.join(fits) or '-'}" + (f" ({others})" if others else "")
+        )
+    obj = _REGISTRY[name]()
+    got = _kind_of(obj)
+    if got != kind:
+        raise InputError(
+            f"{name} is a {got} preset: {_use(name, got)}; {owner} presets: {', '.join(fits) or '-'}"
+        )
+    return obj

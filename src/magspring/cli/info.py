@@ -14,7 +14,7 @@ import typer
 from magspring.cli.app import app
 from magspring.cli.common import console, print_json
 
-__all__ = ["info_cmd", "info_report", "numba_cache_status"]
+__all__ = ["bundled_road_names", "info_cmd", "info_report", "numba_cache_status"]
 
 _FORCE_LAW_NOTES = {
     "exact": "surface-charge model of coaxial cylinders, tabulated in the compiled solvers (physical default)",
@@ -69,6 +69,27 @@ def numba_cache_status() -> dict[str, Any]:
             "note": note}
 
 
+# --- bundled road data ------------------------------------------------------------------------------------------
+# magspring.io.roads.bundled_roads() -> {name: (path, description)} is being added in another change; it is looked
+# up with getattr so `magspring info` works whether or not it exists yet. Once it has landed, this can call it
+# directly.
+def bundled_road_names() -> list[str] | None:
+    """Names of the road data bundled with magspring, or None if this version cannot list them.
+
+    Returns
+    -------
+    list of str or None
+        The keys of ``magspring.io.roads.bundled_roads()`` [-], in its order.
+    """
+    try:
+        from magspring.io import roads as io_roads
+
+        listing = getattr(io_roads, "bundled_roads", None)
+        return None if listing is None else [str(name) for name in listing()]
+    except Exception:  # report, never fail
+        return None
+
+
 def info_report() -> dict[str, Any]:
     """Everything ``magspring info`` prints, as one dict.
 
@@ -76,14 +97,14 @@ def info_report() -> dict[str, Any]:
     -------
     dict
         ``version``, ``python``, ``platform``, ``dependencies`` (versions), ``presets`` (name, kind, description,
-        source), ``force_laws``, ``integrators``, ``excitation_kinds``, ``system_kinds``, ``result_formats`` and
-        ``numba_cache``.
+        source), ``bundled_roads`` (names, or None if this version cannot list them), ``force_laws``,
+        ``integrators``, ``excitation_kinds``, ``system_kinds``, ``result_formats`` and ``numba_cache``.
     """
     from magspring import __version__
     from magspring.io.config import EXCITATION_KINDS, SYSTEM_KINDS
     from magspring.io.results import RESULT_FORMATS
     from magspring.physics.magnets import FORCE_MODELS
-    from magspring.presets import get_preset, preset_names, preset_source
+    from magspring.presets import get_preset, preset_kind, preset_names, preset_source
     from magspring.solve.api import METHODS
 
     deps = {}
@@ -97,7 +118,7 @@ def info_report() -> dict[str, Any]:
         obj = get_preset(name)
         presets.append({
             "name": name,
-            "kind": "quarter-car" if type(obj).__name__ == "QuarterCar" else "1-dof",
+            "kind": preset_kind(name),
             "description": getattr(obj, "description", None) or type(obj).__name__,
             "source": preset_source(name),
         })
@@ -107,6 +128,7 @@ def info_report() -> dict[str, Any]:
         "platform": platform.platform(),
         "dependencies": deps,
         "presets": presets,
+        "bundled_roads": bundled_road_names(),
         "force_laws": [{"name": m, "description": _FORCE_LAW_NOTES.get(m, "")} for m in FORCE_MODELS],
         "integrators": [{"name": m, "description": _METHOD_NOTES.get(m, "")} for m in METHODS],
         "system_kinds": list(SYSTEM_KINDS),
@@ -126,8 +148,11 @@ def info_cmd(
         print_json(rep)
         return
     from rich.table import Table
+    from rich.text import Text
 
-    console.print(f"[b]magspring {rep['version']}[/b] - Python {rep['python']} on {rep['platform']}")
+    # the console has markup off (units such as "[m]" are text): style with a Text, never with [b] tags
+    console.print(Text(f"magspring {rep['version']}", style="bold"),
+                  f"- Python {rep['python']} on {rep['platform']}")
     console.print("dependencies: " + ", ".join(f"{k} {v or 'missing'}" for k, v in rep["dependencies"].items()))
     t = Table(title="presets", show_header=True, header_style="bold")
     t.add_column("name")
@@ -136,6 +161,9 @@ def info_cmd(
     for p in rep["presets"]:
         t.add_row(p["name"], p["kind"], p["source"])
     console.print(t)
+    roads = rep["bundled_roads"]
+    console.print("bundled roads: " + (", ".join(roads) if roads else "-" if roads is not None else
+                                       "(this version cannot list them)"))
     for title, rows in (("force laws", rep["force_laws"]), ("integrators (--method)", rep["integrators"])):
         t = Table(title=title, show_header=True, header_style="bold")
         t.add_column("name")

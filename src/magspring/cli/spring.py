@@ -3,36 +3,89 @@
 from __future__ import annotations
 
 import math
+from dataclasses import fields, replace
 from typing import Annotated, Optional
 
 import numpy as np
 import typer
 
 from magspring.cli.app import app
-from magspring.cli.common import fmt, print_json, print_table, q
+from magspring.cli.common import console, fmt, print_json, print_table, q
 from magspring.constants import PAPER_MU_0, G
 from magspring.errors import InputError, PhysicsError
 from magspring.physics.magnets import FORCE_MODELS, magnet_force
 from magspring.physics.spring import MagneticSpring
-from magspring.presets import get_preset
+from magspring.presets import get_preset, preset_names
 
 _MODEL_HELP = f"force law: {', '.join(FORCE_MODELS)}"
 
 
+class _PresetLoad:
+    """What ``spring --preset NAME`` takes from a preset of any kind: its magnetic spring, load and damping."""
+
+    def __init__(self, name: str) -> None:
+        from magspring.dynamics.quarter_car import QuarterCar
+        from magspring.presets import preset_kind
+
+        obj = get_preset(name)
+        self.name, self.kind = name, preset_kind(name)
+        if isinstance(obj, QuarterCar):
+            sp, self.mass, self.role = obj.suspension_spring, float(obj.sprung_mass), "suspension spring"
+            self._zeta = lambda: float(obj.damping_ratio)  # (c_m + c_e) / (2 sqrt(k m_s)), tangent stiffness
+        else:
+            sp, self.role = getattr(obj, "spring", None), "spring"
+            self.mass = getattr(obj, "mass", None)
+            damping = getattr(obj, "damping", None)
+            self._zeta = (lambda: float(damping.total)) if damping is not None else (lambda: 0.3)
+        if not isinstance(sp, MagneticSpring):
+            with_magnets = [n for n in preset_names() if _magnetic_spring_of(n) is not None]
+            raise InputError(
+                f"preset {name!r} ({self.kind}) has no magnetic spring (its {self.role} is "
+                f"{type(sp).__name__}); presets with one: {', '.join(with_magnets) or '-'}"
+            )
+        self.spring: MagneticSpring = sp
+
+    @property
+    def zeta(self) -> float:
+        """The preset's total damping ratio [-]."""
+        return self._zeta()
+
+
+def _magnetic_spring_of(name: str) -> MagneticSpring | None:
+    from magspring.dynamics.quarter_car import QuarterCar
+
+    obj = get_preset(name)
+    sp = obj.suspension_spring if isinstance(obj, QuarterCar) else getattr(obj, "spring", None)
+    return sp if isinstance(sp, MagneticSpring) else None
+
+
+def _same_magnets(a: MagneticSpring, b: MagneticSpring) -> bool:
+    """Same magnets and travel (the force law may differ)."""
+    return all(getattr(a, f.name) == getattr(b, f.name) for f in fields(MagneticSpring) if f.name != "model")
+
+
+def _magnets_preset(spring: MagneticSpring, own: str | None) -> str | None:
+    """The 1-DOF preset whose magnets ``spring`` has (``own`` first), or None [-]."""
+    from magspring.presets import presets_of_kind
+
+    one_dof = presets_of_kind("1-dof")
+    for n in sorted(one_dof, key=lambda n: n != own):  # the preset itself first
+        sp = _magnetic_spring_of(n)
+        if sp is not None and _same_magnets(sp, spring):
+            return n
+    return None
+
+
 def _spring_from_options(preset, radius, thickness, travel, remanence, model) -> tuple[MagneticSpring, object]:
     if preset is not None:
-        p = get_preset(preset)
-        sp = getattr(p, "spring", None)
-        if not isinstance(sp, MagneticSpring):
-            raise InputError(f"preset {preset!r} has no magnetic spring")
+        p = _PresetLoad(preset)
+        sp = p.spring
         kw = {}
         for name, val in (("radius", radius), ("thickness", thickness), ("travel", travel)):
             if val is not None:
                 kw[name] = q(val, "length")
         if remanence is not None:
             kw["remanence"] = q(remanence, "flux_density")
-        from dataclasses import replace
-
         return replace(sp, model=model or sp.model, **kw), p
     missing = [n for n, v in (("--radius", radius), ("--thickness", thickness), ("--travel", travel)) if v is None]
     if missing:
@@ -92,7 +145,8 @@ def spring_report(spring: MagneticSpring, mass: float, zeta: float) -> dict:
 
 @app.command("spring")
 def spring_cmd(
-    preset: Annotated[Optional[str], typer.Option(help="preset name, e.g. paper-n52")] = None,  # noqa: UP045
+    preset: Annotated[Optional[str], typer.Option(  # noqa: UP045
+        help="preset name, e.g. paper-n52 or medium-car (a quarter car: its suspension spring)")] = None,
     radius: Annotated[Optional[str], typer.Option(help="magnet radius, e.g. 0.12 or 120mm")] = None,  # noqa: UP045
     thickness: Annotated[Optional[str], typer.Option(help="magnet thickness, e.g. 120mm")] = None,  # noqa: UP045
     travel: Annotated[Optional[str], typer.Option(help="free travel L, e.g. 0.5m")] = None,  # noqa: UP045
@@ -102,23 +156,44 @@ def spring_cmd(
     zeta: Annotated[Optional[float], typer.Option(help="damping ratio for the damping columns [-]")] = None,  # noqa: UP045
     json_out: Annotated[bool, typer.Option("--json", help="print one JSON object (SI units in the keys)")] = False,
 ) -> None:
-    """Static equilibrium, tangent stiffness, natural frequency and contact forces of a three-magnet spring."""
+    """Static equilibrium, tangent stiffness, natural frequency and contact forces of a three-magnet spring.
+
+    ``--preset`` takes any preset with a magnetic spring: a quarter-car preset gives its suspension spring at its
+    sprung mass (and its suspension damping ratio), and the output says whose magnets those are.
+    """
     sp, p = _spring_from_options(preset, radius, thickness, travel, remanence, force_model)
     if mass is not None:
         m = q(mass, "mass")
-    elif p is not None:
+    elif p is not None and p.mass is not None:
         m = p.mass
     else:
         raise InputError("give --mass (e.g. --mass 400kg) or a --preset that defines one")
     if m is None or not m > 0:
         raise InputError(f"--mass must be > 0 kg, got {mass!r}")
-    z = zeta if zeta is not None else (p.damping.total if p is not None else 0.3)
+    z = zeta if zeta is not None else (p.zeta if p is not None else 0.3)
     if not (math.isfinite(z) and z >= 0):
         raise InputError(f"--zeta must be >= 0, got {zeta!r}")
     rep = spring_report(sp, m, z)
+    magnets = _magnets_preset(sp, p.name if p is not None else None)
+    rep["preset"] = p.name if p is not None else None
+    rep["preset_kind"] = p.kind if p is not None else None
+    rep["magnets_preset"] = magnets
     if json_out:
         print_json(rep)
         return
+    if p is not None and (p.kind != "1-dof" or magnets != p.name):
+        # a quarter car (or a preset borrowing another's magnets): say whose magnets, at which load and damping
+        base = _magnets_preset(p.spring, p.name)
+        if magnets is not None:
+            whose = f"the {magnets} magnets"
+        elif base is not None:
+            whose = f"the {base} magnets as changed by the options"
+        else:
+            whose = f"{p.name}'s own magnets" + (" as changed by the options" if sp != p.spring else "")
+        load = (f"--mass {fmt(m, 'kg')}" if mass is not None else
+                f"its {'sprung ' if p.kind == 'quarter-car' else ''}mass {fmt(m, 'kg')}")
+        damp = f"--zeta {z:g}" if zeta is not None else f"its damping ratio {z:.3g}"
+        console.print(f"{p.name} is a {p.kind} preset: its {p.role} uses {whose}; analysed at {load}, {damp}")
     rows = [
         ("force model", rep["force_model"]),
         ("magnets R x h, travel L", f"{sp.radius:g} m x {sp.thickness:g} m, L = {sp.travel:g} m"),

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from magspring._validate import check_nonnegative, check_positive
+from magspring._validate import check_nonnegative, check_positive, warn_if_implausible
 from magspring.errors import InputError
 
 __all__ = ["BumpStop", "check_bump_stop", "check_transducer"]
@@ -36,6 +36,7 @@ class BumpStop:
     def __post_init__(self) -> None:
         check_positive("stiffness", self.stiffness, "[N/m]")
         check_positive("clearance", self.clearance, "[m]")
+        warn_if_implausible("clearance", self.clearance, "length")
         check_nonnegative("damping", self.damping, "[N s/m]")
 
 

@@ -26,11 +26,11 @@ levitating magnet the paper intended. (The gap ``L - y`` to the missing top magn
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
-from magspring._validate import check_choice, check_positive
+from magspring._validate import check_choice, check_keywords, check_positive, warn_if_implausible
 from magspring.constants import PAPER_MU_0, G
 from magspring.errors import InputError
 from magspring.physics.spring import MagneticSpring
@@ -96,6 +96,7 @@ class PaperModel:
         if not isinstance(self.spring, MagneticSpring):
             raise InputError(f"spring must be a MagneticSpring, got {type(self.spring).__name__}")
         check_positive("mass", self.mass, "[kg]")
+        warn_if_implausible("mass", self.mass, "mass")
         check_positive("g", self.g, "[m/s^2]")
         check_positive("mu0", self.mu0, "[H/m]")
         if not isinstance(self.damping, DampingSplit):
@@ -168,11 +169,18 @@ class PaperModel:
         Returns
         -------
         PaperModel
+
+        Raises
+        ------
+        InputError
+            If ``name`` is unknown or not a 1-DOF preset (the message says which class takes it), or a keyword of
+            ``changes`` is not a field (the message gives the closest field).
         """
 
-        from magspring.presets import get_preset
+        from magspring.presets import get_preset_for
 
-        pr = get_preset(name)
+        pr = get_preset_for("PaperModel", name)
+        check_keywords(f"PaperModel.from_preset({name!r})", changes, [f.name for f in fields(cls)])
         kw = dict(spring=pr.spring, mass=pr.mass, damping=pr.damping, efficiency=pr.efficiency)
         kw.update(changes)
         return cls(**kw)

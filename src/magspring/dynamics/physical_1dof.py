@@ -15,9 +15,9 @@ inductance, ``L_c i' = K_t y' - (R_c + R_L) i``. Energy (relative frame):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
-from magspring._validate import check_nonnegative, check_positive
+from magspring._validate import check_keywords, check_nonnegative, check_positive, warn_if_implausible
 from magspring.constants import G
 from magspring.dynamics.common import BumpStop, check_bump_stop, check_transducer
 from magspring.errors import InputError
@@ -73,6 +73,7 @@ class PhysicalModel:
             if self.travel is None or self.static_gap is None:
                 raise InputError("a PolynomialSpring needs travel [m] and static_gap [m]")
             L = check_positive("travel", self.travel, "[m]")
+            warn_if_implausible("travel", L, "length")
             if not 0.0 < check_positive("static_gap", self.static_gap, "[m]") < L:
                 raise InputError(f"static_gap ({self.static_gap} m) must lie inside the travel (0, {L}) m")
         elif not isinstance(self.spring, MagneticSpring):
@@ -82,6 +83,7 @@ class PhysicalModel:
         elif self.travel is not None or self.static_gap is not None:
             raise InputError("travel and static_gap are set by the MagneticSpring; do not pass them")
         check_positive("mass", self.mass, "[kg]")
+        warn_if_implausible("mass", self.mass, "mass")
         check_nonnegative("c_mech", self.c_mech, "[N s/m]")
         check_positive("g", self.g, "[m/s^2]")
         check_transducer(self.coil, self.c_elec)
@@ -145,12 +147,26 @@ class PhysicalModel:
             Electrical damping ratio [-].
         **kw
             Other fields of :class:`PhysicalModel` (``bump_stop``, ``efficiency``, ``g``...), each in the field's
-            own unit [-].
+            own unit [-]; not ``c_mech`` or ``c_elec``, which the ratios set.
 
         Returns
         -------
         PhysicalModel
+
+        Raises
+        ------
+        InputError
+            If a keyword of ``kw`` is not a field of :class:`PhysicalModel` (with the closest field), or is
+            ``c_mech`` / ``c_elec``.
         """
+        valid = [f.name for f in fields(cls) if f.name not in ("spring", "mass", "c_mech", "c_elec")]
+        set_by_ratio = [k for k in ("c_mech", "c_elec") if k in kw]
+        if set_by_ratio:
+            raise InputError(
+                f"PhysicalModel.from_damping_ratio: {', '.join(set_by_ratio)} is set by zeta_m / zeta_e; give the "
+                f"damping ratio instead, or build PhysicalModel(spring=..., mass=..., c_mech=..., c_elec=...)"
+            )
+        check_keywords("PhysicalModel.from_damping_ratio", kw, valid)
         check_nonnegative("zeta_m", zeta_m, "[-]")
         check_nonnegative("zeta_e", zeta_e, "[-]")
         if isinstance(spring, PolynomialSpring):
@@ -167,25 +183,43 @@ class PhysicalModel:
         Parameters
         ----------
         name : str, optional
-            Preset name (:func:`magspring.presets.preset_names`) [-]; default ``"paper-n52"``.
+            Name of a 1-DOF preset (:func:`magspring.presets.presets_of_kind`) [-]; default ``"paper-n52"``.
         **changes
-            ``spring``, ``mass`` [kg] and ``efficiency`` replace the preset's; the rest are passed on to
-            :meth:`from_damping_ratio` (other fields of :class:`PhysicalModel`, each in its own unit) [-].
+            ``spring``, ``mass`` [kg], ``efficiency`` and ``damping`` (a :class:`~magspring.DampingSplit` whose
+            ratios set ``c_mech`` and ``c_elec``) replace the preset's; ``c_mech`` [N s/m], ``c_elec`` [N s/m] or
+            ``coil`` replace the damping the ratios give; the rest are passed on to :meth:`from_damping_ratio`
+            (other fields of :class:`PhysicalModel`, each in its own unit) [-].
 
         Returns
         -------
         PhysicalModel
+
+        Raises
+        ------
+        InputError
+            If ``name`` is unknown or not a 1-DOF preset (the message says which class takes it), or a keyword of
+            ``changes`` is not a field (the message gives the closest field).
         """
 
-        from magspring.presets import get_preset
+        from magspring.physics.transducer import DampingSplit
+        from magspring.presets import get_preset_for
 
-        pr = get_preset(name)
+        pr = get_preset_for("PhysicalModel", name)
+        check_keywords(f"PhysicalModel.from_preset({name!r})", changes, [*(f.name for f in fields(cls)), "damping"])
         spring = changes.pop("spring", pr.spring)
         mass = changes.pop("mass", pr.mass)
-        return cls.from_damping_ratio(
-            spring, mass, zeta_m=pr.damping.zeta_m + pr.damping.zeta_p, zeta_e=pr.damping.zeta_e,
+        damping = changes.pop("damping", pr.damping)
+        if not isinstance(damping, DampingSplit):
+            raise InputError(f"damping must be a DampingSplit(zeta_m=..., zeta_e=..., zeta_p=...), got "
+                             f"{type(damping).__name__}")
+        explicit = {k: changes.pop(k) for k in ("c_mech", "c_elec", "coil") if k in changes}
+        if "coil" in explicit and "c_elec" not in explicit:
+            explicit["c_elec"] = None  # the coil defines the electrical damping
+        model = cls.from_damping_ratio(
+            spring, mass, zeta_m=damping.zeta_m + damping.zeta_p, zeta_e=damping.zeta_e,
             efficiency=changes.pop("efficiency", pr.efficiency), **changes
         )
+        return replace(model, **explicit) if explicit else model
 
     def describe(self) -> dict:
         """Model choices for result metadata."""

@@ -18,9 +18,9 @@ end-stop and inductive energy. ``magspring.simulate`` reports that ledger and it
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
-from magspring._validate import check_nonnegative, check_positive
+from magspring._validate import check_keywords, check_nonnegative, check_positive, warn_if_implausible
 from magspring.constants import G
 from magspring.dynamics.common import BumpStop, check_bump_stop, check_transducer
 from magspring.errors import InputError
@@ -91,6 +91,8 @@ class QuarterCar:
             )
         check_positive("sprung_mass", self.sprung_mass, "[kg]")
         check_positive("unsprung_mass", self.unsprung_mass, "[kg]")
+        warn_if_implausible("sprung_mass", self.sprung_mass, "mass")
+        warn_if_implausible("unsprung_mass", self.unsprung_mass, "mass")
         check_positive("tyre_stiffness", self.tyre_stiffness, "[N/m]")
         check_nonnegative("tyre_damping", self.tyre_damping, "[N s/m]")
         check_nonnegative("c_mech", self.c_mech, "[N s/m]")
@@ -102,6 +104,7 @@ class QuarterCar:
             if self.travel is None or self.static_gap is None:
                 raise InputError("a PolynomialSpring suspension needs travel [m] and static_gap [m]")
             L = check_positive("travel", self.travel, "[m]")
+            warn_if_implausible("travel", L, "length")
             y0 = check_positive("static_gap", self.static_gap, "[m]")
             if y0 >= L:
                 raise InputError(f"static_gap ({y0} m) must be inside the travel (0, {L}) m")
@@ -171,7 +174,8 @@ class QuarterCar:
         Parameters
         ----------
         name : str, optional
-            Name of a quarter-car preset [-]; default ``"medium-car"`` (the only one so far).
+            Name of a quarter-car preset (:func:`magspring.presets.presets_of_kind`) [-]; default
+            ``"medium-car"``.
         **changes
             Field overrides of :class:`QuarterCar` (``sprung_mass=...``, ``c_mech=...``), each in the field's own
             unit [-].
@@ -183,13 +187,13 @@ class QuarterCar:
         Raises
         ------
         InputError
-            If the preset is not a quarter car.
+            If ``name`` is unknown or not a quarter-car preset (the message says which class takes it), or a
+            keyword of ``changes`` is not a field (the message gives the closest field).
         """
-        from magspring.presets import get_preset
+        from magspring.presets import get_preset_for
 
-        qc = get_preset(name)
-        if not isinstance(qc, QuarterCar):
-            raise InputError(f"preset {name!r} is not a quarter car; quarter-car presets: medium-car")
+        qc = get_preset_for("QuarterCar", name)
+        check_keywords(f"QuarterCar.from_preset({name!r})", changes, [f.name for f in fields(cls)])
         return replace(qc, **changes) if changes else qc
 
     def with_load_resistance(self, r_load: float) -> QuarterCar:

@@ -28,7 +28,7 @@ from functools import cached_property
 import numpy as np
 from scipy import optimize
 
-from magspring._validate import as_finite_array, check_choice, check_positive
+from magspring._validate import as_finite_array, check_choice, check_positive, warn_if_implausible
 from magspring.constants import MU_0, NDFEB_DENSITY, G
 from magspring.errors import InputError, PhysicsError, PhysicsWarning
 from magspring.physics.magnets import FORCE_MODELS, ForceTable, magnet_force, magnet_force_gradient
@@ -89,6 +89,8 @@ class MagneticSpring:
             if v is not None:
                 check_positive(name, v, "[T]" if name == "fixed_remanence" else "[m]")
         check_positive("mu0", self.mu0, "[H/m]")
+        for name in ("radius", "thickness", "travel", "fixed_radius", "fixed_thickness"):
+            warn_if_implausible(name, getattr(self, name), "length")  # 120 for 120 mm: warn, still accept
         # validate the combination once (e.g. the paper law refuses unequal magnets)
         magnet_force(1.0, **self._kw)
 
