@@ -68,7 +68,8 @@ def test_road_plot_is_written(tmp_path, capsys):
     [
         (["road"], "give a profile FILE"),
         (["road", "/nonexistent/x.csv"], "file not found"),
-        (["road", "--iso", "C", "--length", "1km"], "--seed"),
+        (["road", "--iso", "C"], "--length"),
+        (["road", "--iso", "C", "--length", "1km", "--unit", "mm"], "synthesis"),
         (["road", SOREL, "--iso", "C"], "not both"),
         (["road", "--iso", "Q", "--length", "100m", "--seed", "1"], "A-H"),
         (["road", SOREL, "--segment", "-5m"], "segment_length"),

@@ -7,6 +7,7 @@
     p = roads.iso8608_profile("C", length=1000.0, dx=0.05, seed=1)   # Gd(n0) = 256e-6 m^3, w = 2
     roads.iri(p)                                                       # [m/km], ~ 8.7 (= C sqrt(Gd(n0)))
     roads.iri_segments(p, 100.0).rows()                                # [{start_m, end_m, iri_m_per_km}, ...]
+    roads.read_profile(roads.resolve_road("sorel"))                    # a bundled road by name (bundled_roads())
     sig = p.at_speed(50, unit="km/h")                                  # SampledSignal for the engine
 
 Conventions: SI units (m, s); IRI in m/km (= mm/m); ISO 8608 one-sided displacement PSD Gd(n) [m^3] per
@@ -49,11 +50,16 @@ from magspring.excitation.roads import (
 )
 from magspring.io.roads import (
     BUNDLED_ROADS,
+    IRI_UNITS,
+    BundledRoad,
+    bundled_roads,
     load_brisbane_like_table,
     load_sorel_profile,
     read_iri_table,
     read_opencrg,
     read_profile,
+    resolve_road,
+    road_file_kind,
     write_iri_table,
     write_profile,
 )
@@ -61,10 +67,12 @@ from magspring.io.roads import (
 __all__ = [
     "BUNDLED_ROADS",
     "GOLDEN_CAR",
+    "IRI_UNITS",
     "ISO8608_BAND",
     "ISO8608_CLASSES",
     "N0",
     "ROAD_TYPES",
+    "BundledRoad",
     "GoldenCar",
     "IriTable",
     "Iso8608Class",
@@ -72,6 +80,7 @@ __all__ = [
     "RoadProfile",
     "RoadType",
     "SpeedProfile",
+    "bundled_roads",
     "estimate_iso8608",
     "feature_density",
     "feature_hit_frequency",
@@ -92,6 +101,8 @@ __all__ = [
     "read_iri_table",
     "read_opencrg",
     "read_profile",
+    "resolve_road",
+    "road_file_kind",
     "road_types",
     "write_iri_table",
     "write_profile",

@@ -572,7 +572,7 @@ def gd_from_iri(iri_value: float, *, band: Sequence[float] | None = None, dx: fl
 def profile_from_iri(
     table: IriTable,
     *,
-    seed: int | np.random.Generator,
+    seed: int | np.random.Generator = 1,
     dx: float = 0.125,
     band: Sequence[float] | None = None,
     blend: float | None = None,
@@ -595,8 +595,8 @@ def profile_from_iri(
     ----------
     table : IriTable
         Contiguous segments (gaps are refused), covering >= 11 m [-].
-    seed : int or numpy.random.Generator
-        Random seed or generator (required) [-].
+    seed : int or numpy.random.Generator, optional
+        Random seed or generator [-] (default 1: reproducible; the seed used is in ``meta['seed']``).
     dx : float, optional
         Sample interval [m] (default 0.125 m: the 0.25 m moving average is exactly 2 samples); adjusted slightly
         so that the grid ends exactly at the table's last end (``meta['dx_m']``).

@@ -502,8 +502,11 @@ class RoadProfile:
             Removed before use (default 'linear': the grade is not roughness, and the base displacement then
             starts near 0) [-].
         duration : float, optional
-            Record length [s]. Default: the time to drive the whole profile (constant speed or distance-based
-            speed profile) or the speed profile's time span (time-based).
+            Record length [s]. The record covers **at least** ``duration`` (the sample count is rounded up, so the
+            last sample is at or up to one time step after ``duration``), so ``simulate(model, signal, duration)``
+            is served. Default: the time to drive the whole profile (constant speed or distance-based speed
+            profile; the last sample at or before the profile's end) or the speed profile's time span
+            (time-based).
         repeat : bool, optional
             If the duration needs more road than the profile has: False (default) refuses with the road length
             and the distance needed; True loops the profile (after removing the chord between its end points, so
@@ -589,9 +592,17 @@ class RoadProfile:
         xs, spl, d1, d2 = dist["xs"], dist["spline"], dist["d1"], dist["d2"]
         # ---- time grid -------------------------------------------------------------------------------------------
         dt = h / v_max
+
+        def n_samples(t_total: float) -> int:
+            # a requested duration is covered (rounded up: the end point is included even when duration/dt is not
+            # a whole number); without one, the drive stops at the last sample on the road
+            if duration is not None:
+                return math.ceil(t_total / dt - 1e-9) + 1
+            return math.floor(t_total / dt + 1e-9) + 1
+
         if sp is None:
             t_total = dist_needed / v_const
-            nt = math.floor(t_total / dt + 1e-9) + 1
+            nt = n_samples(t_total)
             if nt < 2:
                 raise InputError(f"the drive is shorter than one sample ({t_total:g} s); lengthen duration")
             t = dt * np.arange(nt)
@@ -602,7 +613,7 @@ class RoadProfile:
         else:
             t_total = (sp.time_for_distance(dist_needed) if sp.basis == "distance"
                        else (duration if duration is not None else sp.span))
-            nt = math.floor(t_total / dt + 1e-9) + 1
+            nt = n_samples(t_total)
             if nt < 2:
                 raise InputError(f"the drive is shorter than one sample ({t_total:g} s); lengthen duration")
             t = dt * np.arange(nt)
@@ -845,7 +856,7 @@ def iso8608_profile(
     waviness: float = 2.0,
     length: float,
     dx: float,
-    seed: int | np.random.Generator,
+    seed: int | np.random.Generator = 1,
     band: Sequence[float] | None = None,
     method: str = "random_phase",
     name: str | None = None,
@@ -864,8 +875,9 @@ def iso8608_profile(
         Profile length [m]; the profile has ``round(length/dx) + 1`` points.
     dx : float
         Sample interval [m].
-    seed : int or numpy.random.Generator
-        Random seed or generator (required) [-].
+    seed : int or numpy.random.Generator, optional
+        Random seed or generator [-] (default 1: every synthetic road is reproducible; the seed used is in
+        ``meta['seed']``).
     band : (float, float), optional
         Spatial-frequency band [cycle/m]. Default: the ISO 8608 band 0.011-2.83 cycle/m clipped to
         ``[1/(N dx), 0.5/dx)`` (what an N-point record resolves). Outside the band Gd = 0.

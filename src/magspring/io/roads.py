@@ -13,10 +13,18 @@ Bundled data (``magspring/data/roads``, loaded with :mod:`importlib.resources`):
 * ``brisbane-like``: a **synthetic** per-100 m IRI series with the statistics the paper reports for its road
   near Brisbane (mean 2.79 m/km, isolated spikes 19.95 and 13.45 m/km). It is *not* the paper's data, which are
   not available here — :func:`load_brisbane_like_table`.
+
+:func:`bundled_roads` lists them by short name ('sorel', 'brisbane-like') with their files and descriptions;
+:func:`resolve_road` turns a road argument (an existing path, or a bundled name) into a file, and
+:func:`road_file_kind` says whether a file is a profile, an IRI table or OpenCRG.
+
+Text files are decoded from their byte-order mark (UTF-8, UTF-16, UTF-32), as UTF-16 without a mark when every other
+byte is NUL, else as UTF-8, else Latin-1; user input quoted in messages is capped (:func:`magspring._text.quote`).
 """
 
 from __future__ import annotations
 
+import codecs
 import csv
 import io
 import math
@@ -26,10 +34,11 @@ import tempfile
 from collections.abc import Mapping, Sequence
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
+from magspring._text import quote
 from magspring._validate import check_positive
 from magspring.errors import InputError
 from magspring.excitation.iri import IriTable
@@ -38,17 +47,30 @@ from magspring.units import UNITS
 
 __all__ = [
     "BUNDLED_ROADS",
+    "IRI_UNITS",
+    "BundledRoad",
+    "bundled_roads",
     "load_brisbane_like_table",
     "load_sorel_profile",
     "read_iri_table",
     "read_opencrg",
     "read_profile",
+    "resolve_road",
+    "road_file_kind",
     "write_iri_table",
     "write_profile",
 ]
 
 _LENGTH = UNITS["length"]
-_IRI_UNITS = {"m/km": 1.0, "mm/m": 1.0, "in/mi": 0.0254 / 1.609344, "cm/km": 0.01}
+IRI_UNITS: dict[str, float] = {"m/km": 1.0, "mm/m": 1.0, "in/mi": 0.0254 / 1.609344, "cm/km": 0.01}
+"""IRI units accepted by :func:`read_iri_table` -> factor to m/km (1 in/mi = 0.0254/1.609344 = 0.015783 m/km)."""
+_IRI_UNITS = IRI_UNITS
+_IRI_ALIASES = {"in/mile": "in/mi", "inch/mile": "in/mi", "in_per_mi": "in/mi", "m_per_km": "m/km",
+                "mm_per_m": "mm/m", "cm_per_km": "cm/km"}
+_IRI_MAX_M_PER_KM = 30.0
+"""Largest plausible median IRI in m/km [m/km]: even very rough unpaved roads stay below about 25 m/km (the paper's
+Table 2 ends at 20 m/km); a higher median means another unit (in/mi values are 63.36 times the m/km values)."""
+_LABEL = 200  # characters of a file name kept in messages
 _NUM = re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?$")
 
 BUNDLED_ROADS: dict[str, str] = {
@@ -63,33 +85,103 @@ BUNDLED_ROADS: dict[str, str] = {
 # --------------------------------------------------------------------------------------------------------------
 
 
-def _read_text(path: Any) -> tuple[str, str]:
+def _ql(label: str) -> str:
+    """A file name for a message (quoted, capped)."""
+    return quote(label, _LABEL)
+
+
+# byte-order marks, longest first (the UTF-32-LE mark starts with the UTF-16-LE one)
+_BOMS = (
+    (codecs.BOM_UTF32_LE, "utf-32-le", "UTF-32 (little-endian)"),
+    (codecs.BOM_UTF32_BE, "utf-32-be", "UTF-32 (big-endian)"),
+    (codecs.BOM_UTF8, "utf-8", "UTF-8 with byte-order mark"),
+    (codecs.BOM_UTF16_LE, "utf-16-le", "UTF-16 (little-endian)"),
+    (codecs.BOM_UTF16_BE, "utf-16-be", "UTF-16 (big-endian)"),
+)
+
+
+def _decode(raw: bytes, label: str, encoding: str | None) -> tuple[str, str]:
+    """Text of a file and the encoding used: the given one, else a byte-order mark's, else UTF-16 without a mark
+    (ASCII text with every other byte NUL), else UTF-8, else Latin-1 (Windows exports)."""
+    if encoding is not None:
+        if not isinstance(encoding, str):
+            raise InputError(f"encoding must be a codec name such as 'utf-8' or 'utf-16', got {quote(encoding)}")
+        try:
+            codec = codecs.lookup(encoding).name
+        except LookupError:
+            raise InputError(
+                f"unknown encoding {quote(encoding)}; give a Python codec name such as 'utf-8', 'utf-16' or "
+                f"'latin-1'"
+            ) from None
+        tried, data, how = codec, raw, f"encoding={quote(encoding)}"
+        if codec in ("utf-8", "utf-8-sig"):
+            data = raw[3:] if raw.startswith(codecs.BOM_UTF8) else raw
+    else:
+        found = next(((bom, c, h) for bom, c, h in _BOMS if raw.startswith(bom)), None)
+        if found is not None:
+            bom, tried, how = found
+            data = raw[len(bom):]
+            how = f"{how}, from its byte-order mark"
+        else:
+            head = raw[:4096]
+            if b"\x00" in head:
+                # text in UTF-16 without a mark: NULs only in the high bytes, and most high bytes NUL (Latin text)
+                even, odd = head[0::2], head[1::2]
+                if len(head) >= 4 and 0 not in even and odd.count(0) > 0.5 * len(odd):
+                    tried, how = "utf-16-le", "UTF-16 (little-endian) without byte-order mark"
+                elif len(head) >= 4 and 0 not in odd and even.count(0) > 0.5 * len(even):
+                    tried, how = "utf-16-be", "UTF-16 (big-endian) without byte-order mark"
+                else:
+                    i = head.index(0)
+                    raise InputError(
+                        f"{_ql(label)} looks like a binary file, not a CSV/TXT table (NUL byte at offset {i} and no "
+                        f"UTF-16/UTF-32 byte-order mark); if it is text, save it as UTF-8 (or pass its encoding, "
+                        f"e.g. encoding='utf-16'); for OpenCRG use read_opencrg"
+                    )
+                data = raw
+            else:
+                try:
+                    return raw.decode("utf-8"), "utf-8"
+                except UnicodeDecodeError:
+                    return raw.decode("latin-1"), "latin-1 (not valid UTF-8)"
+    try:
+        return data.decode(tried), tried
+    except UnicodeDecodeError as exc:
+        raise InputError(
+            f"{_ql(label)} cannot be decoded as {tried} ({how}): {exc.reason} at byte "
+            f"{exc.start + len(raw) - len(data)}; save the file as UTF-8, or pass the right encoding (e.g. "
+            f"encoding='utf-16' or 'latin-1')"
+        ) from None
+
+
+def _read_text(path: Any, encoding: str | None = None) -> tuple[str, str, str]:
+    """Text, label (the path as given) and encoding used of a text file; refuses folders, missing and binary files."""
     if isinstance(path, (str, os.PathLike)):
         p = Path(path)
         if not p.exists():
-            raise InputError(f"file not found: {str(p)!r}; check the path")
+            raise InputError(f"file not found: {_ql(str(p))}; check the path")
         if p.is_dir():
-            raise InputError(f"{str(p)!r} is a folder, not a file")
+            raise InputError(f"{_ql(str(p))} is a folder, not a file")
         try:
             raw = p.read_bytes()
         except OSError as exc:
-            raise InputError(f"cannot read {str(p)!r}: {exc.strerror}") from None
+            raise InputError(f"cannot read {_ql(str(p))}: {exc.strerror}") from None
         label = str(p)
     else:
         raise InputError(f"path must be a file path (str or os.PathLike), got {type(path).__name__}")
-    if b"\x00" in raw[:4096]:
-        raise InputError(f"{label!r} looks like a binary file, not a CSV/TXT table; for OpenCRG use read_opencrg")
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        text = raw.decode("latin-1")
-    return text, label
+    text, used = _decode(raw, label, encoding)
+    return text, label, used
 
 
 def _split(line: str, delim: str | None) -> list[str]:
     if delim is None:
         return line.split()
-    return [c.strip() for c in next(csv.reader([line], delimiter=delim))]
+    if '"' not in line:  # no quoting: a plain split (the csv module also limits fields to 128 k characters)
+        return [c.strip() for c in line.split(delim)]
+    try:
+        return [c.strip() for c in next(csv.reader([line], delimiter=delim))]
+    except csv.Error as exc:
+        raise InputError(f"cannot split the line {quote(line)} at {delim!r}: {exc}; fix the quoting") from None
 
 
 def _sniff_delim(lines: list[str]) -> str | None:
@@ -109,31 +201,43 @@ def _table(text: str, label: str, delimiter: str | None) -> tuple[list[str] | No
     body = [(i + 1, ln.strip()) for i, ln in enumerate(text.splitlines())]
     body = [(i, ln) for i, ln in body if ln and not ln.startswith(("#", "%"))]
     if not body:
-        raise InputError(f"{label!r} is empty (no data rows); give a file with at least two rows of numbers")
+        raise InputError(f"{_ql(label)} is empty (no data rows); give a file with at least two rows of numbers")
     delim = delimiter if delimiter is not None else _sniff_delim([ln for _, ln in body])
-    rows = [(i, _split(ln, delim)) for i, ln in body]
+    rows = []
+    for i, ln in body:
+        try:
+            rows.append((i, _split(ln, delim)))
+        except InputError as exc:
+            raise InputError(f"{_ql(label)} line {i}: {exc}") from None
     header = None
     if not all(_is_number(c) for c in rows[0][1] if c != ""):
         header = [c.strip() for c in rows[0][1]]
         rows = rows[1:]
     if not rows:
-        raise InputError(f"{label!r} has a header but no data rows")
+        raise InputError(f"{_ql(label)} has a header but no data rows")
     return header, rows
 
 
 def _column_index(spec: int | str, header: list[str] | None, label: str, ncol: int) -> int:
     if isinstance(spec, bool):
-        raise InputError(f"column {spec!r} must be an index or a header name")
+        raise InputError(f"column {quote(spec)} must be an index or a header name")
     if isinstance(spec, (int, np.integer)):
         if not 0 <= int(spec) < ncol:
-            raise InputError(f"column index {spec} is out of range for {label!r} ({ncol} columns)")
+            raise InputError(f"column index {spec} is out of range for {_ql(label)} ({ncol} columns)")
         return int(spec)
     if header is None:
-        raise InputError(f"column {spec!r} given by name but {label!r} has no header; give a 0-based index")
+        raise InputError(f"column {quote(spec)} given by name but {_ql(label)} has no header; give a 0-based index")
+    if not isinstance(spec, str):
+        raise InputError(f"column {quote(spec)} must be a 0-based index or a header name")
     low = [h.lower() for h in header]
     if spec.lower() not in low:
-        raise InputError(f"column {spec!r} not in the header of {label!r}: {', '.join(header)}")
+        raise InputError(f"column {quote(spec)} not in the header of {_ql(label)}: {_header_text(header)}")
     return low.index(spec.lower())
+
+
+def _header_text(header: Sequence[str]) -> str:
+    """A header for a message: its names joined, quoted and capped."""
+    return quote(", ".join(header), 160)
 
 
 def _unit_from_header(name: str) -> str | None:
@@ -151,22 +255,23 @@ def _floats(rows: list[tuple[int, list[str]]], cols: Sequence[int], label: str, 
     for r, (line, cells) in enumerate(rows):
         if ncol_expected is not None and len(cells) != ncol_expected:
             raise InputError(
-                f"{label!r} line {line}: expected {ncol_expected} columns, found {len(cells)} ({' | '.join(cells)}); "
+                f"{_ql(label)} line {line}: expected {ncol_expected} columns, found {len(cells)} "
+                f"({quote(' | '.join(cells))}); "
                 f"fix the row (or pick two of several columns: columns=(station, elevation), CLI --columns "
                 f"station,elevation)"
             )
         for k, c in enumerate(cols):
             if c >= len(cells):
-                raise InputError(f"{label!r} line {line}: missing column {c} ({names[k]}); every row needs it")
+                raise InputError(f"{_ql(label)} line {line}: missing column {c} ({names[k]}); every row needs it")
             cell = cells[c].strip()
             if not _is_number(cell):
-                what = "empty" if cell == "" else f"{cell!r}"
+                what = "empty" if cell == "" else quote(cell)
                 if cell.lower() in ("nan", "inf", "-inf", "+inf", "infinity", "na", "null"):
                     raise InputError(
-                        f"{label!r} line {line}: {names[k]} is {cell!r} (missing/non-finite); fill or remove the "
-                        f"row explicitly — magspring does not drop rows silently"
+                        f"{_ql(label)} line {line}: {names[k]} is {quote(cell)} (missing/non-finite); fill or "
+                        f"remove the row explicitly — magspring does not drop rows silently"
                     )
-                raise InputError(f"{label!r} line {line}: {names[k]} is {what}, not a number")
+                raise InputError(f"{_ql(label)} line {line}: {names[k]} is {what}, not a number")
             out[k][r] = float(cell)
     return out
 
@@ -176,7 +281,7 @@ def _length_factor(unit: str | None, what: str) -> float:
         return 1.0
     u = str(unit).strip().lower()
     if u not in _LENGTH:
-        raise InputError(f"unknown {what} unit {unit!r}; valid: {', '.join(_LENGTH)}")
+        raise InputError(f"unknown {what} unit {quote(unit)}; valid: {', '.join(_LENGTH)}")
     return _LENGTH[u]
 
 
@@ -194,6 +299,7 @@ def read_profile(
     delimiter: str | None = None,
     resample: float | None = None,
     name: str | None = None,
+    encoding: str | None = None,
 ) -> RoadProfile:
     """Read a two-column longitudinal profile (station, elevation) from CSV or whitespace-separated text.
 
@@ -221,36 +327,40 @@ def read_profile(
         files. Without it, irregular files are read as they are, and IRI/PSD/at_speed refuse them with a hint.
     name : str, optional
         Profile label (default: the file name) [-].
+    encoding : str, optional
+        Text encoding [-]. Default: from a byte-order mark (UTF-8, UTF-16, UTF-32), else UTF-16 if the text has
+        every other byte NUL, else UTF-8, else Latin-1. A file that cannot be decoded is refused naming the encoding
+        tried.
 
     Returns
     -------
     RoadProfile
-        ``meta`` records the file, the units, the columns and any resampling.
+        ``meta`` records the file, the encoding, the units, the columns and any resampling.
     """
-    text, label = _read_text(path)
+    text, label, enc = _read_text(path, encoding)
     header, rows = _table(text, label, delimiter)
     ncol = len(rows[0][1])
     if columns is None:
         if ncol != 2:
             raise InputError(
-                f"{label!r} line {rows[0][0]}: expected 2 columns (station, elevation), found {ncol}; pass "
+                f"{_ql(label)} line {rows[0][0]}: expected 2 columns (station, elevation), found {ncol}; pass "
                 f"columns=(station, elevation) to choose two of them"
             )
         cols, expected = [0, 1], 2
     else:
         if len(columns) != 2:
-            raise InputError(f"columns must name 2 columns (station, elevation), got {columns!r}")
+            raise InputError(f"columns must name 2 columns (station, elevation), got {quote(columns)}")
         cols = [_column_index(c, header, label, ncol) for c in columns]
         expected = ncol
     st, el = _floats(rows, cols, label, expected, ("station", "elevation"))
     if st.size < 2:
-        raise InputError(f"{label!r} has {st.size} data row(s); a profile needs at least 2")
+        raise InputError(f"{_ql(label)} has {st.size} data row(s); a profile needs at least 2")
     hdr_unit = _unit_from_header(header[cols[1]]) if header is not None else None
     if elevation_unit is None:
         if hdr_unit is not None and hdr_unit != "m":
             raise InputError(
-                f"{label!r}: the elevation column header {header[cols[1]]!r} says {hdr_unit!r}; confirm the unit "
-                f"with elevation_unit={hdr_unit!r} (CLI: --unit {hdr_unit})"
+                f"{_ql(label)}: the elevation column header {quote(header[cols[1]])} says {hdr_unit!r}; confirm "
+                f"the unit with elevation_unit={hdr_unit!r} (CLI: --unit {hdr_unit})"
             )
         # the slope over a baseline of ~1 m (not sample to sample: elevations rounded to whole millimetres at
         # fine spacing have mostly zero step differences). Read as metres, a real road's slope is below 0.3
@@ -267,7 +377,7 @@ def read_profile(
             med = float(np.median(np.abs(dz[ok] / dxk[ok]))) if np.any(ok) else 0.0
             if med > 0.5:
                 raise InputError(
-                    f"{label!r}: elevations look like millimetres, not metres (median |dz/dx| = {med:.3g} m/m over "
+                    f"{_ql(label)}: elevations look like millimetres, not metres (median |dz/dx| = {med:.3g} m/m over "
                     f"{k * dxm:.3g} m, impossible for a road); pass elevation_unit='mm' (CLI: --unit mm), or "
                     f"elevation_unit='m' if they really are metres"
                 )
@@ -285,7 +395,7 @@ def read_profile(
         i = int(bad[0])
         kind = "repeats" if d[i] == 0 else "decreases from"
         raise InputError(
-            f"{label!r} line {rows[i + 1][0]}: station {st[i + 1]:g} {kind} the previous station {st[i]:g}; "
+            f"{_ql(label)} line {rows[i + 1][0]}: station {st[i + 1]:g} {kind} the previous station {st[i]:g}; "
             f"stations must be strictly increasing ({bad.size} such row(s)): sort the file and remove duplicates"
         )
     prof = RoadProfile(
@@ -293,7 +403,7 @@ def read_profile(
         elevation=z,
         name=name or Path(label).stem,
         source=f"file {label}",
-        meta={"file": label, "elevation_unit": unit_used, "station_unit": station_unit,
+        meta={"file": label, "encoding": enc, "elevation_unit": unit_used, "station_unit": station_unit,
               "columns": [header[c] if header else c for c in cols], "rows": int(x.size)},
     )
     if resample is not None:
@@ -305,7 +415,7 @@ def _atomic_write(path: str | os.PathLike, text: str) -> Path:
     p = Path(path)
     folder = p.parent if str(p.parent) else Path(".")
     if not folder.is_dir():
-        raise InputError(f"folder {str(folder)!r} does not exist; create it first")
+        raise InputError(f"folder {_ql(str(folder))} does not exist; create it first")
     fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
@@ -359,7 +469,8 @@ def read_opencrg(path: str | os.PathLike, *, v: float = 0.0, name: str | None = 
     path : str or os.PathLike
         The ``.crg`` file [-].
     v : float, optional
-        Lateral position of the track [m] from the reference line (0: centre).
+        Lateral position of the track [m] from the reference line (0: centre; negative: right of it), a real
+        number such as ``v=0.0`` or ``v=-0.8`` (not a name such as 'left').
     name : str, optional
         Label [-].
 
@@ -369,6 +480,14 @@ def read_opencrg(path: str | os.PathLike, *, v: float = 0.0, name: str | None = 
         Stations u [m] along the reference line, absolute elevation [m] (reference line + grid). NaN cells on the
         track are refused (crop the file or choose another v).
     """
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise InputError(
+            f"v must be the lateral offset of the wheel track from the reference line, a number in metres "
+            f"(e.g. v=0.0 for the centre or v=-0.8), got {quote(v)} ({type(v).__name__})"
+        )
+    vv = float(v)
+    if not math.isfinite(vv):
+        raise InputError(f"v must be a finite lateral offset in metres (e.g. v=0.0 or v=-0.8), got {quote(v)}")
     try:
         import pyopencrg
     except ImportError:
@@ -377,14 +496,11 @@ def read_opencrg(path: str | os.PathLike, *, v: float = 0.0, name: str | None = 
         ) from None
     p = Path(path)
     if not p.is_file():
-        raise InputError(f"file not found: {str(p)!r}")
-    vv = float(v)
-    if not math.isfinite(vv):
-        raise InputError(f"v must be finite [m], got {v!r}")
+        raise InputError(f"file not found: {_ql(str(p))}")
     try:
         road = pyopencrg.read(str(p))
     except Exception as exc:  # pyopencrg raises its own types
-        raise InputError(f"cannot read OpenCRG file {str(p)!r}: {exc}") from None
+        raise InputError(f"cannot read OpenCRG file {_ql(str(p))}: {quote(str(exc), 300)}") from None
     if not (road.v_min <= vv <= road.v_max):
         raise InputError(f"v = {vv:g} m is outside the road's lateral range [{road.v_min:g}, {road.v_max:g}] m")
     u, z = road.long_section(v=vv, absolute=True)
@@ -392,7 +508,7 @@ def read_opencrg(path: str | os.PathLike, *, v: float = 0.0, name: str | None = 
     nan = np.flatnonzero(~np.isfinite(z))
     if nan.size:
         raise InputError(
-            f"OpenCRG track v = {vv:g} m of {str(p)!r} has {nan.size} undefined (NaN) points (first at u = "
+            f"OpenCRG track v = {vv:g} m of {_ql(str(p))} has {nan.size} undefined (NaN) points (first at u = "
             f"{u[nan[0]]:g} m); choose another v or fill the holes with pyopencrg (road.fill_nan)"
         )
     return RoadProfile(distance=u, elevation=z, name=name or f"{p.stem} v={vv:g} m", source=f"OpenCRG {p}",
@@ -411,8 +527,36 @@ _ALIASES = {
             "end_chainage_m", "end_chainage_km", "station_to", "to_station", "sta_to", "enddistance", "end_distance",
             "end_distance_m", "end_distance_km", "km_to", "m_to"),
     "iri": ("iri", "iri_m_per_km", "iri_m/km", "iri (m/km)", "iri_mm_per_m", "iri_avg", "iri_mean", "mean_iri",
-            "avg_iri", "iri_mri", "mri", "roughness_iri", "iri_value"),
+            "avg_iri", "iri_mri", "mri", "roughness_iri", "iri_value", "iri_in/mi", "iri_in_per_mi",
+            "iri_in_per_mile", "iri_inch_per_mile", "iri_inches_per_mile", "iri_mm/m", "iri_cm/km", "iri_cm_per_km"),
 }
+
+
+def _iri_unit_from_header(name: str) -> str | None:
+    """IRI unit named by a header such as 'IRI (in/mi)', 'iri_inches_per_mile', 'iri_m_per_km' (None: no unit)."""
+    s = _normal_header(name)
+    if re.search(r"(?:^|_)in(?:ch|ches)?(?:/|_per_|_)mi(?:le)?s?$", s):
+        return "in/mi"
+    if re.search(r"(?:^|_)mm(?:/|_per_)m$", s):
+        return "mm/m"
+    if re.search(r"(?:^|_)cm(?:/|_per_)km$", s):
+        return "cm/km"
+    if re.search(r"(?:^|_)m(?:/|_per_)km$", s):
+        return "m/km"
+    return None
+
+
+def _iri_unit(iri_unit: Any) -> str | None:
+    if iri_unit is None:
+        return None
+    u = iri_unit.strip().lower() if isinstance(iri_unit, str) else None
+    u = _IRI_ALIASES.get(u, u)
+    if u not in _IRI_UNITS:
+        raise InputError(
+            f"unknown iri_unit {quote(iri_unit)}; valid: {', '.join(_IRI_UNITS)} (e.g. iri_unit='in/mi', CLI "
+            f"--iri-unit in/mi)"
+        )
+    return u
 
 
 def _normal_header(h: str) -> str:
@@ -435,9 +579,10 @@ def read_iri_table(
     *,
     columns: Mapping[str, int | str] | None = None,
     distance_unit: str | None = None,
-    iri_unit: str = "m/km",
+    iri_unit: str | None = None,
     delimiter: str | None = None,
     name: str | None = None,
+    encoding: str | None = None,
 ) -> IriTable:
     """Read a per-segment IRI table (start, end, IRI) from CSV/TXT.
 
@@ -456,24 +601,31 @@ def read_iri_table(
         Explicit ``{'start': ..., 'end': ..., 'iri': ...}`` (0-based index or header name) [-].
     distance_unit : str, optional
         Unit of start/end ('m', 'km'); default from a ``_km``/``_m`` suffix in the header, else metres [-].
-    iri_unit : str, optional
-        'm/km' (= 'mm/m', default), 'in/mi' (63.36 in/mi = 1 m/km) or 'cm/km' [-].
+    iri_unit : {'m/km', 'mm/m', 'in/mi', 'cm/km'}, optional
+        Unit of the IRI column [-]: 'm/km' (= 'mm/m'), 'in/mi' (1 in/mi = 0.0254/1.609344 = 0.015783 m/km;
+        63.36 in/mi = 1 m/km) or 'cm/km'. If omitted, m/km is assumed **unless** the IRI header names another unit
+        (e.g. ``IRI (in/mi)``) or the values are impossible in m/km (median above 30 m/km; typical in/mi values are
+        60-300): then the read is refused and you must say ``iri_unit='in/mi'`` (CLI: ``--iri-unit in/mi``) or
+        ``iri_unit='m/km'``.
     delimiter : str, optional
         Column delimiter; default detected [-].
     name : str, optional
         Table label [-].
+    encoding : str, optional
+        Text encoding [-]; default detected as in :func:`read_profile` (byte-order mark, UTF-16, UTF-8, Latin-1).
 
     Returns
     -------
     IriTable
+        IRI in m/km; ``meta['iri_unit']`` records the unit read (``'m/km (assumed)'`` when not given).
     """
-    if not isinstance(iri_unit, str) or iri_unit.strip().lower() not in _IRI_UNITS:
-        raise InputError(f"unknown iri_unit {iri_unit!r}; valid: {', '.join(_IRI_UNITS)}")
-    fi = _IRI_UNITS[iri_unit.strip().lower()]
-    text, label = _read_text(path)
+    unit_given = _iri_unit(iri_unit)
+    fi = _IRI_UNITS[unit_given] if unit_given is not None else 1.0
+    text, label, enc = _read_text(path, encoding)
     header, rows = _table(text, label, delimiter)
     ncol = len(rows[0][1])
-    meta: dict[str, Any] = {"file": label, "iri_unit": iri_unit}
+    meta: dict[str, Any] = {"file": label, "encoding": enc,
+                            "iri_unit": unit_given if unit_given is not None else "m/km (assumed)"}
     lr: tuple[int, int] | None = None
     if columns is not None:
         missing = [k for k in ("start", "end", "iri") if k not in columns]
@@ -486,7 +638,7 @@ def read_iri_table(
     elif header is None:
         if ncol != 3:
             raise InputError(
-                f"{label!r} has no header and {ncol} columns; expected 3 (start, end, IRI) or pass columns=..."
+                f"{_ql(label)} has no header and {ncol} columns; expected 3 (start, end, IRI) or pass columns=..."
             )
         ci = {"start": 0, "end": 1, "iri": 2}
     else:
@@ -498,11 +650,11 @@ def read_iri_table(
             if left is not None and right is not None:
                 lr = (left, right)
                 ci["iri"] = left
-                meta["iri_from"] = f"mean of {header[left]!r} and {header[right]!r}"
+                meta["iri_from"] = f"mean of {quote(header[left])} and {quote(header[right])}"
         missing = [k for k, v in ci.items() if v is None]
         if missing:
             raise InputError(
-                f"{label!r}: cannot find the {', '.join(missing)} column(s) in the header ({', '.join(header)}); "
+                f"{_ql(label)}: cannot find the {', '.join(missing)} column(s) in the header ({_header_text(header)}); "
                 f"pass columns={{'start': ..., 'end': ..., 'iri': ...}}"
             )
     names = [header[ci[k]] if header else str(ci[k]) for k in ("start", "end", "iri")]
@@ -512,21 +664,37 @@ def read_iri_table(
     a, b, r = vals[0], vals[1], vals[2]
     if lr:
         r = 0.5 * (vals[2] + vals[3])
+    if unit_given is None:
+        hdr = [_iri_unit_from_header(header[i]) for i in (cols[2:] if lr else [ci["iri"]])] if header else []
+        hu = next((u for u in hdr if u is not None and _IRI_UNITS[u] != 1.0), None)
+        if hu is not None:
+            raise InputError(
+                f"{_ql(label)}: the IRI column header {quote(header[ci['iri']])} says {hu!r}; confirm the unit with "
+                f"iri_unit={hu!r} (CLI: --iri-unit {hu}), or iri_unit='m/km' if the values are m/km"
+            )
+        med = float(np.median(r)) if r.size else 0.0
+        if med > _IRI_MAX_M_PER_KM:
+            raise InputError(
+                f"{_ql(label)}: IRI values look like in/mi, not m/km (median {med:.4g}, range {float(r.min()):.4g}-"
+                f"{float(r.max()):.4g}; a road's IRI in m/km stays below about {_IRI_MAX_M_PER_KM:g} even unpaved, and "
+                f"1 in/mi = 0.015783 m/km); pass iri_unit='in/mi' (CLI: --iri-unit in/mi), or iri_unit='m/km' if "
+                f"they really are m/km"
+            )
     du = distance_unit
     if du is None and header is not None:
         u1, u2 = _unit_from_header(names[0]), _unit_from_header(names[1])
         du = u1 if u1 == u2 else None
         if u1 != u2:
-            raise InputError(f"{label!r}: start and end headers suggest different units ({u1}, {u2}); pass "
+            raise InputError(f"{_ql(label)}: start and end headers suggest different units ({u1}, {u2}); pass "
                              f"distance_unit")
     fd = _length_factor(du, "distance")
     meta["distance_unit"] = du or "m (assumed)"
     # row-level checks with line numbers before the table's own checks
     for k in range(a.size):
         if not b[k] > a[k]:
-            raise InputError(f"{label!r} line {rows[k][0]}: end {b[k]:g} is not after start {a[k]:g}")
+            raise InputError(f"{_ql(label)} line {rows[k][0]}: end {b[k]:g} is not after start {a[k]:g}")
         if r[k] < 0:
-            raise InputError(f"{label!r} line {rows[k][0]}: IRI {r[k]:g} is negative")
+            raise InputError(f"{_ql(label)} line {rows[k][0]}: IRI {r[k]:g} is negative")
     return IriTable(start=a * fd, end=b * fd, iri=r * fi, name=name or Path(label).stem, source=f"file {label}",
                     meta=meta)
 
@@ -564,6 +732,164 @@ def write_iri_table(table: IriTable, path: str | os.PathLike) -> Path:
 
 def _data_path(rel: str):
     return resources.files("magspring").joinpath("data", *rel.split("/"))
+
+
+class BundledRoad(NamedTuple):
+    """A bundled road data file: where it is and what it is.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The data file inside ``magspring/data/roads/<folder>`` [-].
+    description : str
+        One line: what the data are, their kind (profile or IRI table) and provenance [-].
+    """
+
+    path: Path
+    description: str
+
+
+# short name -> (folder, data file, description); folders not listed here are found too (see bundled_roads)
+_BUNDLED = {
+    "sorel": ("sorel-iri-profile", "profile_1.txt",
+              "longitudinal profile, 544 m at 0.25 m (github.com/michalsorel/iri, MIT; likely measured)"),
+    "brisbane-like": ("brisbane-like", "brisbane_like_iri.csv",
+                      "SYNTHETIC per-100 m IRI table, 10 km, mean 2.79 m/km (not the paper's data)"),
+}
+_NOT_DATA = ("license", "licence", "provenance", "readme", "notice", "copying")
+
+
+def _roads_folder() -> Path:
+    return Path(str(resources.files("magspring").joinpath("data", "roads")))
+
+
+def bundled_roads() -> dict[str, BundledRoad]:
+    """The road data bundled with magspring, by short name: ``{'sorel': BundledRoad(path, description), ...}``.
+
+    Every folder of ``magspring/data/roads`` is listed: the known ones under their short names ('sorel',
+    'brisbane-like'), any other under its folder name. :func:`resolve_road` accepts the short name, the folder name
+    (e.g. 'sorel-iri-profile') and the names of :data:`BUNDLED_ROADS` (e.g. 'sorel-profile-1').
+
+    Returns
+    -------
+    dict of str to BundledRoad
+        Name -> (path of the data file, one-line description).
+    """
+    root = _roads_folder()
+    out: dict[str, BundledRoad] = {}
+    known = {folder: (short, fname, desc) for short, (folder, fname, desc) in _BUNDLED.items()}
+    for folder in sorted(d for d in root.iterdir() if d.is_dir() and not d.name.startswith((".", "_"))):
+        if folder.name in known:
+            short, fname, desc = known[folder.name]
+            if (folder / fname).is_file():
+                out[short] = BundledRoad(folder / fname, desc)
+                continue
+        files = sorted(f for f in folder.iterdir() if f.is_file() and not f.name.startswith(".")
+                       and not f.stem.lower().startswith(_NOT_DATA) and f.suffix.lower() in (".csv", ".txt", ".crg"))
+        if files:
+            prov = folder / "PROVENANCE.md"
+            desc = "bundled road data"
+            if prov.is_file():
+                first = prov.read_text(encoding="utf-8").splitlines()[:1]
+                desc = first[0].lstrip("# ").strip() if first else desc
+            out[folder.name] = BundledRoad(files[0], desc)
+    return out
+
+
+def _bundled_names(roads: Mapping[str, BundledRoad]) -> dict[str, str]:
+    """Every accepted name (lower case) -> short name."""
+    names = {k.lower(): k for k in roads}
+    for short, (folder, _f, _d) in _BUNDLED.items():
+        if short in roads:
+            names.setdefault(folder.lower(), short)
+    for legacy, rel in BUNDLED_ROADS.items():
+        folder = rel.split("/")[1]
+        short = next((k for k, (fo, _f, _d) in _BUNDLED.items() if fo == folder), None)
+        if short in roads:
+            names.setdefault(legacy.lower(), short)
+    return names
+
+
+def resolve_road(name_or_path: str | os.PathLike) -> Path:
+    """The file meant by a road argument: an existing path unchanged, else a bundled road's data file.
+
+    Parameters
+    ----------
+    name_or_path : str or os.PathLike
+        A path to a profile / IRI table / OpenCRG file, or a bundled road name (see :func:`bundled_roads`:
+        'sorel', 'brisbane-like', or a folder name such as 'sorel-iri-profile'; case-insensitive) [-]. An existing
+        file or folder of that name wins over a bundled name.
+
+    Returns
+    -------
+    pathlib.Path
+        ``Path(name_or_path)`` if it exists, else the bundled data file.
+
+    Raises
+    ------
+    InputError
+        If it is neither an existing path nor a bundled name; the message lists the bundled names.
+    """
+    if not isinstance(name_or_path, (str, os.PathLike)) or isinstance(name_or_path, bytes):
+        raise InputError(
+            f"a road must be a file path or a bundled road name (str), got {type(name_or_path).__name__}"
+        )
+    p = Path(name_or_path)
+    if str(name_or_path).strip() == "":
+        raise InputError("the road name/path is empty; give a file path or a bundled road name such as 'sorel'")
+    if p.exists():
+        return p
+    roads = bundled_roads()
+    key = str(name_or_path).strip().lower()
+    short = _bundled_names(roads).get(key)
+    if short is not None:
+        return roads[short].path
+    listing = "; ".join(f"{k} ({v.description})" for k, v in roads.items())
+    raise InputError(
+        f"file not found: {_ql(str(p))}, and it is not the name of a bundled road; check the path, or use a bundled "
+        f"road: {listing}"
+    )
+
+
+def road_file_kind(path: str | os.PathLike) -> str:
+    """What a road file holds, from its name and header: 'opencrg', 'iri_table' or 'profile'.
+
+    ``.crg`` files are OpenCRG; a CSV/TXT file whose header names an IRI column (as :func:`read_iri_table` finds
+    it, or left/right IRI columns) is an IRI table; anything else is read as a profile (and its reader refuses it
+    if it is not one).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file [-].
+
+    Returns
+    -------
+    str
+        'opencrg', 'iri_table' or 'profile'.
+    """
+    if str(path).lower().endswith(".crg"):
+        return "opencrg"
+    text, _label, _enc = _read_text(path)
+    body = []
+    for ln in text.splitlines():
+        t = ln.strip()
+        if t and not t.startswith(("#", "%")):
+            body.append(t)
+            if len(body) >= 20:
+                break
+    if not body:
+        return "profile"
+    first = _split(body[0], _sniff_delim(body))
+    if all(_is_number(c) for c in first if c != ""):
+        return "profile"
+    header = [c.strip() for c in first]
+    if _auto_column(header, "iri") is not None:
+        return "iri_table"
+    low = [h.lower() for h in header]
+    if any("iri" in h and "left" in h for h in low) and any("iri" in h and "right" in h for h in low):
+        return "iri_table"
+    return "profile"
 
 
 def load_sorel_profile(*, raw: bool = False) -> RoadProfile:
