@@ -347,3 +347,91 @@ def test_paper_two_magnet_system_of_eq2_as_printed_has_no_equilibrium():
     assert a.summary["eq9_radicand_negative_fraction"] == 1.0  # Eq. 6 as printed: F_mag < 0 everywhere
     with pytest.raises(ms.InputError, match="magnets must be"):
         ms.PaperModel.from_preset("paper-n52", magnets=1)
+
+
+# -- issue 14: near contact, display, plotting ------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def rough_road_run():
+    """The physical quarter car on an ISO 8608 class E road at 130 km/h: completes, but within a millimetre of
+    the bottom magnet."""
+    from magspring.roads import iso8608_profile
+
+    car = ms.QuarterCar.from_preset("medium-car")
+    road = iso8608_profile("E", length=2000.0, dx=0.05, seed=1).at_speed(130, unit="km/h")
+    return ms.simulate(car, road, road.duration)
+
+
+def test_near_contact_is_flagged_not_reported_plain_ok(rough_road_run):
+    r = rough_road_run
+    s = r.summary
+    assert r.status == "ok"  # the run completed: the status stays ok ...
+    assert s["gap_margin_m"] < 1e-3
+    assert s["near_contact"] is True and s["near_contact_threshold_m"] == 1e-3  # ... but it is flagged
+    assert r.flags == ("near-contact",) and s["near_contact_side"] == "bottom"
+    assert f"came within {s['gap_margin_m'] * 1e3:.3g} mm of contact" in r.message
+    assert f"peak magnet force {s['peak_magnetic_force_N'] / 1e3:.3g} kN" in r.message
+    # the peak magnet force is that of the stored samples (the net spring force is monotonic in the gap)
+    assert s["peak_magnetic_force_N"] == pytest.approx(np.max(np.abs(r["magnetic_force"])), rel=1e-12)
+    assert s["peak_magnetic_force_N"] > 1e4
+
+
+def test_near_contact_threshold_is_an_argument():
+    r = ms.simulate(SYS, ms.Sinusoid(frequency=2.0, amplitude=1.0), 2.0)
+    m = r.summary["gap_margin_m"]
+    assert r.summary["near_contact"] is False and r.flags == () and "came within" not in r.message
+    assert r.summary["peak_magnetic_force_N"] == pytest.approx(np.max(np.abs(r["magnetic_force"])), rel=1e-12)
+    r2 = ms.simulate(SYS, ms.Sinusoid(frequency=2.0, amplitude=1.0), 2.0, near_contact=2 * m)
+    assert r2.status == "ok" and r2.summary["near_contact"] is True and r2.flags == ("near-contact",)
+    with pytest.raises(ms.InputError, match="near_contact"):
+        ms.simulate(SYS, ms.Sinusoid(frequency=2.0, amplitude=1.0), 2.0, near_contact=-1.0)
+
+
+def test_result_repr_is_a_short_summary():
+    r = ms.simulate(SYS, ms.Sinusoid(frequency=5, amplitude=1), 1.0)
+    text = repr(r)
+    lines = text.splitlines()
+    assert len(lines) <= 10 and len(text) < 1200, text
+    assert lines[0].startswith("SimulationResult: ") and "PhysicalModel" in lines[0]
+    assert "sine 5 Hz" in text and "status ok" in text and "mean electrical power" in text
+    assert "array(" not in text and "dp54" in text
+
+
+def test_result_html_is_a_table_with_escaped_strings():
+    from dataclasses import replace
+
+    r = ms.simulate(SYS, ms.Sinusoid(frequency=5, amplitude=1), 1.0)
+    r = replace(r, meta={**r.meta, "model": "<script>alert(1)</script>"}, message="a & b <i>")
+    h = r._repr_html_()
+    assert h.startswith("<table") and h.count("<tr>") >= 6 and len(h) < 5000
+    assert "<script>" not in h and "&lt;script&gt;alert(1)&lt;/script&gt;" in h
+    assert "a &amp; b &lt;i&gt;" in h
+
+
+def test_plot_is_shown_once_under_a_notebook_kernel(monkeypatch):
+    import io
+    import types
+
+    import matplotlib.pyplot as plt
+
+    r = ms.simulate(SYS, ms.Sinusoid(frequency=5, amplitude=1), 1.0)
+    plt.close("all")
+    fig = r.plot()  # a script: a pyplot figure, for plt.show()
+    assert fig.number in plt.get_fignums()
+    plt.close("all")
+    shell = types.SimpleNamespace(kernel=object())
+    monkeypatch.setitem(sys.modules, "IPython", types.SimpleNamespace(get_ipython=lambda: shell))
+    fig = r.plot()  # a Jupyter kernel: not left open for the inline backend to show a second time
+    assert plt.get_fignums() == []
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")  # still a working figure
+    assert buf.getvalue()[:4] == b"\x89PNG"
+
+
+def test_quarter_car_default_plot_shows_travel_tyre_load_and_body_acceleration(rough_road_run):
+    import matplotlib.pyplot as plt
+
+    fig = rough_road_run.plot(window=(0.0, 1.0))
+    labels = [a.get_ylabel().split("\n")[0] for a in fig.axes]
+    assert labels[:3] == ["gap", "tyre force", "body acceleration"]
+    assert "base acceleration" not in labels and "excitation" not in labels
+    plt.close(fig)

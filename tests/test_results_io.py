@@ -49,7 +49,7 @@ def test_netcdf_round_trip(result, tmp_path):
     assert ds.attrs["mean_electrical_power_W"] == result.summary["mean_electrical_power_W"]
     assert ds.attrs["ledger_residual_rel"] == result.ledger.residual_rel
     assert ds.attrs["input_work_J"] == result.ledger.input_work
-    assert json.loads(ds.attrs["meta_json"]) == to_jsonable(result.meta)
+    assert json.loads(ds.attrs["meta_json"]) == to_jsonable(result.meta, omit_none=True)  # no null: omitted
     assert json.loads(ds.attrs["summary_json"]) == to_jsonable(result.summary)
     prov = json.loads(ds.attrs["provenance_json"])
     assert prov["config_file"] == "x.toml" and prov["magspring_version"] == ms.__version__
@@ -161,3 +161,48 @@ def test_write_dataset_sanitises_attributes(tmp_path):
     assert ds.attrs["flag"] is True and ds.attrs["skip"] is None  # the caller's dataset is unchanged
     with pytest.raises(InputError, match=r"\.nc"):
         write_dataset(ds, tmp_path / "d.csv")
+
+
+def _nulls(obj, path="") -> list[str]:
+    if obj is None:
+        return [path]
+    if isinstance(obj, dict):
+        return [p for k, v in obj.items() for p in _nulls(v, f"{path}.{k}")]
+    if isinstance(obj, list):
+        return [p for i, v in enumerate(obj) for p in _nulls(v, f"{path}[{i}]")]
+    return []
+
+
+def test_paper_sine_json_has_no_null(tmp_path, capsys):
+    from magspring.cli import main
+    from magspring.io.results import result_json
+
+    res = ms.simulate(ms.PaperModel.from_preset("paper-n52"), ms.Sinusoid(frequency=10.0, amplitude=10.0), 1.0)
+    assert res.status == "ok"
+    assert [k for k, v in res.summary.items() if v is None] == []
+    assert "contact_time_s" not in res.summary  # does not apply: omitted
+    assert _nulls(json.loads(result_json(res))) == []
+    path = write_result(res, tmp_path / "run.csv")
+    assert _nulls(json.loads(sidecar_path(path).read_text())) == []
+    ds = read_result(write_result(res, tmp_path / "run.nc"))
+    assert _nulls(json.loads(ds.attrs["summary_json"])) == [] and _nulls(json.loads(ds.attrs["system_json"])) == []
+    # the command line's --json
+    argv = ["simulate", "--model", "paper", "--excitation", "sine", "--frequency", "10", "--amplitude", "10",
+            "--duration", "1", "--json"]
+    assert main(argv) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert rep["status"] == "ok" and _nulls(rep) == []
+
+
+def test_contact_quantities_appear_when_they_apply():
+    sys_ = ms.PhysicalModel.from_preset("paper-n52")
+    rec = ms.SampledSignal.from_arrays(np.arange(0, 3, 1e-3), acceleration=np.full(3000, 60.0))
+    r = ms.simulate(sys_, rec, 2.9)
+    assert r.status == "contact" and r.summary["contact_time_s"] > 0 and r.summary["contact_side"] in ("bottom", "top")
+    assert r.summary["near_contact"] is True
+
+
+def test_to_jsonable_omit_none():
+    data = {"a": None, "b": float("nan"), "c": [1.0, None], "d": {"e": None, "f": 1}}
+    assert to_jsonable(data) == {"a": None, "b": None, "c": [1.0, None], "d": {"e": None, "f": 1}}
+    assert to_jsonable(data, omit_none=True) == {"c": [1.0, None], "d": {"f": 1}}

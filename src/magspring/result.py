@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import html
 import math
+import sys
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -10,7 +12,7 @@ import numpy as np
 
 from magspring.errors import InputError
 
-__all__ = ["SIGNALS", "STATUSES", "EnergyLedger", "SimulationResult"]
+__all__ = ["FLAGS", "SIGNALS", "STATUSES", "EnergyLedger", "SimulationResult"]
 
 SIGNALS: dict[str, tuple[str, str]] = {
     "gap": ("m", "gap between the bottom fixed magnet and the moving magnet"),
@@ -48,6 +50,42 @@ STATUSES: dict[str, str] = {
     "non-finite": "the state became non-finite (diverged)",
     "max-steps": "the step limit was reached before the end",
 }
+
+FLAGS: dict[str, str] = {
+    "near-contact": (
+        "the run completed but came closer to a fixed magnet than the near-contact threshold (simulate's "
+        "near_contact, default 1 mm); summary: near_contact, gap_margin_m, near_contact_side, peak_magnetic_force_N"
+    ),
+}
+"""Warnings a run can carry beside its status (``SimulationResult.flags``) -> meaning."""
+
+_REPR_KEYS: tuple[tuple[str, str, float, str], ...] = (
+    # (summary key, label, scale, unit)
+    ("mean_electrical_power_W", "mean electrical power", 1.0, "W"),
+    ("mean_load_power_W", "mean load power", 1.0, "W"),
+    ("mean_input_power_W", "mean input power", 1.0, "W"),
+    ("a_w_m_s2", "ISO 2631 a_w", 1.0, "m/s^2"),
+    ("rms_body_acceleration_m_s2", "RMS body acceleration", 1.0, "m/s^2"),
+    ("max_travel_m", "max travel", 1e3, "mm"),
+    ("gap_margin_m", "closest approach to a magnet", 1e3, "mm"),
+    ("peak_magnetic_force_N", "peak magnet force", 1e-3, "kN"),
+    ("rms_dynamic_tyre_force_N", "RMS dynamic tyre force", 1.0, "N"),
+)
+
+_QUARTER_CAR_PLOT: tuple[str, ...] = ("gap", "tyre_force", "body_acceleration", "electrical_power", "road_displacement")
+_ONE_DOF_PLOT: tuple[str, ...] = ("excitation", "gap", "relative_acceleration", "body_acceleration", "electrical_power")
+
+
+def _in_ipython_kernel() -> bool:
+    """True inside a Jupyter (IPython) kernel, where the inline backend displays every open pyplot figure."""
+    ipy = sys.modules.get("IPython")
+    if ipy is None:
+        return False
+    try:
+        shell = ipy.get_ipython()
+    except Exception:  # pragma: no cover - a broken IPython install
+        return False
+    return shell is not None and getattr(shell, "kernel", None) is not None
 
 
 @dataclass(frozen=True)
@@ -139,6 +177,13 @@ class SimulationResult:
         Integrator statistics (steps, rejected steps, function evaluations) [-].
     meta : dict
         Provenance and interpretation choices (model, excitation, tolerances, seeds, version) [-].
+    flags : tuple of str
+        Warnings beside the status (:data:`FLAGS`, e.g. ``"near-contact"``); empty when there are none [-].
+
+    Notes
+    -----
+    ``repr(result)`` is a short text summary (model, excitation, duration, status, a few key metrics) and
+    Jupyter shows an HTML table (``_repr_html_``); the arrays are in ``signals`` and ``time``.
     """
 
     status: str
@@ -151,11 +196,77 @@ class SimulationResult:
     method: str
     stats: dict[str, Any]
     meta: dict[str, Any] = field(default_factory=dict)
+    flags: tuple[str, ...] = ()
 
     @property
     def ok(self) -> bool:
         """True when the run completed its duration."""
         return self.status == "ok"
+
+    # -- display ------------------------------------------------------------------------------------------------
+    def _model_text(self) -> str:
+        model = self.meta.get("model")
+        name = type(self.system).__name__
+        return f"{model} ({name})" if model else name
+
+    def _excitation_text(self) -> str:
+        m = self.meta
+        if m.get("excitation") == "sine" and "frequency_Hz" in m:
+            return f"sine {m['frequency_Hz']:g} Hz, {m.get('amplitude_m_s2', math.nan):.4g} m/s^2"
+        text = str(m.get("excitation", "-"))
+        if "sine_frequency_Hz" in m:
+            text += f" + sine {m['sine_frequency_Hz']:g} Hz, {m.get('sine_amplitude_m_s2', math.nan):.4g} m/s^2"
+        return text
+
+    def _duration_text(self) -> str:
+        got = self.summary.get("duration_s")
+        req = self.meta.get("requested_duration_s")
+        if got is None:
+            return "-"
+        if req is None or abs(float(req) - float(got)) <= 1e-9 * max(abs(float(req)), 1.0):
+            return f"{float(got):.6g} s"
+        return f"{float(got):.6g} s of {float(req):.6g} s"
+
+    def _key_values(self) -> list[tuple[str, str]]:
+        rows = []
+        for key, label, scale, unit in _REPR_KEYS:
+            v = self.summary.get(key)
+            if isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool) \
+                    and math.isfinite(float(v)):
+                rows.append((label, f"{float(v) * scale:.4g} {unit}"))
+        return rows
+
+    def _stored_text(self) -> str:
+        if self.time.size == 0:
+            return "none (store=False)"
+        return f"{len(self.signals)} signals x {self.time.size} samples"
+
+    def __repr__(self) -> str:
+        lines = [
+            f"SimulationResult: {self._model_text()}",
+            f"  excitation: {self._excitation_text()}; method {self.method}",
+            f"  duration {self._duration_text()}; status {self.status}"
+            + (f" [{', '.join(self.flags)}]" if self.flags else ""),
+            f"  message: {self.message}",
+        ]
+        kv = self._key_values()
+        for i in range(0, len(kv), 3):
+            lines.append("  " + "; ".join(f"{k} {v}" for k, v in kv[i:i + 3]))
+        lines.append(f"  stored: {self._stored_text()}")
+        return "\n".join(lines)
+
+    def _repr_html_(self) -> str:
+        e = html.escape
+        rows = [("model", self._model_text()), ("excitation", self._excitation_text()), ("method", self.method),
+                ("duration", self._duration_text()), ("status", self.status)]
+        if self.flags:
+            rows.append(("flags", ", ".join(self.flags)))
+        rows.append(("message", self.message))
+        rows += self._key_values()
+        rows.append(("stored", self._stored_text()))
+        body = "".join(f"<tr><th style=\"text-align:left\">{e(str(k))}</th><td style=\"text-align:left\">"
+                       f"{e(str(v))}</td></tr>" for k, v in rows)
+        return f"<table><caption>{e('magspring SimulationResult')}</caption>{body}</table>"
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name == "time":
@@ -195,20 +306,33 @@ class SimulationResult:
         Parameters
         ----------
         signals : tuple of str, optional
-            Signal names (default: excitation, gap, relative and body acceleration, electrical power) [-].
+            Signal names. Default: for the quarter car the suspension gap, the dynamic tyre force, the body
+            acceleration, the electrical power and the road elevation; for the 1-DOF models the excitation, gap,
+            relative and body acceleration and electrical power [-].
         ax : sequence of matplotlib Axes, optional
             Axes to draw in (one per signal) [-].
         window : (float, float), optional
             Time window [s] to show.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure, ready for ``fig.savefig(...)``.
+
+        Notes
+        -----
+        In scripts the figure is a pyplot figure (``plt.show()`` shows it). Inside a Jupyter (IPython) kernel a
+        new figure is closed from pyplot's manager before it is returned, so the inline backend does not show it
+        a second time: ``res.plot()`` as the last line of a cell displays it once (a figure assigned with
+        ``fig = res.plot()`` is displayed by ending the cell with ``fig``). Figures drawn into ``ax`` are left to
+        their owner.
         """
         import matplotlib.pyplot as plt
 
         if self.time.size == 0:
             raise InputError("this result stores no trajectory (store=False); re-run with store=True to plot")
-        names = signals or tuple(
-            s for s in ("excitation", "gap", "relative_acceleration", "body_acceleration", "electrical_power")
-            if s in self.signals
-        )
+        default = _QUARTER_CAR_PLOT if "tyre_force" in self.signals else _ONE_DOF_PLOT
+        names = signals or tuple(s for s in default if s in self.signals)
         for s in names:
             self[s]  # validates names
         if ax is None:
@@ -227,6 +351,11 @@ class SimulationResult:
             a.set_ylabel(f"{s.replace('_', ' ')}\n[{SIGNALS[s][0]}]", fontsize=8)
             a.grid(alpha=0.3)
         axes[-1].set_xlabel("time [s]")
-        axes[0].set_title(f"{self.meta.get('model', '')} - status: {self.status}", fontsize=9)
+        title = f"{self.meta.get('model', '')} - status: {self.status}"
+        if self.flags:
+            title += f" ({', '.join(self.flags)})"
+        axes[0].set_title(title, fontsize=9)
         fig.tight_layout()
+        if ax is None and _in_ipython_kernel():
+            plt.close(fig)  # displayed once, by the returned Figure's rich repr, not again by the inline backend
         return fig

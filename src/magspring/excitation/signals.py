@@ -28,7 +28,66 @@ from magspring._validate import (
 from magspring.constants import G
 from magspring.errors import InputError
 
-__all__ = ["Combined", "Excitation", "SampledSignal", "Sinusoid", "WhiteNoise", "combine"]
+__all__ = [
+    "MAX_RECORD_SAMPLES",
+    "RECORD_BYTES_PER_SAMPLE",
+    "Combined",
+    "Excitation",
+    "SampledSignal",
+    "Sinusoid",
+    "WhiteNoise",
+    "check_record_size",
+    "combine",
+]
+
+MAX_RECORD_SAMPLES: int = 100_000_000
+"""Largest record [samples] the builders here synthesise (1e8 float64 samples: 0.8 GB per array, about
+:data:`RECORD_BYTES_PER_SAMPLE` bytes per sample at the peak of the synthesis and of the packing for the solvers).
+A larger request is refused with an :class:`~magspring.errors.InputError` before anything is allocated; raise
+this module attribute deliberately on a machine with the memory for it."""
+
+RECORD_BYTES_PER_SAMPLE: int = 48
+"""Peak memory per synthesised sample [bytes]: white samples, their spectrum, the result, and the velocity and
+displacement the solvers derive from it (float64)."""
+
+
+def _fmt_bytes(n: float) -> str:
+    for unit, scale in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6)):
+        if n >= scale:
+            return f"{n / scale:.3g} {unit}"
+    return f"{n:.3g} bytes"
+
+
+def check_record_size(n: float, what: str, fix: str) -> int:
+    """Refuse a sampled record too large to build in memory (more than :data:`MAX_RECORD_SAMPLES` samples).
+
+    Parameters
+    ----------
+    n : float
+        Requested number of samples [-] (may be astronomically large: it is checked before any allocation).
+    what : str
+        What the record is and how ``n`` was computed, for the message (``"a white-noise record of 10 s at
+        5000 Hz"``) [-].
+    fix : str
+        How to ask for less, for the message [-].
+
+    Returns
+    -------
+    int
+        ``n`` as an int [-].
+
+    Raises
+    ------
+    InputError
+        If ``n`` exceeds :data:`MAX_RECORD_SAMPLES`.
+    """
+    if not n <= MAX_RECORD_SAMPLES:
+        raise InputError(
+            f"{what} needs {n:.3g} samples ({_fmt_bytes(8.0 * n)} per float64 array, about "
+            f"{_fmt_bytes(RECORD_BYTES_PER_SAMPLE * n)} while it is built), above the limit of "
+            f"{MAX_RECORD_SAMPLES:.3g} samples (magspring.excitation.signals.MAX_RECORD_SAMPLES); {fix}"
+        )
+    return int(n)
 
 
 class Excitation:
@@ -319,6 +378,34 @@ class WhiteNoise(Excitation):
         """Expected RMS acceleration ``sqrt(G0 B)`` [m/s^2]."""
         return math.sqrt(float(self.psd) * float(self.band))
 
+    def samples_for(self, duration: float) -> int:
+        """Number of samples ``ceil(duration fs) + 1`` of a record of ``duration`` [s], checked before allocating.
+
+        Parameters
+        ----------
+        duration : float
+            Length of the record [s], > 0.
+
+        Returns
+        -------
+        int
+            Samples [-].
+
+        Raises
+        ------
+        InputError
+            If the record would exceed :data:`MAX_RECORD_SAMPLES` (the message gives the samples, the bytes and
+            the fix: a shorter duration, or a lower band / sample rate).
+        """
+        dur = check_positive("duration", duration, "[s]")
+        fs = self.fs
+        n = math.ceil(dur * fs) + 1 if math.isfinite(dur * fs) else math.inf
+        return check_record_size(
+            n, f"a white-noise record of {dur:g} s at {fs:g} Hz (band {float(self.band):g} Hz)",
+            f"shorten the duration (at most {(MAX_RECORD_SAMPLES - 1) / fs:.4g} s at this rate), or lower the band "
+            f"and sample_rate",
+        )
+
     def sample(self, duration: float) -> SampledSignal:
         """Synthesise ``duration`` [s] of the noise as a :class:`SampledSignal` (acceleration samples).
 
@@ -330,10 +417,16 @@ class WhiteNoise(Excitation):
         Returns
         -------
         SampledSignal
+
+        Raises
+        ------
+        InputError
+            If the record would exceed :data:`MAX_RECORD_SAMPLES` samples (see :meth:`samples_for`); nothing is
+            allocated then.
         """
         dur = check_positive("duration", duration, "[s]")
+        n = self.samples_for(dur)
         fs = self.fs
-        n = math.ceil(dur * fs) + 1
         rng = rng_from_seed(self.seed)
         # synthesise on an FFT-friendly length and keep the first n samples (the process is stationary)
         nfft = sp_fft.next_fast_len(n, real=True)

@@ -6,8 +6,8 @@ file or the complete new one, and an interrupted or failed write leaves no parti
 
 Formats (chosen by the extension of the path):
 
-* ``.nc``: NetCDF-4 via :meth:`xarray.Dataset.to_netcdf` with the ``h5netcdf`` engine (``netcdf4`` when h5py,
-  an optional extra of recent h5netcdf releases, is missing: :func:`netcdf_engine`). One variable per signal
+* ``.nc``: NetCDF-4 via :meth:`xarray.Dataset.to_netcdf` with the ``h5netcdf`` engine (h5netcdf and h5py are
+  declared dependencies: :func:`netcdf_engine`). One variable per signal
   over the ``time`` coordinate [s], each with ``units`` and ``long_name`` attributes. Global attributes: the status,
   message and method, every scalar summary metric and ledger term under its own name (units in the names), and
   JSON text for everything nested: ``summary_json``, ``ledger_json``, ``stats_json``, ``meta_json`` (provenance:
@@ -44,6 +44,7 @@ __all__ = [
     "check_output_path",
     "netcdf_engine",
     "read_result",
+    "result_json",
     "result_to_dataset",
     "sidecar_path",
     "to_jsonable",
@@ -220,7 +221,7 @@ def atomic_savefig(fig: Any, path: str | os.PathLike, *, dpi: int = 120) -> Path
 
 
 def netcdf_engine() -> str:
-    """The xarray NetCDF engine to use: ``"h5netcdf"`` when its h5py backend is importable, else ``"netcdf4"``.
+    """The xarray NetCDF engine: ``"h5netcdf"`` (h5netcdf and h5py are core dependencies).
 
     Returns
     -------
@@ -230,30 +231,23 @@ def netcdf_engine() -> str:
     Raises
     ------
     InputError
-        If neither h5netcdf with h5py nor netCDF4 is installed.
+        If h5netcdf or h5py cannot be imported (a broken installation).
     """
     try:
         import h5netcdf  # noqa: F401
         import h5py  # noqa: F401
-
-        return "h5netcdf"
-    except ImportError:
-        pass
-    try:
-        import netCDF4  # noqa: F401
-
-        return "netcdf4"
-    except ImportError:
+    except ImportError as exc:
         raise InputError(
-            "writing or reading NetCDF needs h5netcdf with its h5py backend (pip install h5netcdf h5py) or netCDF4 "
-            "(pip install netCDF4); or write CSV instead (a .csv path)"
+            f"writing or reading NetCDF needs h5netcdf and h5py, dependencies of magspring that cannot be imported "
+            f"here ({exc}); reinstall them (pip install h5netcdf h5py) or write CSV instead (a .csv path)"
         ) from None
+    return "h5netcdf"
 
 
 # ------------------------------------------------------------------------------------------------------------------
 # JSON and attribute helpers
 # ------------------------------------------------------------------------------------------------------------------
-def to_jsonable(obj: Any) -> Any:
+def to_jsonable(obj: Any, *, omit_none: bool = False) -> Any:
     """``obj`` as plain JSON data: numpy scalars and arrays to numbers and lists, dataclasses to dicts,
     non-finite floats to None, anything else unknown to its ``repr``.
 
@@ -261,6 +255,9 @@ def to_jsonable(obj: Any) -> Any:
     ----------
     obj : object
         Value to convert [-].
+    omit_none : bool, optional
+        Leave out mapping (and dataclass) entries whose value is None or non-finite - a quantity that does not
+        apply - instead of writing them as JSON null; list items keep their place [-].
 
     Returns
     -------
@@ -277,15 +274,18 @@ def to_jsonable(obj: Any) -> Any:
         f = float(obj)
         return f if math.isfinite(f) else None
     if isinstance(obj, Mapping):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
+        items = ((str(k), to_jsonable(v, omit_none=omit_none)) for k, v in obj.items())
+        return {k: v for k, v in items if not (omit_none and v is None)}
     if isinstance(obj, (list, tuple, set, frozenset)):
-        return [to_jsonable(v) for v in obj]
+        return [to_jsonable(v, omit_none=omit_none) for v in obj]
     if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
+        return to_jsonable(obj.tolist(), omit_none=omit_none)
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         out: dict[str, Any] = {"type": type(obj).__name__}
         for f in dataclasses.fields(obj):
-            out[f.name] = to_jsonable(getattr(obj, f.name))
+            v = to_jsonable(getattr(obj, f.name), omit_none=omit_none)
+            if not (omit_none and v is None):
+                out[f.name] = v
         return out
     if isinstance(obj, os.PathLike):
         return os.fspath(obj)
@@ -362,19 +362,48 @@ def _system_info(system: Any) -> Any:
 
 
 def _record(result: SimulationResult, provenance: Mapping[str, Any] | None) -> dict[str, Any]:
-    """Everything except the trajectories, as JSON-ready data."""
-    return {
+    """Everything except the trajectories, as JSON-ready data (entries that do not apply are omitted, not null)."""
+    rec = {
         "status": result.status,
         "message": result.message,
         "method": result.method,
-        "summary": to_jsonable(result.summary),
-        "ledger": to_jsonable(result.ledger.as_dict()),
-        "stats": to_jsonable(result.stats),
-        "meta": to_jsonable(result.meta),
-        "system": to_jsonable(_system_info(result.system)),
+        "flags": list(result.flags),
+        "summary": result.summary,
+        "ledger": result.ledger.as_dict(),
+        "stats": result.stats,
+        "meta": result.meta,
+        "system": _system_info(result.system),
         "signals": {k: {"unit": SIGNALS[k][0], "description": SIGNALS[k][1]} for k in result.signals},
-        "provenance": to_jsonable(_provenance(provenance)),
+        "provenance": _provenance(provenance),
     }
+    return to_jsonable(rec, omit_none=True)
+
+
+def result_json(result: SimulationResult, *, provenance: Mapping[str, Any] | None = None,
+                indent: int | None = 2) -> str:
+    """A result's status, message, flags, summary, ledger, statistics, metadata and system as JSON text.
+
+    The same record as the CSV sidecar (:func:`write_result`): SI units in the keys, no trajectories, and no null
+    values - a quantity that does not apply to the run (no contact time for a run without contact, a ledger
+    residual that is not finite) is omitted.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run [-].
+    provenance : mapping, optional
+        Extra provenance merged into ``provenance`` [-].
+    indent : int, optional
+        JSON indentation [characters] (None: one line).
+
+    Returns
+    -------
+    str
+        JSON text [-].
+    """
+    if not isinstance(result, SimulationResult):
+        raise InputError(f"result must be a magspring SimulationResult, got {type(result).__name__}")
+    return json.dumps(_record(result, provenance), indent=indent, allow_nan=False)
 
 
 # ------------------------------------------------------------------------------------------------------------------
@@ -409,6 +438,8 @@ def result_to_dataset(result: SimulationResult, *, provenance: Mapping[str, Any]
     rec = _record(result, provenance)
     attrs: dict[str, Any] = {"title": "magspring simulation result", "status": result.status,
                              "message": result.message, "method": result.method}
+    if result.flags:
+        attrs["flags"] = ", ".join(result.flags)
     for k, v in {**result.summary, **result.ledger.as_dict()}.items():
         if k in attrs:
             continue
@@ -429,7 +460,7 @@ def result_to_dataset(result: SimulationResult, *, provenance: Mapping[str, Any]
 
 
 def write_dataset(ds: Any, path: str | os.PathLike) -> Path:
-    """Write an :class:`xarray.Dataset` to NetCDF-4 atomically (h5netcdf engine; netCDF4 if h5py is missing).
+    """Write an :class:`xarray.Dataset` to NetCDF-4 atomically (h5netcdf engine).
 
     Attributes that NetCDF cannot store (None, dicts, lists, booleans) are converted: None is dropped, booleans
     become 0/1, nested values become JSON text. The dataset itself is not modified.
@@ -498,7 +529,7 @@ def _write_csv(result: SimulationResult, p: Path, provenance: Mapping[str, Any] 
         raise InputError(f"sidecar path {str(side)!r} is a directory; refusing to overwrite it")
     cols = {f"{k} [{SIGNALS.get(k, ('-',))[0]}]": np.asarray(v, dtype=float) for k, v in result.signals.items()}
     df = pd.DataFrame(cols, index=pd.Index(np.asarray(result.time, dtype=float), name="time [s]"))
-    text = json.dumps(_record(result, provenance), indent=2, allow_nan=False) + "\n"
+    text = result_json(result, provenance=provenance) + "\n"
 
     # the CSV is complete in its temporary file before the sidecar moves into place; the CSV follows it, so a
     # failure while writing either leaves neither a partial CSV nor a partial sidecar

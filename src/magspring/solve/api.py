@@ -17,12 +17,13 @@ from magspring.dynamics.packing import (
     pack_system,
 )
 from magspring.errors import InputError
-from magspring.excitation.signals import Excitation, SampledSignal, Sinusoid, WhiteNoise
+from magspring.excitation.signals import Combined, Excitation, SampledSignal, Sinusoid, WhiteNoise
 from magspring.result import SIGNALS, EnergyLedger, SimulationResult
 from magspring.solve import kernels as K
 from magspring.solve.compiled import RawRun, run_dp54, run_rk4
 
-__all__ = ["METHODS", "simulate"]
+__all__ = ["MAX_RUN_WORK", "MAX_STORED_BYTES", "METHODS", "MIN_STEPS_PER_PERIOD", "NEAR_CONTACT_GAP",
+           "check_run_size", "simulate"]
 
 METHODS: tuple[str, ...] = ("auto", "dp54", "rk4", "reference")
 """Integrators: ``auto`` (DP5(4) for smooth inputs, RK4 for sampled ones), ``dp54`` (compiled scipy-RK45
@@ -50,6 +51,7 @@ def simulate(
     max_steps: int = 50_000_000,
     progress: bool = False,
     signals: tuple[str, ...] | list[str] | None = None,
+    near_contact: float = 1e-3,
 ) -> SimulationResult:
     """Simulate ``system`` driven by ``excitation`` for ``duration`` seconds.
 
@@ -89,11 +91,23 @@ def simulate(
     signals : sequence of str, optional
         Names of the signals to store (default: all that apply; see :data:`magspring.result.SIGNALS`) [-]. Storing
         fewer saves memory on long runs; summary metrics are unaffected.
+    near_contact : float, optional
+        Near-contact threshold [m] (default :data:`NEAR_CONTACT_GAP`, 1 mm): a run whose closest approach to a
+        fixed magnet (``summary["gap_margin_m"]``, over the averaging window, on the output samples) is below it
+        gets ``summary["near_contact"] = True``, the flag ``"near-contact"`` in ``result.flags`` and a message
+        that names the distance and the peak magnet force; its status stays ``"ok"``.
 
     Returns
     -------
     SimulationResult
         Status, signals, summary metrics, energy ledger and provenance.
+
+    Raises
+    ------
+    InputError
+        Invalid arguments, or a request too large to carry out (:func:`check_run_size`: more than
+        :data:`MAX_STORED_BYTES` of stored trajectories or :data:`MAX_RUN_WORK` steps + samples; a noise record
+        above :data:`magspring.excitation.signals.MAX_RECORD_SAMPLES`), refused before anything is allocated.
 
     Examples
     --------
@@ -113,6 +127,7 @@ def simulate(
         raise InputError(f"settle ({st} s) must be shorter than the duration ({dur} s)")
     if not isinstance(max_step, (int, float)) or not max_step > 0:
         raise InputError(f"max_step must be > 0 [s], got {max_step!r}")
+    nc = check_nonnegative("near_contact", near_contact, "[m]")
     if not isinstance(excitation, Excitation):
         raise InputError(
             f"excitation must be a magspring excitation (Sinusoid, WhiteNoise, SampledSignal, combine(...)), "
@@ -133,6 +148,27 @@ def simulate(
             f"noise band {excitation.band:g} Hz is above the Nyquist rate of the requested output_rate "
             f"{output_rate:g} Hz; raise output_rate above {2 * excitation.band:g} Hz or lower the band"
         )
+    if isinstance(excitation, WhiteNoise):
+        excitation.samples_for(dur)  # refuses a noise record too large to synthesise, before allocating it
+    sample_dt = _sample_interval(excitation)
+    if method == "auto":
+        method = "dp54" if isinstance(excitation, Sinusoid) else "rk4"
+    f_exc = float(excitation.frequency) if isinstance(excitation, Sinusoid) else 0.0
+    f_n = float(psys.p[K.P_WN]) / (2 * math.pi)
+    f_fast = float(psys.meta.get("fastest_frequency_Hz", f_n))
+    if output_rate is None:
+        if sample_dt is None:
+            output_rate = max(MIN_OUTPUT_RATE, 50.0 * max(f_exc, f_n))
+        else:
+            output_rate = max(1.0 / sample_dt, MIN_OUTPUT_RATE)
+    out_rate = check_positive("output_rate", output_rate, "[Hz]")
+    dt_out = 1.0 / out_rate
+    h = decim = None
+    if method == "rk4":
+        h, decim = _rk4_grid(step, sample_dt, f_exc, f_fast, dt_out)
+        dt_out = h * decim
+    check_run_size(dur, dt_out, method, h=h, f_excitation=_forcing_frequency(excitation), f_fast=f_fast,
+                   sample_dt=sample_dt, store=store, n_signals=K.NOBS if sel is None else int(sel.size))
     pexc = pack_excitation(excitation, dur)
     psys = replace(psys, s0=initial_state(psys, pexc))
     if pexc.duration_limit is not None and dur > pexc.duration_limit * (1 + 1e-9) + 1e-12:
@@ -140,18 +176,6 @@ def simulate(
             f"the excitation record covers {pexc.duration_limit:.6g} s but a duration of {dur:.6g} s was "
             f"requested; shorten the run, or use a longer record (for a road: a longer profile, or a lower speed)"
         )
-    if method == "auto":
-        method = "dp54" if pexc.kind == "sine" else "rk4"
-    f_exc = float(excitation.frequency) if isinstance(excitation, Sinusoid) else 0.0
-    f_n = float(psys.p[K.P_WN]) / (2 * math.pi)
-    f_fast = float(psys.meta.get("fastest_frequency_Hz", f_n))
-    if output_rate is None:
-        if pexc.sample_dt is None:
-            output_rate = max(MIN_OUTPUT_RATE, 50.0 * max(f_exc, f_n))
-        else:
-            output_rate = max(1.0 / pexc.sample_dt, MIN_OUTPUT_RATE)
-    out_rate = check_positive("output_rate", output_rate, "[Hz]")
-    dt_out = 1.0 / out_rate
     if atol is None:
         atol_vec = 1e-3 * rt * psys.scales
     else:
@@ -159,8 +183,6 @@ def simulate(
         if not np.all(np.isfinite(atol_vec)) or np.any(atol_vec <= 0):
             raise InputError(f"atol must be > 0 for every state component ({', '.join(psys.state_names)})")
     if method == "rk4":
-        h, decim = _rk4_grid(step, pexc, f_exc, f_fast, dt_out)
-        dt_out = h * decim
         sos, wk_note = _wk_filter(1.0 / dt_out)
         raw = run_rk4(psys, pexc, dur, h=h, decim=decim, settle=st, store=store, progress=progress, sos=sos,
                       sel=sel)
@@ -180,11 +202,15 @@ def simulate(
                             settle=st, store=store, sos=sos, sel=sel)
         solver_info = {"rtol": rt, "atol": atol_vec.tolist(), "solver": "scipy.integrate.solve_ivp RK45"}
     solver_info["wk_filter"] = wk_note
-    return build_result(system, psys, pexc, raw, method, dur, st, dt_out, solver_info)
+    return build_result(system, psys, pexc, raw, method, dur, st, dt_out, solver_info, near_contact=nc)
 
 
 MIN_OUTPUT_RATE = 256.0
 """Default lowest output rate [Hz]: the ISO 2631 Wk filter is accurate to 0.5 % at 256 Hz."""
+
+NEAR_CONTACT_GAP = 1e-3
+"""Default near-contact threshold [m]: a run that comes closer than this to a fixed magnet (without touching it)
+is flagged ``"near-contact"`` (``summary["near_contact"]``, ``result.flags``, the message)."""
 
 
 def _wk_filter(fs: float) -> tuple[np.ndarray | None, str]:
@@ -198,31 +224,154 @@ def _wk_filter(fs: float) -> tuple[np.ndarray | None, str]:
     return np.asarray(wf.sos), f"ISO 2631-1 Wk, {wf.design} design at {fs:g} Hz, max error {wf.max_error:.2%}"
 
 
-def _rk4_grid(step, pexc: PackedExcitation, f_exc: float, f_fast: float, dt_out: float) -> tuple[float, int]:
+def _rk4_grid(step, sample_dt: float | None, f_exc: float, f_fast: float, dt_out: float) -> tuple[float, int]:
     """RK4 step: the user's, or the input's sample interval subdivided so that h <= 1 / (25 f_fast)
     (omega h <= 0.25 on the fastest mode about the static point: RK4 amplitude error per cycle below 1e-5); for
     sinusoids h = 1 / (100 max(f, f_fast)). Where the spring is stiffer (near the magnets, on an end stop) the
-    kernel subdivides each grid step so that omega h <= 0.25 holds at both of its ends."""
+    kernel subdivides each grid step so that omega h <= 0.25 holds at both of its ends. ``sample_dt`` is the
+    input's sample interval [s] (None for a pure sinusoid)."""
     if step is not None:
         h = check_positive("step", step, "[s]")
-        if pexc.sample_dt is not None:
-            ratio = pexc.sample_dt / h
+        if sample_dt is not None:
+            ratio = sample_dt / h
             if abs(ratio - round(ratio)) > 1e-9 * ratio:
                 raise InputError(
-                    f"the RK4 step {h:g} s must divide the input's sample interval {pexc.sample_dt:g} s"
+                    f"the RK4 step {h:g} s must divide the input's sample interval {sample_dt:g} s"
                 )
-    elif pexc.sample_dt is not None:
-        sub = max(1, math.ceil(pexc.sample_dt * max(25.0 * f_fast, 1.0 / dt_out) - 1e-9))
-        h = float(pexc.sample_dt) / sub
+    elif sample_dt is not None:
+        sub = max(1, math.ceil(sample_dt * max(25.0 * f_fast, 1.0 / dt_out) - 1e-9))
+        h = float(sample_dt) / sub
     else:
         h = 1.0 / (100.0 * max(f_exc, f_fast, 1.0))
     decim = max(1, round(dt_out / h))
     return h, int(decim)
 
 
+def _sample_interval(excitation) -> float | None:
+    """Sample interval [s] of the sampled part of an excitation (None for a pure sinusoid), without packing it."""
+    if isinstance(excitation, WhiteNoise):
+        return 1.0 / excitation.fs
+    if isinstance(excitation, SampledSignal):
+        return float(excitation.dt)
+    if isinstance(excitation, Combined):
+        return float(excitation.sampled.dt)
+    return None
+
+
+def _forcing_frequency(excitation) -> float:
+    """Frequency [Hz] of the harmonic part of an excitation that moves the base (0 if none)."""
+    sine = excitation if isinstance(excitation, Sinusoid) else getattr(excitation, "sine", None)
+    if isinstance(sine, Sinusoid) and sine.accel_amplitude > 0:
+        return float(sine.frequency)
+    return 0.0
+
+
+MAX_STORED_BYTES: float = 4e9
+"""Largest trajectory store a run may allocate [bytes] (4 GB: e.g. 1.7e7 samples of every signal, or 2.5e8
+samples of one). Larger requests are refused by :func:`check_run_size` before anything is allocated; this module
+attribute may be raised deliberately on a machine with the memory."""
+
+MAX_RUN_WORK: float = 1e10
+"""Largest estimated work of one compiled run [integration steps + output samples] (about 3 h at a nominal
+1e6 per second; the scipy ``reference`` method gets 1/50 of it). Larger requests are refused by
+:func:`check_run_size`."""
+
+MIN_STEPS_PER_PERIOD: int = 10
+"""Fewest integration steps per period of the fastest motion [-] that the work estimate of the adaptive methods
+assumes (the DP5(4) engine takes about 35 at the default rtol, so the estimate is a lower bound)."""
+
+_NOMINAL_RATE = {"dp54": 1e6, "rk4": 1e6, "reference": 2e4}  # steps or samples per second, for the message only
+
+
+def check_run_size(duration: float, dt_out: float, method: str, *, h: float | None = None,
+                   f_excitation: float = 0.0, f_fast: float = 0.0, sample_dt: float | None = None,
+                   store: bool = True, n_signals: int = K.NOBS) -> dict[str, float]:
+    """Estimate the memory and work of a run and refuse one that cannot fit in memory or finish in hours.
+
+    Parameters
+    ----------
+    duration : float
+        Simulated time [s].
+    dt_out : float
+        Output (and metric) sample interval [s].
+    method : {"dp54", "rk4", "reference"}
+        Integrator [-].
+    h : float, optional
+        RK4 step [s] (required for ``"rk4"``).
+    f_excitation : float, optional
+        Frequency of the harmonic forcing [Hz] (0: none).
+    f_fast : float, optional
+        Fastest natural frequency of the system [Hz].
+    sample_dt : float, optional
+        Sample interval of a sampled input [s].
+    store : bool, optional
+        Whether the trajectories are kept [-].
+    n_signals : int, optional
+        Stored signals (besides time) [-].
+
+    Returns
+    -------
+    dict
+        ``output_samples`` [-], ``stored_bytes`` [bytes], ``integration_steps`` [-] (RK4: the grid steps;
+        adaptive: ``duration x MIN_STEPS_PER_PERIOD x the fastest frequency``, and at least one step per input
+        sample) and ``work`` (steps + output samples) [-].
+
+    Raises
+    ------
+    InputError
+        When the stored trajectories would exceed :data:`MAX_STORED_BYTES` or the work :data:`MAX_RUN_WORK`; the
+        message gives the samples, bytes and steps requested and the fix (shorter duration, lower output_rate,
+        store=False, fewer signals).
+    """
+    n_out = math.floor(duration / dt_out + 1e-9) + 1 if math.isfinite(duration / dt_out) else math.inf
+    stored = 8.0 * n_out * (n_signals + 1) if store else 0.0
+    if method == "rk4":
+        steps = duration / float(h)
+    else:
+        f = max(f_excitation, f_fast)
+        steps = max(duration * MIN_STEPS_PER_PERIOD * f, duration / sample_dt if sample_dt else 0.0, 1.0)
+    work = steps + n_out
+    limit = MAX_RUN_WORK if method != "reference" else MAX_RUN_WORK / 50
+    est = {"output_samples": float(n_out), "stored_bytes": stored, "integration_steps": float(steps),
+           "work": float(work)}
+    problems = []
+    if work > limit:
+        hours = work / _NOMINAL_RATE.get(method, 1e6) / 3600.0
+        if method == "rk4":
+            how = f"{steps:.3g} RK4 steps of {h:.3g} s"
+        else:
+            how = (f"at least {steps:.3g} integration steps ({MIN_STEPS_PER_PERIOD} per period of the fastest "
+                   f"motion, {max(f_excitation, f_fast):.4g} Hz, over {duration:g} s)")
+        fix = ["shorten the duration (CLI --duration)"]
+        if f_excitation > 0 and f_excitation >= 10.0 * f_fast:
+            fix.append("lower the excitation frequency")
+        if n_out > steps:
+            fix.append("lower output_rate (CLI --output-rate)")
+        problems.append(
+            f"the run needs {how} and {n_out:.3g} output samples, roughly {hours:.3g} h at a nominal "
+            f"{_NOMINAL_RATE.get(method, 1e6):.0e} per second - above the limit of {limit:.3g} steps + samples "
+            f"(magspring.solve.api.MAX_RUN_WORK): {', '.join(fix)}"
+        )
+    if stored > MAX_STORED_BYTES:
+        problems.append(
+            f"storing {n_out:.3g} samples of {n_signals} signals and time (duration {duration:g} s x output rate "
+            f"{1.0 / dt_out:g} Hz) needs {_fmt_bytes(stored)}, above the limit of {_fmt_bytes(MAX_STORED_BYTES)} "
+            f"(magspring.solve.api.MAX_STORED_BYTES): shorten the duration, lower output_rate (CLI --output-rate), "
+            f"store fewer signals (signals=[...]) or pass store=False to keep only the summary metrics"
+        )
+    if problems:
+        raise InputError("refusing a run too large to carry out: " + "; and ".join(problems))
+    return est
+
+
 def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, method: str, duration: float,
-                 settle: float, dt_out: float, solver_info: dict) -> SimulationResult:
-    """Turn raw kernel output into a SimulationResult (summary metrics, ledger, provenance)."""
+                 settle: float, dt_out: float, solver_info: dict, *,
+                 near_contact: float = NEAR_CONTACT_GAP) -> SimulationResult:
+    """Turn raw kernel output into a SimulationResult (summary metrics, ledger, provenance).
+
+    Summary keys that do not apply to a run (no contact: no ``contact_time_s``; no Wk filter: no ``a_w_m_s2``;
+    a non-finite ledger residual...) are omitted, never None, so JSON output has no null values.
+    """
     from magspring import __version__
 
     info = raw.info
@@ -238,6 +387,21 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     summary.update({"status": status, "duration_s": t_end,
                     "ledger_residual_rel": res_rel if math.isfinite(res_rel) else None})
     msg = _message(status, info, t_end, duration)
+    flags: list[str] = []
+    margin = summary.get("gap_margin_m")
+    if margin is not None:
+        near = status == "contact" or bool(margin < near_contact)
+        summary["near_contact"] = near
+        summary["near_contact_threshold_m"] = float(near_contact)
+        if near and status != "contact":
+            flags.append("near-contact")
+            side = "bottom" if summary["min_gap_m"] <= float(psys.p[K.P_L]) - summary["max_gap_m"] else "top"
+            summary["near_contact_side"] = side
+            fpk = summary.get("peak_magnetic_force_N")
+            force = f" (peak magnet force {_fmt_force(fpk)})" if fpk is not None else ""
+            msg += (f"; came within {margin * 1e3:.3g} mm of contact with the {side} magnet{force} - below the "
+                    f"near-contact threshold of {near_contact * 1e3:g} mm")
+    summary = {k: v for k, v in summary.items() if not _missing(v)}
     signals = {_NAMES[j]: raw.obs[c] for c, j in enumerate(raw.sel)} if raw.time.size else {}  # rows: no copy
     if signals:
         signals = {k: v for k, v in signals.items() if _relevant(k, psys)}
@@ -247,7 +411,26 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     meta = {"magspring_version": __version__, "method": method, **psys.meta, **pexc.meta,
             "settle_s": settle, "requested_duration_s": duration}
     return SimulationResult(status=status, message=msg, time=raw.time, signals=signals, summary=summary,
-                            ledger=ledger, system=system, method=method, stats=stats, meta=meta)
+                            ledger=ledger, system=system, method=method, stats=stats, meta=meta,
+                            flags=tuple(flags))
+
+
+def _missing(v: Any) -> bool:
+    """A summary value that does not apply: None or a non-finite float."""
+    if v is None:
+        return True
+    return isinstance(v, (float, np.floating)) and not math.isfinite(float(v))
+
+
+def _fmt_bytes(n: float) -> str:
+    for unit, scale in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6)):
+        if n >= scale:
+            return f"{n / scale:.3g} {unit}"
+    return f"{n:.3g} bytes"
+
+
+def _fmt_force(f: float) -> str:
+    return f"{f / 1e3:.3g} kN" if abs(f) >= 1e3 else f"{f:.3g} N"
 
 
 def _relevant(name: str, psys: PackedSystem) -> bool:
@@ -351,6 +534,11 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
         y0 = psys.y0
         out["max_travel_m"] = float(max(acc[3, gi] - y0, y0 - acc[4, gi]))
         out["gap_margin_m"] = float(min(acc[4, gi], p[K.P_L] - acc[3, gi]))
+        # the net spring force is monotonic in the gap, so its largest magnitude is at one of the extreme gaps
+        fpk = [abs(float(K.spring_force(g, p, psys.tab)[0])) for g in (float(acc[4, gi]), float(acc[3, gi]))
+               if 0.0 < g < p[K.P_L]]
+        if fpk and all(math.isfinite(f) for f in fpk):
+            out["peak_magnetic_force_N"] = max(fpk)
         if two:
             ti = _NAMES.index("tyre_force")
             out["rms_dynamic_tyre_force_N"] = float(rms[ti])

@@ -26,10 +26,20 @@ from magspring.dynamics.packing import (
     pack_system,
 )
 from magspring.errors import InputError
-from magspring.excitation.signals import Sinusoid
+from magspring.excitation.signals import Sinusoid, WhiteNoise
 from magspring.result import SimulationResult
 from magspring.solve import kernels as K
-from magspring.solve.api import METHODS, MIN_OUTPUT_RATE, _rk4_grid, _wk_filter, build_result
+from magspring.solve.api import (
+    METHODS,
+    MIN_OUTPUT_RATE,
+    NEAR_CONTACT_GAP,
+    _forcing_frequency,
+    _rk4_grid,
+    _sample_interval,
+    _wk_filter,
+    build_result,
+    check_run_size,
+)
 from magspring.solve.compiled import RawRun, weighting_rows
 
 __all__ = ["BatchPoint", "run_batch"]
@@ -76,14 +86,10 @@ def _prepare(pt: BatchPoint, duration: float, method: str, rtol: float, output_r
         psys = pack_system(pt.system)
         if key is not None:
             cache[key] = psys
-    pexc = pack_excitation(pt.excitation, duration)
-    psys = replace(psys, s0=initial_state(psys, pexc))
-    if pexc.duration_limit is not None and duration > pexc.duration_limit * (1 + 1e-9) + 1e-12:
-        raise InputError(
-            f"an excitation record covers {pexc.duration_limit:.6g} s but the batch duration is {duration:.6g} s; "
-            f"shorten the duration or give a longer record (a longer road, or a lower speed)"
-        )
-    m = method if method != "auto" else ("dp54" if pexc.kind == "sine" else "rk4")
+    if isinstance(pt.excitation, WhiteNoise):
+        pt.excitation.samples_for(duration)  # refuses a noise record too large to synthesise, before allocating
+    sample_dt = _sample_interval(pt.excitation)
+    m = method if method != "auto" else ("dp54" if isinstance(pt.excitation, Sinusoid) else "rk4")
     if m == "reference":
         raise InputError("method='reference' is not available in batches; use simulate(..., method='reference')")
     f_exc = float(pt.excitation.frequency) if isinstance(pt.excitation, Sinusoid) else 0.0
@@ -91,13 +97,22 @@ def _prepare(pt: BatchPoint, duration: float, method: str, rtol: float, output_r
     f_fast = float(psys.meta.get("fastest_frequency_Hz", f_n))
     rate = output_rate
     if rate is None:
-        rate = max(MIN_OUTPUT_RATE, 50.0 * max(f_exc, f_n)) if pexc.sample_dt is None else max(
-            1.0 / pexc.sample_dt, MIN_OUTPUT_RATE)
+        rate = max(MIN_OUTPUT_RATE, 50.0 * max(f_exc, f_n)) if sample_dt is None else max(
+            1.0 / sample_dt, MIN_OUTPUT_RATE)
     dt_out = 1.0 / rate
     h, decim = 0.0, 1
     if m == "rk4":
-        h, decim = _rk4_grid(None, pexc, f_exc, f_fast, dt_out)
+        h, decim = _rk4_grid(None, sample_dt, f_exc, f_fast, dt_out)
         dt_out = h * decim
+    check_run_size(duration, dt_out, m, h=h if m == "rk4" else None, f_excitation=_forcing_frequency(pt.excitation),
+                   f_fast=f_fast, sample_dt=sample_dt, store=False)
+    pexc = pack_excitation(pt.excitation, duration)
+    psys = replace(psys, s0=initial_state(psys, pexc))
+    if pexc.duration_limit is not None and duration > pexc.duration_limit * (1 + 1e-9) + 1e-12:
+        raise InputError(
+            f"an excitation record covers {pexc.duration_limit:.6g} s but the batch duration is {duration:.6g} s; "
+            f"shorten the duration or give a longer record (a longer road, or a lower speed)"
+        )
     sos, note = _wk_filter(1.0 / dt_out)
     return _Prepared(psys, pexc, m, h, decim, dt_out, sos, note, atol_scale * rtol * psys.scales)
 
@@ -173,6 +188,7 @@ def run_batch(
     workers: int | None = None,
     chunk_size: int | None = None,
     on_chunk: Callable[[int, int], None] | None = None,
+    near_contact: float = NEAR_CONTACT_GAP,
 ) -> list[SimulationResult]:
     """Simulate many points; return one trajectory-free :class:`SimulationResult` per point, in order.
 
@@ -200,6 +216,8 @@ def run_batch(
         Points per compiled call (default: enough for several chunks per worker) [-].
     on_chunk : callable, optional
         Called as ``on_chunk(done, total)`` after each chunk (progress bars) [-].
+    near_contact : float, optional
+        Near-contact threshold [m] (as :func:`magspring.simulate`; default 1 mm).
 
     Returns
     -------
@@ -212,6 +230,7 @@ def run_batch(
     st = check_nonnegative("settle", settle, "[s]")
     if st >= dur:
         raise InputError(f"settle ({st} s) must be shorter than the duration ({dur} s)")
+    nc = check_nonnegative("near_contact", near_contact, "[m]")
     pts = [p if isinstance(p, BatchPoint) else BatchPoint(*p) for p in points]
     if not pts:
         return []
@@ -251,5 +270,6 @@ def run_batch(
             info.update({"step_s": pr.h, "output_decimation": pr.decim})
         else:
             info.update({"rtol": rt})
-        out.append(build_result(p.system, pr.psys, pr.pexc, raw, pr.method, dur, st, pr.dt_out, info))
+        out.append(build_result(p.system, pr.psys, pr.pexc, raw, pr.method, dur, st, pr.dt_out, info,
+                                near_contact=nc))
     return out

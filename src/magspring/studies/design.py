@@ -961,10 +961,11 @@ class DesignResult:
         for v, ex in zip(self.road["speeds_m_per_s"], excs, strict=True):
             r = simulate(self.car, ex, self.road["duration_s"], settle=self.road["settle_s"], store=False)
             s = r.summary
-            rows.append({"speed_m_per_s": v, "status": r.status, "mean_load_power_W": _num(s["mean_load_power_W"]),
-                         "mean_electrical_power_W": _num(s["mean_electrical_power_W"]),
-                         "a_w_m_s2": _num(s.get("a_w_m_s2")), "tyre_load_ratio_rms": _num(s["tyre_load_ratio_rms"]),
-                         "gap_margin_m": _num(s["gap_margin_m"]), "tyre_liftoff_samples": s["tyre_liftoff_samples"],
+            rows.append({"speed_m_per_s": v, "status": r.status, "mean_load_power_W": _num(s.get("mean_load_power_W")),
+                         "mean_electrical_power_W": _num(s.get("mean_electrical_power_W")),
+                         "a_w_m_s2": _num(s.get("a_w_m_s2")), "tyre_load_ratio_rms": _num(s.get("tyre_load_ratio_rms")),
+                         "gap_margin_m": _num(s.get("gap_margin_m")),
+                         "tyre_liftoff_samples": s.get("tyre_liftoff_samples", 0),
                          "bump_stop_first_s": s.get("bump_stop_first_s")})
         df = pd.DataFrame(rows)
         w = np.asarray(self.road["weights"])

@@ -374,11 +374,11 @@ def fig7_white_noise(*, duration: float = 500.0, seed: int = 1, zoom: tuple[floa
                                           "average recoverable power")
     data["peak_recoverable_power"] = _var([float(np.max(recp[m])) for m in models], ("model",), "W",
                                           "peak recoverable power")
-    data["mean_electrical_power"] = _var([_num(r.summary["mean_electrical_power_W"]) for r in runs.values()],
+    data["mean_electrical_power"] = _var([_num(r.summary.get("mean_electrical_power_W")) for r in runs.values()],
                                          ("model",), "W", "mean electrical dissipation")
-    data["peak_electrical_power"] = _var([_num(r.summary["peak_electrical_power_W"]) for r in runs.values()],
+    data["peak_electrical_power"] = _var([_num(r.summary.get("peak_electrical_power_W")) for r in runs.values()],
                                          ("model",), "W", "peak electrical dissipation")
-    data["mean_dissipated_power"] = _var([_num(r.summary["mean_dissipated_power_W"]) for r in runs.values()],
+    data["mean_dissipated_power"] = _var([_num(r.summary.get("mean_dissipated_power_W")) for r in runs.values()],
                                          ("model",), "W", "mean total dissipation")
     g0 = 9.8e-4 * G * G
     tb = 0.5 * (t[edges[:-1]] + t[np.minimum(edges[1:], t.size - 1)])
