@@ -19,7 +19,7 @@ SINE = ["simulate", "--excitation", "sine", "--frequency", "10", "--amplitude", 
 POWER_KEYS = [f"{s}_{d}" for d in ("electrical_power_W", "eq11_power_W", "eq13_power_gap_W",
                                    "eq13_power_deviation_W") for s in ("mean", "peak")]
 ACCEL_KEYS = [f"{s}_{d}_acceleration_m_s2" for d in ("relative", "body") for s in ("mean", "mean_abs", "rms")]
-REQUIRED = ["status", "message", "contact_time_s", "contact_speed_m_per_s", *POWER_KEYS, *ACCEL_KEYS,
+REQUIRED = ["status", "message", "flags", *POWER_KEYS, *ACCEL_KEYS,
             "mean_dissipated_power_W", "mean_recoverable_power_W", "ledger_residual_rel", "paper_comfort_band",
             "paper_comfort_bands", "iso_comfort_band", "iso_comfort_bands", "a_w_m_s2"]
 
@@ -39,8 +39,8 @@ def _err(capsys) -> str:
 
 def _agree(rep: dict, summary: dict) -> None:
     for k, v in summary.items():
-        if isinstance(v, float) and not np.isfinite(v):
-            assert rep[k] is None, k
+        if v is None or (isinstance(v, float) and not np.isfinite(v)):
+            assert k not in rep, k
         else:
             assert rep[k] == v, k
 
@@ -54,7 +54,8 @@ def test_sine_json_equals_the_api(capsys):
     _agree(rep, res.summary)
     assert rep["status"] == res.status == "ok" and rep["message"] == res.message
     assert rep["method"] == "dp54" and rep["system_kind"] == "physical"
-    assert rep["contact_time_s"] is None
+    assert "contact_time_s" not in rep and "contact_speed_m_per_s" not in rep  # no contact: omitted, not null
+    assert None not in rep.values()
     from magspring.metrics.comfort import comfort_band, paper_comfort_band
 
     assert rep["paper_comfort_band"] == paper_comfort_band(res.summary["mean_abs_relative_acceleration_m_s2"]).primary
@@ -184,7 +185,7 @@ def test_interrupted_write_leaves_no_file(tmp_path, capsys, monkeypatch):
         (["--excitation", "noise", "--psd", "-1g2/Hz", "--band", "100", "--seed", "1"], ["--psd", "> 0"]),
         (["--excitation", "noise", "--psd", "0.01", "--band", "2000", "--seed", "1", "--output-rate", "1000"],
          ["--band", "Nyquist", "--output-rate"]),
-        (["--excitation", "noise", "--psd", "0.01", "--band", "100"], ["--seed", "required"]),
+        (["--excitation", "noise", "--band", "100"], ["psd", "required"]),
         (["--excitation", "noise", "--psd", "0.01", "--band", "100", "--seed", "1", "--frequency", "3"],
          ["--frequency", "sine"]),
         (["--frequency", "10", "--amplitude", "10", "--out", "run.h5"], ["--out", ".nc", ".csv"]),

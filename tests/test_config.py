@@ -215,7 +215,8 @@ def test_unknown_keys_are_named(data, words):
         ({"excitation": {"kind": "noise", "psd": "-1 g2/Hz", "band": 100, "seed": 1}}, ["psd", "> 0"]),
         ({"excitation": {"kind": "noise", "psd": 1, "band": "2000Hz", "seed": 1}, "run": {"output_rate": 1000}},
          ["band", "Nyquist", "output_rate", "4000"]),
-        ({"excitation": {"kind": "noise", "psd": 1, "band": 100}}, ["seed", "required"]),
+        ({"excitation": {"kind": "noise", "band": 100}}, ["psd", "required"]),
+        ({"excitation": {"kind": "noise", "psd": 1, "band": 100, "seed": -2}}, ["seed", ">= 0"]),
         ({"excitation": SINE, "run": {"method": "rk45"}}, ["[run] method", "'rk45'", "dp54", "reference"]),
         ({"excitation": {**SINE, "kind": "square"}}, ["[excitation] kind", "'square'", "sine", "noise", "road"]),
         ({"system": {"kind": "2dof"}, "excitation": SINE}, ["[system] kind", "quarter-car"]),
@@ -260,3 +261,14 @@ def test_merge_and_labels():
     with pytest.raises(ConfigError, match=r"^--frequency must be > 0"):
         build_config(merge_config(base, {"excitation": {"frequency": -1}}),
                      labels={("excitation", "frequency"): "--frequency"})
+
+
+def test_seed_defaults_to_one_for_noise_and_synthetic_roads():
+    """Issue 14: a seed is never required; the default is 1, the same road/noise as seed=1 given explicitly."""
+    noise = build_config({"excitation": {"kind": "noise", "psd": 1e-3, "band": 100}})
+    assert noise.excitation.seed == 1
+    a = build_config({"system": {"kind": "quarter-car"},
+                      "excitation": {"kind": "road", "iso": "C", "length": "200m", "speed": "72km/h"}})
+    b = build_config({"system": {"kind": "quarter-car"},
+                      "excitation": {"kind": "road", "iso": "C", "length": "200m", "speed": "72km/h", "seed": 1}})
+    np.testing.assert_array_equal(a.road.elevation, b.road.elevation)

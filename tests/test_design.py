@@ -309,17 +309,22 @@ def test_design_bounds_validate():
 def test_parse_speeds():
     from magspring.cli.design import parse_speeds
 
-    v, w = parse_speeds("30:130")
+    v, w = parse_speeds("30km/h:130km/h")
     assert np.round(v * 3.6, 9).tolist() == [30, 80, 130] and np.allclose(w, 1 / 3)
-    v, w = parse_speeds("30:60,100:130", "0.6,0.4")
+    v, w = parse_speeds("30km/h:60km/h,100km/h:130km/h", "0.6,0.4")
     assert np.round(v * 3.6, 9).tolist() == [30, 60, 100, 130] and np.allclose(w, [0.3, 0.3, 0.2, 0.2])
-    v, _ = parse_speeds("30:130:25")
+    v, _ = parse_speeds("30km/h:130km/h:25km/h")
     assert np.round(v * 3.6, 9).tolist() == [30, 55, 80, 105, 130]
-    v, _ = parse_speeds("50,100km/h")
+    v, _ = parse_speeds("50km/h,100km/h")
     assert np.round(v * 3.6, 9).tolist() == [50, 100]
-    v, _ = parse_speeds("10:30m/s")  # the 50 km/h spacing rule holds in any unit
+    v, _ = parse_speeds("10:30")  # bare numbers are m/s, as everywhere; the 50 km/h spacing rule holds in any unit
     assert np.round(v, 9).tolist() == [10, 20, 30]
-    for bad, match in (("", "speed list"), ("130:30", "increasing"), ("a:b", "number"), ("30:60", None),
+    v, _ = parse_speeds("10m/s:30m/s")
+    assert np.round(v, 9).tolist() == [10, 20, 30]
+    # the old km/h reading of bare numbers is refused with the fix, not silently taken as m/s
+    with pytest.raises(InputError, match=r"did you mean 130km/h"):
+        parse_speeds("30:130")
+    for bad, match in (("", "speed list"), ("30:10", "increasing"), ("a:b", "number"), ("8:16", None),
                        ("0,50", "> 0"), ("1:2:3:4", "too many")):
         if match is None:
             with pytest.raises(InputError, match="one value per"):
@@ -351,8 +356,8 @@ def test_cli_design_json_and_files(capsys, tmp_path):
     import xarray as xr
 
     out = tmp_path / "d"
-    args = ["design", "--mass", "400", "--road", "C", "--speeds", "50,100", "--duration", "5s", "--maxiter", "2",
-            "--popsize", "3", "--seed", "3", "--out", str(out), "--json"]
+    args = ["design", "--mass", "400", "--road", "C", "--speeds", "50km/h,100km/h", "--duration", "5s",
+            "--maxiter", "2", "--popsize", "3", "--seed", "3", "--out", str(out), "--json"]
     assert main(args) == 0
     rep = json.loads(capsys.readouterr().out)
     for k in ("params", "mean_electrical_power_W", "mean_load_power_W", "road_bound_W", "a_w_m_s2", "constraints"):
@@ -377,11 +382,11 @@ def test_cli_design_json_and_files(capsys, tmp_path):
 
 
 def test_cli_design_infeasible_and_bad_input(capsys, tmp_path):
-    args = ["design", "--mass", "400", "--speeds", "50,100", "--duration", "5s", "--maxiter", "2", "--popsize", "3",
-            "--seed", "3", "--max-aw", "0.315"]
+    args = ["design", "--mass", "400", "--speeds", "50km/h,100km/h", "--duration", "5s", "--maxiter", "2",
+            "--popsize", "3", "--seed", "3", "--max-aw", "0.315"]
     assert main(args) == 3
     assert "binding: a_w <= 0.315" in _err(capsys)
-    assert main(["design", "--mass", "400", "--speeds", "100:50"]) == 2
+    assert main(["design", "--mass", "400", "--speeds", "100km/h:50km/h"]) == 2
     assert "increasing" in _err(capsys)
     assert main(["design", "--mass", "400", "--road", "nonexistent.csv", "--speeds", "50"]) == 2
     assert "neither an ISO 8608 class" in _err(capsys)
@@ -394,7 +399,7 @@ def test_cli_design_infeasible_and_bad_input(capsys, tmp_path):
     # options are checked in every mode
     assert main(["design", "--mass", "400", "--feasibility", "--max-aw", "-1"]) == 2
     assert "--max-aw must be > 0" in _err(capsys)
-    assert main(["design", "--mass", "400", "--feasibility", "--speeds", "0:130"]) == 2
+    assert main(["design", "--mass", "400", "--feasibility", "--speeds", "0:130km/h"]) == 2
     _err(capsys)
     # --json on an infeasible request: one JSON object that says so on stdout, the one-line error, exit 3
     assert main([*args, "--json"]) == 3

@@ -45,7 +45,10 @@ def test_bare_numbers_are_si(kind):
     assert parse_quantity(3, kind) == 3.0
     assert parse_quantity(0.5, kind) == 0.5
     assert parse_quantity(".5", kind) == 0.5
-    assert parse_quantity("1e3", kind) == 1000.0
+    if kind == "speed":  # a bare speed above 70 m/s is refused ("did you mean km/h?"): tests/test_cli_inputs.py
+        assert parse_quantity("5e1", kind) == 50.0
+    else:
+        assert parse_quantity("1e3", kind) == 1000.0
 
 
 def test_case_insensitive_examples():

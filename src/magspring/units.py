@@ -12,7 +12,7 @@ import re
 
 from magspring.errors import InputError
 
-__all__ = ["UNITS", "parse_quantity"]
+__all__ = ["MAX_BARE_SPEED", "UNITS", "parse_quantity", "parse_speed_list"]
 
 _G0 = 9.80665
 
@@ -30,6 +30,11 @@ UNITS: dict[str, dict[str, float]] = {
     "stiffness": {"n/m": 1.0, "kn/m": 1e3, "n/mm": 1e3},
     "power": {"w": 1.0, "kw": 1e3},
 }
+
+MAX_BARE_SPEED = 70.0
+"""Largest bare (unit-less, hence SI) speed accepted [m/s]: 70 m/s = 252 km/h. A bare ``100`` is refused with
+"did you mean 100km/h?": road vehicles in this toolkit's scope do not drive at 100 m/s, and the CLI's rule is that a
+bare number is SI everywhere."""
 
 _NUM = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
 
@@ -71,6 +76,11 @@ def parse_quantity(text: str | float | int, kind: str) -> float:
     if not math.isfinite(value):
         raise InputError(f"{kind} must be finite, got {text!r}")
     if unit == "":
+        if kind == "speed" and abs(value) > MAX_BARE_SPEED:
+            raise InputError(
+                f"speed {text!r} has no unit, so it is {value:g} m/s = {value * 3.6:g} km/h; did you mean "
+                f"{value:g}km/h? A bare number is SI (m/s) everywhere: write '{value:g}km/h' or '{value:g}m/s'"
+            )
         return value
     table = UNITS[kind]
     if unit not in table:
@@ -89,3 +99,65 @@ def _example(kind: str) -> str:
         "frequency": "10Hz",
         "acceleration": "10m/s2",
     }.get(kind, "1.0")
+
+
+def parse_speed_list(spec: str, *, what: str = "--speeds", spacing: float = 50 / 3.6) -> list[list[float]]:
+    """Speed groups [m/s] from ``a``, ``a:b`` or ``a:b:step`` groups joined by commas.
+
+    Every value follows :func:`parse_quantity` for speeds: a bare number is m/s (and refused above
+    :data:`MAX_BARE_SPEED`), a unit may follow each value (``30km/h:130km/h:25km/h``). A range ``a:b`` is sampled
+    evenly, ends included, at most ``spacing`` apart; ``a:b:step`` runs from a in steps of step, b included.
+
+    Parameters
+    ----------
+    spec : str
+        The speed list, e.g. ``"30km/h:130km/h"``, ``"8.3:36.1"``, ``"30km/h:60km/h,100km/h:130km/h"`` [-].
+    what : str, optional
+        Name of the option or field, for the error messages [-].
+    spacing : float, optional
+        Largest spacing of the speeds sampled from a range ``a:b`` [m/s] (default 50 km/h).
+
+    Returns
+    -------
+    list of list of float
+        One list of speeds [m/s] per comma-separated group, each increasing.
+
+    Examples
+    --------
+    >>> [[round(v * 3.6) for v in g] for g in parse_speed_list("30km/h:130km/h")]
+    [[30, 80, 130]]
+    """
+    if not isinstance(spec, str) or not spec.strip():
+        raise InputError(f"{what} must be a speed list such as 30km/h:130km/h, 30km/h:60km/h,100km/h:130km/h or "
+                         f"50km/h,100km/h (a bare number is m/s)")
+    if not spacing > 0:
+        raise InputError(f"spacing must be > 0 [m/s], got {spacing!r}")
+    groups: list[list[float]] = []
+    for part in spec.replace(" ", "").split(","):
+        if not part:
+            raise InputError(f"empty group in {what} {spec!r}; write e.g. 30km/h:60km/h,100km/h:130km/h")
+        fields = part.split(":")
+        if len(fields) > 3:
+            raise InputError(f"{what} group {part!r} has too many ':'; use a, a:b or a:b:step")
+        nums = [parse_quantity(f, "speed") for f in fields]
+        if any(not v > 0 for v in nums):
+            raise InputError(f"{what} values must be > 0, got {part!r}")
+        if len(nums) == 1:
+            groups.append([nums[0]])
+            continue
+        a, b = nums[0], nums[1]
+        if not a < b:
+            raise InputError(f"{what} range {part!r} must be increasing (a < b)")
+        if len(nums) == 3:
+            step = nums[2]
+            n = math.floor((b - a) / step + 1e-9)
+            if n > 10_000:
+                raise InputError(f"{what} range {part!r} gives {n + 1} speeds; use a larger step")
+            vals = [a + i * step for i in range(n + 1)]
+            if b - vals[-1] > 1e-9 * b:
+                vals.append(b)
+        else:
+            n = max(1, math.ceil((b - a) / spacing - 1e-9))
+            vals = [a + (b - a) * i / n for i in range(n + 1)]
+        groups.append(vals)
+    return groups

@@ -37,6 +37,22 @@ _ABORT = _typer_classes("Abort")
 _EXIT = _typer_classes("Exit")
 _CLICK = _typer_classes("ClickException")
 
+def _version(value: bool) -> None:
+    if value:
+        from magspring import __version__
+
+        print(f"magspring {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True,
+                                 help="print the version and exit"),
+) -> None:
+    """Magnetic-spring suspensions with energy recovery: the paper's model as printed and the physical model."""
+
+
 EXIT_INPUT = 2
 EXIT_PHYSICS = 3
 EXIT_SOLVER = 4

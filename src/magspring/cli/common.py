@@ -11,11 +11,70 @@ import numpy as np
 from rich.console import Console
 from rich.table import Table
 
+from magspring.errors import InputError
 from magspring.units import parse_quantity
 
 # a terminal gets its own width; pipes and files (logs, CI) get a width that fits the wide comparison tables
 # markup is off: units such as "[m/s^2]" are text, not rich style tags
 console = Console(highlight=False, soft_wrap=True, markup=False, width=None if sys.stdout.isatty() else 180)
+
+
+def refuse_overwriting_input(target: str | None, option: str, inputs: dict[str, str | None]) -> None:
+    """Refuse an output path that names one of the command's input files (it would be overwritten).
+
+    Parameters
+    ----------
+    target : str, optional
+        The output path given (None: nothing to check) [-].
+    option : str
+        Its option name, e.g. ``--out`` [-].
+    inputs : dict
+        Option name (or argument name) -> input path given (None entries are skipped) [-].
+    """
+    if target is None:
+        return
+    import os
+    from pathlib import Path
+
+    t = Path(target).expanduser()
+    for name, src in inputs.items():
+        if src is None:
+            continue
+        s = Path(src).expanduser()
+        same = t.resolve() == s.resolve()
+        if not same and t.exists() and s.exists():
+            try:
+                same = os.path.samefile(t, s)
+            except OSError:
+                same = False
+        if same:
+            raise InputError(f"{option} {str(target)!r} is the input file given as {name}; writing there would "
+                             f"overwrite your input: choose another output path")
+
+
+def resolve_road_profile(arg: str, option: str = "--road") -> str:
+    """The elevation-profile file meant by a ``--road`` argument: a path, or a bundled road's name.
+
+    Parameters
+    ----------
+    arg : str
+        A file path or a bundled road name (``magspring info`` lists them) [-].
+    option : str, optional
+        The option name, for the error message [-].
+
+    Returns
+    -------
+    str
+        The path of the profile file (CSV/TXT or .crg).
+    """
+    from magspring.io.roads import resolve_road, road_file_kind
+
+    path = resolve_road(arg)
+    if path.is_file() and road_file_kind(path) == "iri_table":
+        raise InputError(f"{option} {arg!r} is an IRI table (roughness per segment), not an elevation profile; "
+                         f"inspect it with 'magspring road {arg}', or give a profile (station, elevation), e.g. "
+                         f"{option} sorel")
+    return str(path)
 
 
 def q(text: str | None, kind: str) -> float | None:

@@ -9,7 +9,7 @@ import typer
 from rich.table import Table
 
 from magspring.cli.app import app
-from magspring.cli.common import console, print_json, q
+from magspring.cli.common import console, print_json, q, resolve_road_profile
 from magspring.errors import InputError
 from magspring.studies.compare import BASELINES, compare
 
@@ -23,17 +23,17 @@ def _road(road: str | None, iso: str | None, length: float, seed: int, dx: float
         raise InputError("give exactly one of --road FILE or --iso CLASS (A-H)")
     if road is not None:
         kw = {"elevation_unit": elevation_unit} if elevation_unit else {}
-        return roads.read_profile(road, **kw)
+        return roads.read_profile(resolve_road_profile(road), **kw)
     return roads.iso8608_profile(iso.strip().upper(), length=length, dx=dx, seed=seed)
 
 
 @app.command("compare")
 def compare_cmd(
     speed: Annotated[str, typer.Option(help="vehicle speed, e.g. 100km/h or 27.8m/s")],
-    road: Annotated[Optional[str], typer.Option(help="road profile file (CSV/TXT: station, elevation)")] = None,  # noqa: UP045
+    road: Annotated[Optional[str], typer.Option(help="road profile file (CSV/TXT: station, elevation) or a bundled road name (magspring info)")] = None,  # noqa: UP045, E501
     iso: Annotated[Optional[str], typer.Option(help="synthetic ISO 8608 road class A-H")] = None,  # noqa: UP045
     length: Annotated[Optional[str], typer.Option(help="length of a synthetic road, e.g. 2km (default: 2 km, or longer to cover --duration)")] = None,  # noqa: UP045, E501
-    seed: Annotated[int, typer.Option(help="seed of a synthetic road")] = 1,
+    seed: Annotated[int, typer.Option(help="seed of a synthetic road (default 1)")] = 1,
     elevation_unit: Annotated[Optional[str], typer.Option(help="elevation unit of --road (m or mm)")] = None,  # noqa: UP045
     duration: Annotated[Optional[str], typer.Option(help="simulated time, e.g. 60s (default: the whole road)")] = None,  # noqa: UP045
     preset: Annotated[str, typer.Option(help="quarter-car preset")] = "medium-car",
@@ -64,13 +64,17 @@ def compare_cmd(
     car = QuarterCar.from_preset(preset)
     df = compare(car, prof, speed=v, unit="m/s", duration=dur, baselines=names)
     if json_out:
-        rows = {k: {c: (None if isinstance(x, float) and not math.isfinite(x) else x) for c, x in r.items()}
+        # a quantity that does not apply to a suspension (no coil: no load power) is left out, never null
+        rows = {k: {c: x for c, x in r.items() if x is not None and not (isinstance(x, float) and not math.isfinite(x))}
                 for k, r in df.to_dict(orient="index").items()}
-        print_json({"speed_m_per_s": v, "road_bound_W": df.attrs["road_bound_W"], "gd0_m3": df.attrs["gd0_m3"],
-                    "gd0_source": df.attrs["gd0_source"], "tyre_stiffness_N_per_m": car.tyre_stiffness,
-                    "duration_s": df.attrs["duration_s"], "suspensions": rows})
+        seed_kw = {"seed": seed} if road is None else {}
+        print_json({"speed_m_per_s": v, **seed_kw, "road_bound_W": df.attrs["road_bound_W"],
+                    "gd0_m3": df.attrs["gd0_m3"], "gd0_source": df.attrs["gd0_source"],
+                    "tyre_stiffness_N_per_m": car.tyre_stiffness, "duration_s": df.attrs["duration_s"],
+                    "suspensions": rows})
         return
-    t = Table(title=(f"{prof.name} at {v * 3.6:.4g} km/h, {df.attrs['duration_s']:.4g} s - road bound "
+    seed_txt = f" (synthetic, seed {seed})" if road is None else ""
+    t = Table(title=(f"{prof.name}{seed_txt} at {v * 3.6:.4g} km/h, {df.attrs['duration_s']:.4g} s - road bound "
                     f"{df.attrs['road_bound_W']:.4g} W (Gd(n0) = {df.attrs['gd0_m3']:.3g} m^3, "
                     f"{df.attrs['gd0_source']})"))
     cols = [("status", "status", "{}"), ("load power [W]", "mean_load_power_W", "{:.4g}"),

@@ -2,13 +2,16 @@
 
 Examples::
 
-    magspring design --mass 400 --road C --speeds 30:130
-    magspring design --mass 400 --road C --speeds 30:60,100:130 --weights 0.7,0.3 --max-aw 1.4 --out design/
+    magspring design --mass 400 --road C --speeds 30km/h:130km/h
+    magspring design --mass 400 --road C --speeds 30km/h:60km/h,100km/h:130km/h --weights 0.7,0.3 \
+        --max-aw 1.4 --out design/
     magspring design --mass 400 --frequency 1.5 --max-radius 0.15 --feasibility      # sizing only
-    magspring design --mass 400 --road profile.csv --speeds 50,80 --json
+    magspring design --mass 400 --road profile.csv --speeds 50km/h,80km/h --json
 
-Speeds are in km/h: ``30:130`` is a range sampled at its ends and evenly in between, no more than 50 km/h apart
-(30, 80, 130); ``30:130:25`` gives the step; ``30:60,100:130`` joins groups; ``50,100`` lists speeds. ``--weights``
+Speeds carry their unit (a bare number is m/s, as everywhere in the CLI; a bare speed above 70 m/s is refused):
+``30km/h:130km/h`` is a range sampled at its ends and evenly in between, no more than 50 km/h apart (30, 80, 130);
+``30km/h:130km/h:25km/h`` gives the step; ``30km/h:60km/h,100km/h:130km/h`` joins groups; ``50km/h,100km/h`` lists
+speeds. The speeds to be run are printed before the search starts. ``--weights``
 gives each comma-separated group's share of driving time (split evenly inside a range; default: every speed the
 same). The best design, its metrics and margins print as tables (or one JSON object with ``--json``); ``--out DIR``
 writes ``design.json``, ``design.nc``, ``pareto.csv``, ``evaluations.csv``, ``per_speed.csv``, ``baselines.csv`` and
@@ -19,7 +22,6 @@ constraint (the files are still written).
 from __future__ import annotations
 
 import math
-import re
 import time
 from typing import Annotated, Any, Optional
 
@@ -29,14 +31,12 @@ import typer
 from magspring.cli.app import app
 from magspring.cli.common import console, fmt, print_json, print_table, q
 from magspring.errors import InputError, PhysicsError
+from magspring.units import parse_speed_list
 
 __all__ = ["DEFAULT_SPEED_SPACING_KMH", "design_cmd", "parse_speeds"]
 
 DEFAULT_SPEED_SPACING_KMH: float = 50.0
 """Largest spacing [km/h] of the speeds sampled from a range ``a:b`` (ends included, evenly spaced)."""
-
-_SPEED_UNITS = {"km/h": 1 / 3.6, "kmh": 1 / 3.6, "kph": 1 / 3.6, "m/s": 1.0, "mph": 0.44704}
-
 
 def _number(text: str, what: str) -> float:
     try:
@@ -54,9 +54,10 @@ def parse_speeds(spec: str, weights: str | None = None) -> tuple[np.ndarray, np.
     Parameters
     ----------
     spec : str
-        Comma-separated groups in km/h (or a trailing unit: ``km/h``, ``m/s``, ``mph``): ``a`` (one speed),
-        ``a:b`` (a range: ends included, evenly spaced at most :data:`DEFAULT_SPEED_SPACING_KMH` apart) or
-        ``a:b:step`` (from a in steps of step up to b, b included) [-].
+        Comma-separated groups, each value with a unit (``30km/h``, ``25m/s``, ``60mph``) or bare in m/s (a bare
+        speed above 70 m/s is refused: "did you mean km/h?"): ``a`` (one speed), ``a:b`` (a range: ends included,
+        evenly spaced at most :data:`DEFAULT_SPEED_SPACING_KMH` apart) or ``a:b:step`` (from a in steps of step up
+        to b, b included); see :func:`magspring.units.parse_speed_list` [-].
     weights : str, optional
         One weight per group, comma-separated (split evenly among the group's speeds); default: equal per speed [-].
 
@@ -67,46 +68,11 @@ def parse_speeds(spec: str, weights: str | None = None) -> tuple[np.ndarray, np.
 
     Examples
     --------
-    >>> v, w = parse_speeds("30:130")
+    >>> v, w = parse_speeds("30km/h:130km/h")
     >>> [round(x * 3.6) for x in v], [round(x, 3) for x in w]
     ([30, 80, 130], [0.333, 0.333, 0.333])
     """
-    if not isinstance(spec, str) or not spec.strip():
-        raise InputError("--speeds must be a speed list such as 30:130, 30:60,100:130 or 50,100 (km/h)")
-    s = spec.strip().replace(" ", "")
-    factor = 1 / 3.6
-    m = re.search(r"(km/h|kmh|kph|m/s|mph)$", s, flags=re.IGNORECASE)
-    if m:
-        factor = _SPEED_UNITS[m.group(1).lower()]
-        s = s[: m.start()]
-    # the spacing rule is in km/h; in other units convert it
-    spacing = DEFAULT_SPEED_SPACING_KMH / 3.6 / factor
-    groups: list[list[float]] = []
-    for part in s.split(","):
-        if not part:
-            raise InputError(f"empty group in --speeds {spec!r}; write e.g. 30:60,100:130")
-        fields = part.split(":")
-        if len(fields) > 3:
-            raise InputError(f"--speeds group {part!r} has too many ':'; use a, a:b or a:b:step")
-        nums = [_number(f, "--speeds") for f in fields]
-        if any(v <= 0 for v in nums):
-            raise InputError(f"--speeds values must be > 0, got {part!r}")
-        if len(nums) == 1:
-            groups.append([nums[0]])
-            continue
-        a, b = nums[0], nums[1]
-        if not a < b:
-            raise InputError(f"--speeds range {part!r} must be increasing (a < b)")
-        if len(nums) == 3:
-            step = nums[2]
-            n = math.floor((b - a) / step + 1e-9)
-            vals = [a + i * step for i in range(n + 1)]
-            if b - vals[-1] > 1e-9 * b:
-                vals.append(b)
-        else:
-            n = max(1, math.ceil((b - a) / spacing - 1e-9))
-            vals = list(np.linspace(a, b, n + 1))
-        groups.append(vals)
+    groups = parse_speed_list(spec, what="--speeds", spacing=DEFAULT_SPEED_SPACING_KMH / 3.6)
     if weights is None:
         gw = [float(len(g)) for g in groups]
     else:
@@ -120,7 +86,7 @@ def parse_speeds(spec: str, weights: str | None = None) -> tuple[np.ndarray, np.
     acc: dict[float, float] = {}
     for g, w in zip(groups, gw, strict=True):
         for v in g:
-            key = round(v * factor, 12)
+            key = round(v, 12)
             acc[key] = acc.get(key, 0.0) + w / len(g)
     speeds = np.array(sorted(acc))
     wts = np.array([acc[v] for v in speeds])
@@ -170,7 +136,7 @@ def _feasibility_rows(rep) -> list[tuple[str, str]]:
 def design_cmd(
     mass: Annotated[str, typer.Option(help="corner (sprung) mass on the spring, moving magnet included, e.g. 400 or 400kg")],  # noqa: E501
     road: Annotated[str, typer.Option(help="ISO 8608 class A-H (synthesised with --seed) or a profile file")] = "C",
-    speeds: Annotated[str, typer.Option(help="speeds in km/h: 30:130 (range, <= 50 km/h apart), 30:130:25, 30:60,100:130, 50,100")] = "30:130",  # noqa: E501
+    speeds: Annotated[str, typer.Option(help="speeds: 30km/h:130km/h (range, <= 50 km/h apart), 30km/h:130km/h:25km/h, 30km/h:60km/h,100km/h:130km/h, 50km/h,100km/h; a bare number is m/s")] = "30km/h:130km/h",  # noqa: E501
     weights: Annotated[Optional[str], typer.Option(help="time share of each --speeds group, e.g. 0.7,0.3 (default equal per speed)")] = None,  # noqa: UP045, E501
     max_aw: Annotated[Optional[str], typer.Option(help="comfort limit on ISO 2631-1 a_w, e.g. 0.315 (default 1.6 m/s^2)")] = None,  # noqa: UP045, E501
     aw_measure: Annotated[str, typer.Option(help="a_w over the speeds: exposure (time-weighted r.m.s.) or worst")] = "exposure",  # noqa: E501
@@ -216,6 +182,9 @@ def design_cmd(
             raise InputError(f"folder {str(d.parent)!r} for --out does not exist; create it first")
     # every option is checked whatever the mode (a typo under --feasibility must not pass silently)
     sp, wts = parse_speeds(speeds, weights)
+    if not json_out and not feasibility_only:
+        console.print("speeds: " + ", ".join(f"{v * 3.6:.4g} km/h" for v in sp)
+                      + (" (weights " + ", ".join(f"{w:.3g}" for w in wts) + ")" if weights is not None else ""))
     aw_limit = q(max_aw, "acceleration") if max_aw is not None else 1.6
     if aw_limit is None or not aw_limit > 0:
         raise InputError(f"--max-aw must be > 0 [m/s^2], got {max_aw!r}; e.g. 0.315 or 1.6")

@@ -21,7 +21,14 @@ from typing import Annotated, Any, Optional
 import typer
 
 from magspring.cli.app import app
-from magspring.cli.common import console, fmt, print_json, print_table
+from magspring.cli.common import (
+    console,
+    fmt,
+    print_json,
+    print_table,
+    refuse_overwriting_input,
+    resolve_road_profile,
+)
 from magspring.errors import InputError
 from magspring.io.config import (
     DEFAULT_DURATIONS,
@@ -148,7 +155,8 @@ def config_from_options(config: str | None, opts: dict[str, Any]) -> RunConfig:
                      ("--seed", "seed"), ("--iso", "iso"), ("--length", "length"), ("--speed", "speed")):
         put("excitation", key, opts.get(opt), opt)
     if opts.get("--road") is not None:
-        put("excitation", "file", str(Path(opts["--road"]).expanduser().resolve()), "--road")
+        road_file = resolve_road_profile(str(Path(opts["--road"]).expanduser()))
+        put("excitation", "file", str(Path(road_file).resolve()), "--road")
     if opts.get("--repeat"):
         put("excitation", "repeat", True, "--repeat")
     cli_exc = ov.get("excitation", {})
@@ -191,9 +199,11 @@ def simulate_report(cfg: RunConfig, res) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``status``, ``message``, every key of ``res.summary`` under its own name, the ledger terms, the comfort
-        bands (paper Table 1 on mean |y''|; ISO 2631-1 C.2.3 on the Wk-weighted RMS of the absolute body
-        acceleration), the system and excitation kinds and the run statistics.
+        ``status``, ``message``, ``flags`` (e.g. ``near-contact``), every key of ``res.summary`` under its own
+        name, the ledger terms, the comfort bands (paper Table 1 on mean |y''|; ISO 2631-1 C.2.3 on the
+        Wk-weighted RMS of the absolute body acceleration), the system and excitation kinds and the run
+        statistics. A quantity that does not apply to the run (a contact time when there was no contact, the road
+        bound of a sine run, a_w when the weighting filter could not run) is omitted: no value is ever null.
     """
     from magspring.metrics.comfort import comfort_band, paper_comfort_band
 
@@ -206,6 +216,7 @@ def simulate_report(cfg: RunConfig, res) -> dict[str, Any]:
         "preset": cfg.data.get("system", {}).get("preset") or DEFAULT_PRESETS[cfg.system_kind],
         "excitation_kind": cfg.excitation_kind,
         "excitation": res.meta.get("excitation"),
+        **({"seed": cfg.seed} if cfg.seed is not None else {}),
         "method": res.method,
         "requested_duration_s": cfg.duration,
         "ledger": res.ledger.as_dict(),
@@ -224,7 +235,6 @@ def simulate_report(cfg: RunConfig, res) -> dict[str, Any]:
         iv = comfort_band(aw) if aw is not None and aw >= 0 else None
         rep["iso_comfort_band"] = iv.primary if iv else None
         rep["iso_comfort_bands"] = list(iv.labels) if iv else []
-    rep.setdefault("a_w_m_s2", None)
     rep["paper_comfort_quantity"] = "mean |y''| of the relative acceleration, unweighted [m/s^2] (paper Table 1)"
     rep["iso_comfort_quantity"] = ("ISO 2631-1 Wk-weighted RMS a_w of the absolute body acceleration [m/s^2] "
                                    "(Annex C, C.2.3)")
@@ -239,7 +249,9 @@ def simulate_report(cfg: RunConfig, res) -> dict[str, Any]:
         rep["harvested_share_of_bound"] = (load / b) if (b and load is not None) else None
         diss = rep.get("mean_dissipated_power_W")
         rep["dissipated_share_of_bound"] = (diss / b) if (b and diss is not None) else None
-    return rep
+    rep["flags"] = list(getattr(res, "flags", ()))
+    # a quantity that does not apply to this run (no contact, no road bound for a sine...) is left out, never null
+    return {k: v for k, v in rep.items() if v is not None and not (isinstance(v, float) and not math.isfinite(v))}
 
 
 def _road_bound(cfg: RunConfig, gd0: float | None) -> float | None:
@@ -284,7 +296,8 @@ def _describe_excitation(cfg: RunConfig) -> str:
         return f"sine {e.frequency:g} Hz, {amp} base motion"
     if cfg.excitation_kind == "noise":
         return f"white noise {e.psd:.4g} (m/s^2)^2/Hz over 0-{e.band:g} Hz, seed {e.seed}"
-    return str(getattr(e, "name", "road"))
+    name = str(getattr(e, "name", "road"))
+    return name if cfg.seed is None else f"{name} (synthetic, seed {cfg.seed})"
 
 
 def _print_summary(cfg: RunConfig, rep: dict[str, Any], written: list[str]) -> None:
@@ -357,8 +370,8 @@ def simulate_cmd(
     psd: Annotated[Optional[str], typer.Option(help="noise one-sided PSD level, e.g. 9.8e-4g2/Hz (bare: (m/s^2)^2/Hz)")] = None,  # noqa: UP045, E501
     band: Annotated[Optional[str], typer.Option(help="noise upper band edge, e.g. 2000Hz")] = None,  # noqa: UP045
     sample_rate: Annotated[Optional[str], typer.Option(help="noise synthesis rate (default 2.5 x band)")] = None,  # noqa: UP045
-    seed: Annotated[Optional[int], typer.Option(help="random seed (required for noise and synthetic roads)")] = None,  # noqa: UP045
-    road: Annotated[Optional[str], typer.Option(help="road profile file (CSV/TXT station,elevation or .crg)")] = None,  # noqa: UP045
+    seed: Annotated[Optional[int], typer.Option(help="random seed of noise and synthetic roads (default 1)")] = None,  # noqa: UP045
+    road: Annotated[Optional[str], typer.Option(help="road profile file (CSV/TXT station,elevation or .crg) or a bundled road name such as sorel")] = None,  # noqa: UP045, E501
     iso: Annotated[Optional[str], typer.Option(help="synthetic ISO 8608 road class A-H")] = None,  # noqa: UP045
     length: Annotated[Optional[str], typer.Option(help="synthetic road length, e.g. 2km (default max(1 km, speed x duration))")] = None,  # noqa: UP045, E501
     speed: Annotated[Optional[str], typer.Option(help="vehicle speed on the road, e.g. 100km/h")] = None,  # noqa: UP045
@@ -383,6 +396,11 @@ def simulate_cmd(
         check_output_path(out, formats=tuple(RESULT_FORMATS), what="--out")
     if plot is not None:
         check_output_path(plot, formats=FIGURE_FORMATS, what="--plot")
+    inputs = {"CONFIG": config, "--road": road}
+    for opt, target in (("--out", out), ("--plot", plot)):
+        refuse_overwriting_input(target, opt, inputs)
+    if out is not None and plot is not None:
+        refuse_overwriting_input(plot, "--plot", {"--out": out})
     opts = {"--preset": preset, "--model": model, "--system": system, "--excitation": excitation,
             "--frequency": frequency, "--amplitude": amplitude, "--displacement": displacement, "--phase": phase,
             "--psd": psd, "--band": band, "--sample-rate": sample_rate, "--seed": seed, "--road": road,

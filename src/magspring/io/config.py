@@ -44,10 +44,10 @@ Schema
     * sine (:class:`~magspring.Sinusoid`): ``frequency`` [Hz]; ``amplitude`` [m/s^2] (``"1g"`` allowed) *or*
       ``displacement`` [m]; ``phase`` [rad] (number);
     * noise (:class:`~magspring.WhiteNoise`): ``psd`` [(m/s^2)^2/Hz] (``"9.8e-4 g2/Hz"``), ``band`` [Hz],
-      ``seed`` (int, required), ``sample_rate`` [Hz] (default 2.5 x band);
+      ``seed`` (int, default 1), ``sample_rate`` [Hz] (default 2.5 x band);
     * road (:meth:`RoadProfile.at_speed`): ``speed`` [m/s] (``"100 km/h"``, required) and either ``file``
       (profile CSV/TXT, or ``.crg``) with optional ``elevation_unit``, or a synthetic ISO 8608 road: ``iso``
-      (class A-H) or ``gd0`` [m^3] (number), ``seed`` (int, required), ``length`` [m] (default
+      (class A-H) or ``gd0`` [m^3] (number), ``seed`` (int, default 1), ``length`` [m] (default
       max(1 km, the distance the run needs)), ``dx`` [m] (default 0.05 m); ``repeat`` (bool) loops a profile
       that is shorter than the run.
 ``[run]`` (keywords of :func:`magspring.simulate`)
@@ -103,6 +103,7 @@ from magspring.units import parse_quantity
 __all__ = [
     "DEFAULT_DURATIONS",
     "DEFAULT_PRESETS",
+    "DEFAULT_SEED",
     "EXCITATION_KINDS",
     "SYSTEM_KINDS",
     "RunConfig",
@@ -130,6 +131,10 @@ DEFAULT_ROAD_LENGTH = 1000.0
 
 DEFAULT_ROAD_DX = 0.05
 """Default sample interval of a synthetic ISO 8608 road [m]."""
+
+DEFAULT_SEED = 1
+"""Seed of white noise and synthetic roads when none is given (the same in every command and function); the
+seed used is printed and stored in every result's metadata."""
 
 _ROAD_MARGIN_S = 1.0  # extra record synthesised beyond the duration [s], so the last time step is covered
 
@@ -258,6 +263,9 @@ class RunConfig:
         The config file, if any [-].
     data : dict
         The (merged) tables the config was built from, for provenance [-].
+    seed : int, optional
+        Seed of the white noise or the synthetic road (given, or :data:`DEFAULT_SEED`); None for a sine or a
+        road file [-].
     """
 
     system: Any
@@ -268,6 +276,7 @@ class RunConfig:
     road: Any = None
     source: str | None = None
     data: dict[str, Any] = field(default_factory=dict)
+    seed: int | None = None
 
     @property
     def duration(self) -> float:
@@ -296,8 +305,11 @@ class RunConfig:
 
     def provenance(self) -> dict[str, Any]:
         """Where this run came from: the config file and the tables (for result metadata) [-]."""
-        return {"config_file": self.source, "config": copy.deepcopy(self.data),
-                "system_kind": self.system_kind, "excitation_kind": self.excitation_kind}
+        out = {"config_file": self.source, "config": copy.deepcopy(self.data),
+               "system_kind": self.system_kind, "excitation_kind": self.excitation_kind}
+        if self.seed is not None:
+            out["seed"] = self.seed
+        return out
 
 
 # ------------------------------------------------------------------------------------------------------------------
@@ -561,9 +573,12 @@ def build_config(data: Mapping[str, Any], *, base_dir: str | os.PathLike | None 
     duration = run_fields.get("duration")
     excitation, road, duration = _excitation(ctx, exc_kind, exc_t, duration, run_fields)
     options = _run_options(ctx, run_fields, duration, exc_kind, excitation)
+    seed = None
+    if exc_kind == "noise" or (exc_kind == "road" and "file" not in exc_t):
+        seed = int(getattr(excitation, "seed", None) or exc_t.get("seed", DEFAULT_SEED))
     return RunConfig(system=system, excitation=excitation, options=options, system_kind=sys_kind,
                      excitation_kind=exc_kind, road=road, source=source,
-                     data={"system": sys_t, "excitation": exc_t, "run": run_t})
+                     data={"system": sys_t, "excitation": exc_t, "run": run_t}, seed=seed)
 
 
 def _owner(key: str) -> str | None:
@@ -632,10 +647,10 @@ def _replace_or_new(label: str, cls, current: Any, over: dict[str, Any], table: 
 
 
 def _one_dof_preset(preset: str, pr: Any, kind: str) -> Any:
-    from magspring.presets import Preset, preset_names
+    from magspring.presets import Preset, presets_of_kind
 
     if not isinstance(pr, Preset):
-        ok = [n for n in preset_names() if n != "medium-car"]
+        ok = list(presets_of_kind("1-dof"))
         raise ConfigError(
             f"[system] preset {preset!r} is a quarter car; use kind = \"quarter-car\" with it, or a 1-DOF preset "
             f"for kind {kind!r}: {', '.join(ok)}"
@@ -776,9 +791,10 @@ def _excitation(ctx: _Ctx, kind: str, d: dict[str, Any], duration: float | None,
         exc = _build("[excitation]", Sinusoid, **vals)
         return exc, None, DEFAULT_DURATIONS["sine"] if duration is None else duration
     if kind == "noise":
-        for k in ("psd", "band", "seed"):
+        vals.setdefault("seed", DEFAULT_SEED)
+        for k in ("psd", "band"):
             if k not in vals:
-                eg = {"psd": "9.8e-4 g2/Hz", "band": "2000Hz", "seed": "1"}[k]
+                eg = {"psd": "9.8e-4 g2/Hz", "band": "2000Hz"}[k]
                 raise ConfigError(f"{ctx.where('excitation', k)} is required for noise (e.g. {eg})")
         _positive(ctx, "excitation", "psd", vals["psd"], "[(m/s^2)^2/Hz]",
                   "; give a positive one-sided PSD level, e.g. 9.8e-4 g2/Hz")
@@ -830,8 +846,7 @@ def _road(ctx: _Ctx, vals: dict[str, Any], duration: float | None) -> tuple[Any,
     else:
         if "elevation_unit" in vals:
             raise ConfigError(f"{w('excitation', 'elevation_unit')} applies to a profile file only")
-        if "seed" not in vals:
-            raise ConfigError(f"{w('excitation', 'seed')} is required for a synthetic road (e.g. 1)")
+        vals.setdefault("seed", DEFAULT_SEED)
         if vals["seed"] < 0:
             raise ConfigError(f"{w('excitation', 'seed')} must be >= 0, got {vals['seed']!r}")
         _positive(ctx, "excitation", "length", vals.get("length"), "[m]")

@@ -10,6 +10,7 @@ import numpy as np
 
 from magspring.dynamics.packing import PackedExcitation, PackedSystem
 from magspring.solve import kernels as K
+from magspring.solve.jit import announce_compile
 
 __all__ = ["RawRun", "run_dp54", "run_rk4", "weighting_rows"]
 
@@ -69,6 +70,7 @@ def _buffers(store: bool, n_out: int, n_state: int, ncols: int):
 
 
 def _run(fn, args, info, duration, progress: bool):
+    announce_compile()
     t0 = _time.perf_counter()
     if not progress:
         fn(*args)

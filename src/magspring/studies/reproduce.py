@@ -183,6 +183,13 @@ class _Display:
         if self.progress is not None:
             self.progress.stop()
 
+    def note(self, msg: str) -> None:
+        """One line of information printed above the live display (or as its own line; with progress off, too)."""
+        if self.progress is not None:
+            self.progress.console.print(f"magspring: {msg}", markup=False)
+        else:
+            self.console.print(f"magspring: {msg}", markup=False)
+
     def update(self, name: str, state: str, *, done: bool = False) -> None:
         if not self.enabled:
             return
@@ -248,7 +255,10 @@ def reproduce(out: str | Path, *, quick: bool = False, only: str | Iterable[str]
     infos: dict[str, StudyInfo] = {}
     outcomes: list[StudyOutcome] = []
     t_all = time.perf_counter()
-    with _Display(names, titles, progress) as disp:
+    from magspring.solve.jit import announce_compile, compile_announcer
+
+    with _Display(names, titles, progress) as disp, compile_announcer(disp.note):
+        announce_compile()  # the first run on a machine compiles the kernels: say so before it looks hung
         for n in names:
             spec = specs[n]
             title, ref = titles[n], str(getattr(spec, "paper_ref", ""))
