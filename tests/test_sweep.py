@@ -235,7 +235,10 @@ def test_metric_catalogue_matches_the_engine_summaries():
     keys |= set(ms.simulate(car, sig, 1.0, store=False).summary)
     not_per_point = {"status", "recoverable_power_definition", "paper_comfort_bands", "iso_comfort_bands"}
     assert keys - not_per_point - set(METRICS) == set(), "new summary keys: add them to sweep.METRICS"
-    assert set(METRICS) - keys == set(), "METRICS lists keys the engine no longer produces"
+    # keys that appear only when they apply (a contact, a negative radicand, an end stop, near contact...)
+    when_they_apply = {"contact_time_s", "contact_speed_m_per_s", "contact_side", "radicand_negative_time_s",
+                       "bump_stop_first_s", "tyre_liftoff_first_s", "crest_factor_weighted", "near_contact_side"}
+    assert set(METRICS) - keys - when_they_apply == set(), "METRICS lists keys the engine no longer produces"
 
 
 def test_cli_sweep_json_plot_and_errors(tmp_path, capsys):

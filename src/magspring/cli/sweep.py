@@ -6,6 +6,13 @@ Examples::
     magspring sweep examples/fig5-grid.toml --out fig5 --resume          # after an interruption
     magspring sweep examples/quarter-car-speed-class.toml --out qc --scheduler tcp://10.0.0.5:8786
     magspring sweep --plot fig5                                           # maps of a finished 2-D sweep
+    magspring sweep big.toml --out big --yes                              # run a large sweep without asking
+
+Before computing, the estimated work (points x the run time of one calibration point) is printed on stderr; a
+sweep above :data:`~magspring.studies.sweep.CONFIRM_POINTS` points or an estimated
+:data:`~magspring.studies.sweep.CONFIRM_SECONDS` of computing asks for confirmation on a terminal, and is refused
+without ``--yes`` when stdin is not a terminal. A damaged chunk piece found on ``--resume`` is named in a warning
+on stderr and recomputed.
 
 The study format is described in :mod:`magspring.studies.sweep`; the folder layout in
 :mod:`magspring.io.sweepstore`.
@@ -14,6 +21,7 @@ The study format is described in :mod:`magspring.studies.sweep`; the folder layo
 from __future__ import annotations
 
 import sys
+import warnings
 from typing import Annotated, Optional
 
 import typer
@@ -35,14 +43,16 @@ def sweep_cmd(
     workers: Annotated[Optional[int], typer.Option(help="local threads (default: all CPUs)")] = None,  # noqa: UP045
     plot: Annotated[Optional[str], typer.Option(help="draw maps of the finished sweep in this folder (DIR/plots/*.png)")] = None,  # noqa: UP045, E501
     json_out: Annotated[bool, typer.Option("--json", help="print one JSON object instead of tables")] = False,
+    yes: Annotated[bool, typer.Option("--yes", "-y", help="run a large sweep (see the estimate) without asking")] = False,  # noqa: E501
 ) -> None:
     """Run a parameter sweep from a study file, or draw the maps of a finished one (--plot DIR).
 
     Each finished chunk is written atomically under --out; an interrupted sweep continues with --resume and loses
     nothing. A progress bar shows points done, failures, rate and ETA; a table summarises statuses and metric
     ranges at the end. Points that fail (contact, divergence, invalid parameters) are recorded with their status.
+    The estimated work is printed first; a large sweep needs --yes (or a yes on a terminal).
     """
-    from magspring.studies.sweep import plot_sweep, run_sweep, sweep_summary
+    from magspring.studies.sweep import estimate_sweep, plot_sweep, run_sweep, sweep_summary
 
     if study is None and plot is None:
         raise InputError("give a STUDY.toml to run (with --out DIR), or --plot DIR to draw a finished sweep")
@@ -52,19 +62,26 @@ def sweep_cmd(
             raise InputError("give --out DIR: the folder that holds the sweep's chunks and result.nc")
         if workers is not None and workers < 1:
             raise InputError(f"--workers must be >= 1, got {workers}")
+        from magspring.io.sweepstore import SweepStoreWarning
         from magspring.studies.sweep import SweepSpec
 
         spec = SweepSpec.from_toml(study)
         show = bool(not json_out and sys.stderr.isatty())
-        ds = run_sweep(spec, out, scheduler=scheduler, workers=workers, resume=resume, overwrite=overwrite,
-                       progress=show)
+        est = estimate_sweep(spec, out, resume=resume, workers=workers, scheduler=scheduler)
+        _confirm(est, yes)
+        with warnings.catch_warnings():
+            warnings.simplefilter("always", SweepStoreWarning)
+            warnings.showwarning = _show_warning
+            ds = run_sweep(spec, out, scheduler=scheduler, workers=workers, resume=resume, overwrite=overwrite,
+                           progress=show, confirm=True)
         summ = sweep_summary(ds)
         rep = {"study": spec.name, "out": str(out), "result": ds.attrs.get("result_file"),
                "dims": {d: int(n) for d, n in ds.sizes.items()}, "n_points": summ["n_points"],
                "n_failed": int(ds.attrs["n_failed"]), "status_counts": summ["status_counts"],
                "chunks_computed": int(ds.attrs["chunks_computed"]), "chunks_reused": int(ds.attrs["chunks_reused"]),
                "wall_time_s": float(ds.attrs["wall_time_s"]), "executor": "dask" if scheduler else "threads",
-               "metrics": summ["metrics"]}
+               "metrics": summ["metrics"], "estimate": {k: est[k] for k in (
+                   "n_todo", "seconds_per_point", "estimated_wall_s", "needs_confirm", "summary")}}
         wall = rep["wall_time_s"]
         computed_pts = summ["n_points"] if rep["chunks_reused"] == 0 else None
         rep["rate_points_per_s"] = (computed_pts / wall) if computed_pts and wall > 0 else None
@@ -95,3 +112,25 @@ def sweep_cmd(
         console.print(t)
     if plot is not None:
         console.print(f"maps written: {len(rep['plots'])} files in {rep['plots'][0].rsplit('/', 1)[0]}")
+
+
+def _confirm(est: dict, yes: bool) -> None:
+    """Print the estimated work on stderr; for a large sweep, ask (terminal) or refuse (no --yes, no terminal)."""
+    from magspring.studies.sweep import _confirm_hint
+
+    sys.stderr.write(f"magspring sweep: {est['summary']}\n")
+    sys.stderr.flush()
+    if not est["needs_confirm"] or yes:
+        return
+    hint = _confirm_hint(est)
+    if not (sys.stdin is not None and sys.stdin.isatty()):
+        raise InputError(f"{hint}: pass --yes to run it (stdin is not a terminal, so nobody can be asked), or make "
+                         f"the study smaller")
+    if not typer.confirm(f"{hint}. Run it?", default=False, err=True):
+        raise InputError(f"{hint}: not confirmed, nothing computed; pass --yes to run it without asking")
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """Warnings of the sweep (a damaged chunk recomputed) as one line on stderr."""
+    sys.stderr.write(f"magspring: warning: {' '.join(str(message).split())}\n")
+    sys.stderr.flush()

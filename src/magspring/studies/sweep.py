@@ -54,7 +54,11 @@ ok). Attributes: magspring version, spec hash, the study as TOML, parameters, se
 Store
 -----
 ``run_sweep(spec, out=DIR)`` writes ``DIR/manifest.json``, one piece per finished chunk under ``DIR/chunks/``
-and ``DIR/result.nc`` (:mod:`magspring.io.sweepstore`); ``resume=True`` skips the finished chunks.
+and ``DIR/result.nc`` (:mod:`magspring.io.sweepstore`); ``resume=True`` skips the finished chunks (and recomputes
+a piece whose checksum does not match). A sweep killed at any moment resumes to the same dataset.
+
+Before computing, :func:`estimate_sweep` times one point; a sweep of more than :data:`CONFIRM_POINTS` points or an
+estimated :data:`CONFIRM_SECONDS` of computing runs only with ``confirm=True`` (``magspring sweep --yes``).
 
 Executors
 ---------
@@ -73,6 +77,7 @@ import json
 import math
 import os
 import re
+import sys
 import threading
 import time
 import uuid
@@ -88,6 +93,8 @@ import numpy as np
 from magspring.errors import ConfigError, InputError, PhysicsError, SolverError
 
 __all__ = [
+    "CONFIRM_POINTS",
+    "CONFIRM_SECONDS",
     "DEFAULT_METRICS",
     "DERIVED_METRICS",
     "METRICS",
@@ -95,6 +102,7 @@ __all__ = [
     "Parameter",
     "Sampling",
     "SweepSpec",
+    "estimate_sweep",
     "load_study",
     "plot_sweep",
     "run_chunk",
@@ -162,6 +170,10 @@ def _metric_catalogue() -> dict[str, tuple[str, str]]:
         "max_gap_m": ("m", "largest gap to the bottom magnet"),
         "max_travel_m": ("m", "largest excursion from the static gap"),
         "gap_margin_m": ("m", "smallest distance to either fixed magnet"),
+        "peak_magnetic_force_N": ("N", "largest net magnet (spring) force reached"),
+        "near_contact": ("1", "1 where the run came within the near-contact threshold of a magnet, else 0"),
+        "near_contact_threshold_m": ("m", "near-contact threshold used (simulate's near_contact)"),
+        "near_contact_side": ("", "magnet approached within the threshold: bottom or top (near contact only)"),
         "a_w_m_s2": ("m/s^2", "ISO 2631-1 Wk-weighted RMS of the absolute body acceleration"),
         "vdv_m_s175": ("m/s^1.75", "ISO 2631-1 vibration dose value"),
         "crest_factor_weighted": ("1", "crest factor of the weighted body acceleration"),
@@ -198,7 +210,7 @@ METRICS: dict[str, tuple[str, str]] = _metric_catalogue()
 """Summary keys a sweep can keep -> (units, description). Quarter-car-only keys are listed in
 :data:`QUARTER_CAR_METRICS`; the string-valued ones in :data:`STRING_METRICS`."""
 
-STRING_METRICS: tuple[str, ...] = ("contact_side", "paper_comfort_band", "iso_comfort_band")
+STRING_METRICS: tuple[str, ...] = ("contact_side", "paper_comfort_band", "iso_comfort_band", "near_contact_side")
 """Metrics stored as strings (empty where the summary has None)."""
 
 QUARTER_CAR_METRICS: tuple[str, ...] = ("mean_tyre_dissipation_W", "rms_dynamic_tyre_force_N", "static_tyre_load_N",
@@ -1454,15 +1466,154 @@ class _Tracker:
             rate = (self.done - self.start_done) / dt if dt > 0 else 0.0
             self.bar.update(self.task, completed=self.done, failed=self.failed, rate=f"{rate:.4g}")
 
+    def note(self, msg: str) -> None:
+        """One line of information above the bar (or on stderr without one)."""
+        if self.bar is not None:
+            self.bar.console.print(f"magspring: {msg}", markup=False, highlight=False)
+        else:
+            sys.stderr.write(f"magspring: {msg}\n")
+
     def stop(self) -> None:
         if self.bar is not None:
             self.bar.stop()
 
 
+CONFIRM_POINTS = 1_000_000
+"""Sweeps of more points than this (still to compute) run only when confirmed (``confirm=True`` / ``--yes``)."""
+
+CONFIRM_SECONDS = 600.0
+"""Sweeps estimated to compute for longer than this run only when confirmed (``confirm=True`` / ``--yes``) [s]."""
+
+
+def _fmt_duration(s: float) -> str:
+    if s < 1.0:
+        return f"{s * 1e3:.3g} ms"
+    if s < 120.0:
+        return f"{s:.3g} s"
+    if s < 7200.0:
+        return f"{s / 60:.3g} min"
+    if s < 2 * 86400.0:
+        return f"{s / 3600:.3g} h"
+    return f"{s / 86400:.3g} days"
+
+
+def _points_stored(spec: SweepSpec, out: str | os.PathLike) -> int:
+    """Points of the chunk pieces already in a sweep folder (cheap: the manifest's layout and a listing)."""
+    from magspring.io.sweepstore import CHUNKS_DIR, read_manifest
+
+    try:
+        man = read_manifest(out)
+        if man.get("spec_hash") != spec.hash:
+            return 0
+        sizes = [int(n) for n in man.get("chunk_points", [])]
+        names = os.listdir(Path(out).expanduser() / CHUNKS_DIR)
+    except (InputError, OSError, TypeError, ValueError):
+        return 0
+    done = 0
+    for name in names:
+        m = re.match(r"^chunk-(\d{6,})\.nc$", name)
+        if m and int(m.group(1)) < len(sizes):
+            done += sizes[int(m.group(1))]
+    return min(done, spec.n_points)
+
+
+def _calibrate(spec: SweepSpec) -> tuple[float | None, int | None]:
+    """Run time of one point of the study [s] and its index (after a brief warm-up run); (None, None) if none ran."""
+    from magspring.solve.batch import run_batch
+
+    b = _builder(spec)
+    n = spec.n_points
+    for i in dict.fromkeys((n // 2, 0, n - 1)):
+        try:
+            pt = b.build(b.r.values_of(int(i)))
+        except Exception:  # an invalid point: try another
+            continue
+        o = pt.options
+        try:  # loads the compiled kernels, so that the timing is the point's own
+            run_batch([(pt.system, pt.excitation)], min(0.05, o.duration), workers=1, method=o.method)
+        except Exception:
+            pass
+        key = (o.duration, o.method, o.rtol, o.output_rate, o.settle, o.max_step, o.max_steps)
+        t0 = time.perf_counter()
+        res = _run_group(key, [pt])
+        dt = time.perf_counter() - t0
+        if res and not isinstance(res[0], BaseException):
+            return dt, int(i)
+    return None, None
+
+
+def estimate_sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike | None = None, *,
+                   resume: bool = False, workers: int | None = None, scheduler: Any = None,
+                   calibrate: bool = True) -> dict[str, Any]:
+    """Estimate the work of a sweep before running it: points to compute x the run time of one calibration point.
+
+    Parameters
+    ----------
+    spec : SweepSpec or path
+        The study (or its TOML file) [-].
+    out : str or os.PathLike, optional
+        Its output folder; with ``resume`` the points of the chunk pieces stored there are not counted [-].
+    resume : bool, optional
+        The sweep continues the one stored in ``out`` [-].
+    workers : int, optional
+        Local threads (default: all CPUs) [-].
+    scheduler : optional
+        A Dask scheduler: the estimate is then the serial compute time (the cluster's size is not known) [-].
+    calibrate : bool, optional
+        Time one point (the middle one, after a short warm-up run); without it only the point count is known [-].
+
+    Returns
+    -------
+    dict
+        ``n_points``, ``n_todo`` (points still to compute), ``seconds_per_point`` [s] (None if not calibrated),
+        ``calibration_point``, ``parallel`` (threads used; None with Dask), ``estimated_cpu_s`` and
+        ``estimated_wall_s`` [s] (None if not calibrated), ``needs_confirm`` (more than :data:`CONFIRM_POINTS`
+        points or more than :data:`CONFIRM_SECONDS` of estimated wall time) and ``summary`` (one line of text).
+    """
+    if not isinstance(spec, SweepSpec):
+        spec = SweepSpec.from_toml(spec)
+    n = spec.n_points
+    n_todo = n - (_points_stored(spec, out) if (resume and out is not None) else 0)
+    if scheduler is not None:
+        parallel = None
+    else:
+        nw = int(workers or os.cpu_count() or 1)
+        parallel = max(1, min(nw, math.ceil(n_todo / spec.effective_chunk_size)))
+    if calibrate and n_todo > 0:
+        from magspring.solve.jit import announce_compile
+
+        announce_compile()  # the calibration run is the first kernel call of a fresh install: say why it waits
+    t_pt, i_pt = _calibrate(spec) if (calibrate and n_todo > 0) else (None, None)
+    cpu = None if t_pt is None else n_todo * t_pt
+    wall = None if cpu is None else cpu / (parallel or 1)
+    needs = n_todo > CONFIRM_POINTS or (wall is not None and wall > CONFIRM_SECONDS)
+    what = f"{n_todo:,} of {n:,} points to compute" if n_todo != n else f"{n:,} points to compute"
+    if wall is None:
+        summary = f"{what} (no calibration run)"
+    else:
+        where = f"on {parallel} thread{'s' if parallel != 1 else ''}" if parallel else "serially (Dask: divide by " \
+                                                                                      "its worker threads)"
+        summary = (f"{what}, estimated {_fmt_duration(wall)} {where} ({_fmt_duration(t_pt)} per point, from a "
+                   f"calibration run of point {i_pt})")
+    return {"n_points": n, "n_todo": int(n_todo), "seconds_per_point": t_pt, "calibration_point": i_pt,
+            "parallel": parallel, "estimated_cpu_s": cpu, "estimated_wall_s": wall, "needs_confirm": bool(needs),
+            "summary": summary}
+
+
+def _confirm_hint(est: Mapping[str, Any]) -> str:
+    why = (f"more than {CONFIRM_POINTS:,} points" if est["n_todo"] > CONFIRM_POINTS
+           else f"more than {_fmt_duration(CONFIRM_SECONDS)} of computing")
+    return f"this sweep has {est['summary']}; that is {why}"
+
+
 def run_sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike | None = None, *, scheduler: Any = None,
               workers: int | None = None, resume: bool = False, overwrite: bool = False, progress: bool = True,
-              on_chunk: Callable[[int, int, int], None] | None = None):
+              on_chunk: Callable[[int, int, int], None] | None = None, confirm: bool = False):
     """Run a sweep and return its dataset; with ``out``, store it (resumable) under that folder.
+
+    Before computing, the work is estimated (:func:`estimate_sweep`: the points still to compute x the run time of
+    one calibration point); a sweep of more than :data:`CONFIRM_POINTS` points or more than
+    :data:`CONFIRM_SECONDS` of estimated computing is refused unless ``confirm=True``.
 
     Parameters
     ----------
@@ -1483,12 +1634,25 @@ def run_sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike | None
         Show a progress bar (points done, failures, rate, ETA) [-].
     on_chunk : callable, optional
         Called as ``on_chunk(points_done, points_total, failures)`` after each chunk [-].
+    confirm : bool, optional
+        Run a large sweep without the estimate and its refusal (``magspring sweep --yes``) [-].
 
     Returns
     -------
     xarray.Dataset
         One dimension per parameter (grids) or ``point`` (sampled), one variable per metric, ``status`` and
         ``message``; units and provenance in attrs.
+
+    Raises
+    ------
+    InputError
+        For bad arguments, a folder that cannot be used (:meth:`magspring.io.sweepstore.SweepStore.open`), or a
+        large sweep without ``confirm=True``.
+
+    Warns
+    -----
+    magspring.io.sweepstore.SweepStoreWarning
+        When a stored chunk piece is damaged (it is recomputed, never used).
     """
     import magspring
 
@@ -1502,6 +1666,11 @@ def run_sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike | None
         raise InputError("resume and overwrite need an output folder (out=DIR / --out DIR)")
     if resume and overwrite:
         raise InputError("give either --resume (continue the stored sweep) or --overwrite (start over), not both")
+    if not confirm:
+        est = estimate_sweep(spec, out, resume=resume, workers=workers, scheduler=scheduler)
+        if est["needs_confirm"]:
+            raise InputError(f"{_confirm_hint(est)}: pass confirm=True (magspring sweep --yes) to run it, or make "
+                             f"the study smaller (fewer values, a shorter run.duration)")
     nw = int(workers or os.cpu_count() or 1)
     chunks = spec.chunks
     session = uuid.uuid4().hex[:12]
@@ -1524,6 +1693,10 @@ def run_sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike | None
     done0 = sum(len(r["points"]) for r in records.values())
     tracker = _Tracker(spec.n_points, done0, failed0, bool(progress), spec.name)
     lock = threading.Lock()
+    from magspring.solve.jit import compile_announcer
+
+    announcer = compile_announcer(tracker.note)
+    announcer.__enter__()  # a first compile while the bar runs is said inside it (closed with the tracker)
 
     def sink(rec: dict[str, Any]) -> None:
         with lock:
@@ -1547,7 +1720,7 @@ def run_sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike | None
         ds.attrs["chunks_computed"] = len(todo)
         ds.attrs["chunks_reused"] = len(chunks) - len(todo)
         if store is not None:
-            store.finish(ds)
+            store.finish(ds, records)
             ds.attrs["result_file"] = str(Path(store.path) / "result.nc")
         status = None
         return ds
@@ -1555,6 +1728,7 @@ def run_sweep(spec: SweepSpec | str | os.PathLike, out: str | os.PathLike | None
         status = "interrupted"
         raise
     finally:
+        announcer.__exit__(None, None, None)
         tracker.stop()
         if store is not None:
             store.close(status)
