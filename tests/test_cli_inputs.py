@@ -123,3 +123,17 @@ def test_simulate_takes_a_bundled_road_by_name(capsys):
     assert rep["status"] == "ok" and "seed" not in rep  # a measured road has no seed
     assert main(["simulate", "--system", "quarter-car", "--road", "brisbane-like", "--speed", "50km/h"]) == 2
     assert "IRI table" in _err(capsys)
+
+
+def test_python_compare_takes_si_speeds_and_refuses_a_bare_kmh_value():
+    """compare() used to default to km/h; a bare number is m/s everywhere now, and 100 without a unit is refused."""
+    from magspring import roads
+    from magspring.studies.compare import compare
+
+    car = __import__("magspring").QuarterCar.from_preset("medium-car")
+    prof = roads.iso8608_profile("C", length=120.0, dx=0.05, seed=1)
+    with pytest.raises(InputError, match=r"did you mean speed=100, unit='km/h'"):
+        compare(car, prof, speed=100, duration=1.0, baselines=())
+    a = compare(car, prof, speed=25.0, duration=1.0, baselines=())
+    b = compare(car, prof, speed=90.0, unit="km/h", duration=1.0, baselines=())
+    assert a.loc["magnetic", "mean_load_power_W"] == b.loc["magnetic", "mean_load_power_W"]  # 25 m/s == 90 km/h

@@ -142,7 +142,7 @@ def test_baselines_share_static_load_and_natural_frequency():
 
 def test_compare_table_and_bound():
     prof = roads.iso8608_profile("C", length=1000.0, dx=0.05, seed=5)
-    df = compare(CAR, prof, speed=100)
+    df = compare(CAR, prof, speed=100, unit="km/h")
     assert list(df.index) == ["magnetic", "linear", "air", "duffing"]
     assert (df["status"] == "ok").all()
     bound = df.attrs["road_bound_W"]
@@ -155,7 +155,7 @@ def test_compare_table_and_bound():
 
 def test_optimum_load_is_the_scan_maximum():
     prof = roads.iso8608_profile("B", length=600.0, dx=0.05, seed=6)
-    out = optimum_load_resistance(CAR, prof, speed=80, duration=15.0, points=9)
+    out = optimum_load_resistance(CAR, prof, speed=80, unit="km/h", duration=15.0, points=9)
     scan = out["scan"]
     assert out["mean_load_power_W"] >= scan["mean_load_power_W"].max() - 1e-9
     assert scan["r_load_ohm"].min() < out["r_load_ohm"] < scan["r_load_ohm"].max()

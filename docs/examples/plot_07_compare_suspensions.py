@@ -26,7 +26,7 @@ duration = 15.0 if QUICK else 120.0  # [s]
 
 car = ms.QuarterCar.from_preset("medium-car")
 road = roads.iso8608_profile("C", length=100.0 / 3.6 * duration + 50.0, dx=0.05, seed=2)
-table = compare(car, road, speed=100.0, duration=duration)
+table = compare(car, road, speed=100.0, unit="km/h", duration=duration)
 cols = ["mean_load_power_W", "mean_dissipated_power_W", "road_bound_W", "harvested_share_of_bound", "a_w_m_s2",
         "max_travel_m", "tyre_load_ratio_rms"]
 print(table[cols].round(3).to_string())

@@ -561,6 +561,7 @@ class RoadProfile:
             "road_source": self.source,
             "road_length_m": self.length,
             "road_dx_m": dx,
+            **({"road_seed": self.meta["seed"]} if isinstance(self.meta.get("seed"), int) else {}),
             "shortest_wavelength_m": lam,
             "points_per_wavelength": int(ppw),
             "spatial_step_m": h,

@@ -311,8 +311,9 @@ class WhiteNoise(Excitation):
         9.8e-4 g^2/Hz).
     band : float
         Upper band edge B [Hz], > 0 (the paper: 2000 Hz). The band is [0, B].
-    seed : int or numpy.random.Generator
-        Seed or generator for the random phases / samples (required: every random process is reproducible) [-].
+    seed : int or numpy.random.Generator, optional
+        Seed or generator for the random samples [-]; default 1, the same default as every random process of
+        magspring, so a run is reproducible whether or not a seed is given.
     sample_rate : float, optional
         Sample rate [Hz] of the synthesised record; default ``2.5 B``. Must exceed ``2 B`` (Nyquist).
 
@@ -325,7 +326,7 @@ class WhiteNoise(Excitation):
 
     psd: float
     band: float
-    seed: int | np.random.Generator
+    seed: int | np.random.Generator = 1
     sample_rate: float | None = None
     kind: str = field(default="noise", init=False, repr=False)
 
@@ -342,7 +343,7 @@ class WhiteNoise(Excitation):
         check_seed(self.seed)
 
     @classmethod
-    def from_g2(cls, level_g2_per_hz: float, band: float, seed, sample_rate: float | None = None) -> WhiteNoise:
+    def from_g2(cls, level_g2_per_hz: float, band: float, seed=1, sample_rate: float | None = None) -> WhiteNoise:
         """Build from a level in g^2/Hz (g = 9.80665 m/s^2).
 
         Parameters
@@ -351,8 +352,8 @@ class WhiteNoise(Excitation):
             One-sided PSD level [g^2/Hz], > 0 (the paper: 9.8e-4 g^2/Hz); multiplied by g^2 to get ``psd``.
         band : float
             Upper band edge B [Hz].
-        seed : int or numpy.random.Generator
-            Seed or generator [-].
+        seed : int or numpy.random.Generator, optional
+            Seed or generator [-] (default 1).
         sample_rate : float, optional
             Sample rate [Hz] (default ``2.5 B``).
 

@@ -121,8 +121,23 @@ def road_level(road, gd0: float | None = None) -> tuple[float, str]:
     )
 
 
+def _speed_unit(speed, unit: str | None) -> str:
+    """``unit`` or, when not given, m/s (a bare number is SI); a bare speed above 70 m/s is refused."""
+    from magspring.units import MAX_BARE_SPEED
+
+    if unit is not None:
+        return unit
+    if speed is not None and not isinstance(speed, bool) and isinstance(speed, (int, float)) \
+            and abs(float(speed)) > MAX_BARE_SPEED:
+        raise InputError(f"speed={speed!r} with no unit is {float(speed):g} m/s = {float(speed) * 3.6:g} km/h; did "
+                         f"you mean speed={speed!r}, unit='km/h'? Speeds are m/s unless unit= says otherwise")
+    return "m/s"
+
+
 def _at_speed(road, speed, unit, duration):
     from magspring.excitation.roads import RoadProfile
+
+    unit = _speed_unit(speed, unit)
 
     if isinstance(road, RoadProfile):
         if speed is None:
@@ -135,7 +150,12 @@ def _at_speed(road, speed, unit, duration):
         if v is None:
             if speed is None:
                 raise InputError("this road record does not say its speed; pass speed=...")
-            v = float(speed) / (3.6 if unit == "km/h" else 1.0)
+            from magspring.units import UNITS
+
+            factor = UNITS["speed"].get(str(unit).lower())
+            if factor is None:
+                raise InputError(f"unknown speed unit {unit!r}; valid: {', '.join(UNITS['speed'])}")
+            v = float(speed) * factor
     else:
         raise InputError(f"road must be a RoadProfile or a road at speed (SampledSignal), got {type(road).__name__}")
     dur = exc.duration if duration is None else check_positive("duration", duration, "[s]")
@@ -148,7 +168,7 @@ def _at_speed(road, speed, unit, duration):
     return exc, v, dur
 
 
-def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str = "km/h",
+def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str | None = None,
             duration: float | None = None, settle: float = 2.0, baselines=BASELINES, gd0: float | None = None,
             workers: int | None = None) -> pd.DataFrame:
     """Run the magnetic car and conventional baselines over the same road at the same speed; one row each.
@@ -160,9 +180,10 @@ def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str = "k
     road : RoadProfile or SampledSignal
         Road profile (driven at ``speed``) or a road already at speed [-].
     speed : float, optional
-        Speed, in ``unit`` [km/h or m/s].
-    unit : {"km/h", "m/s"}, optional
-        Unit of ``speed`` [-].
+        Speed, in ``unit`` [m/s unless ``unit`` says otherwise].
+    unit : {"m/s", "km/h", "mph"}, optional
+        Unit of ``speed`` [-]; default m/s, as everywhere (a bare speed above 70 m/s is refused: "did you mean
+        unit='km/h'?").
     duration : float, optional
         Simulated time [s] (default: the whole road).
     settle : float, optional
@@ -223,7 +244,7 @@ def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str = "k
     return df
 
 
-def optimum_load_resistance(car: QuarterCar, road, *, speed: float | None = None, unit: str = "km/h",
+def optimum_load_resistance(car: QuarterCar, road, *, speed: float | None = None, unit: str | None = None,
                             duration: float | None = None, settle: float = 2.0,
                             bounds: tuple[float, float] = (0.05, 200.0), points: int = 17,
                             workers: int | None = None) -> dict[str, Any]:
@@ -240,9 +261,10 @@ def optimum_load_resistance(car: QuarterCar, road, *, speed: float | None = None
     road : RoadProfile or SampledSignal
         Road (profile and speed, or a road at speed) [-].
     speed : float, optional
-        Speed, in ``unit`` [km/h or m/s].
-    unit : {"km/h", "m/s"}, optional
-        Unit of ``speed`` [-].
+        Speed, in ``unit`` [m/s unless ``unit`` says otherwise].
+    unit : {"m/s", "km/h", "mph"}, optional
+        Unit of ``speed`` [-]; default m/s, as everywhere (a bare speed above 70 m/s is refused: "did you mean
+        unit='km/h'?").
     duration : float, optional
         Simulated time [s] (default: the whole road).
     settle : float, optional

@@ -1,0 +1,87 @@
+"""The first run on a machine compiles the integrators: one line says so (issue 14), and only then."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+import magspring as ms
+from magspring.cli import main
+from magspring.solve import jit
+
+
+@pytest.fixture
+def fresh_notice(monkeypatch):
+    """As in a new process on a machine with an empty cache: the kernels are about to compile."""
+    jit._reset_for_tests()
+    monkeypatch.setattr(jit, "compile_pending", lambda: True)
+    yield
+    jit._reset_for_tests()
+
+
+def test_an_empty_cache_is_detected_and_announced_once(tmp_path):
+    """A fresh interpreter with an empty NUMBA_CACHE_DIR: pending, one line, then silence (no kernel is run)."""
+    code = textwrap.dedent("""
+        from magspring.solve import jit
+        assert jit.compile_pending()
+        assert jit.announce_compile() is True
+        assert jit.announce_compile() is False
+    """)
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    # an installed (site-packages) copy caches beside its sources only if NUMBA_CACHE_DIR is unset; the editable
+    # checkout of the tests does too, so the cache index must not exist there for this check
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300)
+    from magspring.solve import kernels as K
+
+    cache_beside_sources = bool(K.integrate_dp54._cache._cache_file._load_index())
+    if cache_beside_sources and proc.returncode != 0:
+        pytest.skip("numba caches beside the sources here (writable checkout); NUMBA_CACHE_DIR is not consulted")
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr.count(jit.COMPILE_MESSAGE) == 1
+
+
+def test_a_warm_process_says_nothing(capsys):
+    ms.simulate(ms.PhysicalModel.from_preset("paper-n52"), ms.Sinusoid(frequency=2.0, amplitude=1.0), 0.2)
+    jit._reset_for_tests()
+    assert not jit.compile_pending()
+    assert jit.announce_compile() is False
+    assert jit.COMPILE_MESSAGE not in capsys.readouterr().err
+
+
+def test_simulate_prints_the_line_once_before_compiling(fresh_notice, capsys):
+    args = ["simulate", "--excitation", "sine", "--frequency", "2", "--amplitude", "1", "--duration", "0.2"]
+    assert main(args) == 0
+    assert main(args) == 0
+    err = capsys.readouterr().err
+    assert err.count(jit.COMPILE_MESSAGE) == 1 and f"magspring: {jit.COMPILE_MESSAGE}" in err
+
+
+def test_sweep_says_it_inside_its_display(fresh_notice, tmp_path, capsys):
+    study = tmp_path / "s.toml"
+    study.write_text(textwrap.dedent("""
+        [study]
+        name = "notice"
+        [system]
+        kind = "physical"
+        [excitation]
+        kind = "sine"
+        frequency = "2Hz"
+        amplitude = 1.0
+        [run]
+        duration = "0.2s"
+        [parameters."excitation.frequency"]
+        values = ["1Hz", "2Hz"]
+    """))
+    assert main(["sweep", str(study), "--out", str(tmp_path / "out"), "--workers", "1"]) == 0
+    assert capsys.readouterr().err.count(jit.COMPILE_MESSAGE) == 1
+
+
+def test_announcer_routes_the_line(fresh_notice):
+    got = []
+    with jit.compile_announcer(got.append):
+        assert jit.announce_compile()
+    assert got == [jit.COMPILE_MESSAGE]
