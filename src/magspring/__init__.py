@@ -27,7 +27,7 @@ from magspring.presets import Preset, get_preset, preset_kind, preset_names
 from magspring.result import EnergyLedger, SimulationResult
 from magspring.solve.api import simulate
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 __all__ = [
     "GRADES",
