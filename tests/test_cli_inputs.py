@@ -4,6 +4,7 @@ seeds default to 1 and are printed), --version, and outputs that would overwrite
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -137,3 +138,53 @@ def test_python_compare_takes_si_speeds_and_refuses_a_bare_kmh_value():
     a = compare(car, prof, speed=25.0, duration=1.0, baselines=())
     b = compare(car, prof, speed=90.0, unit="km/h", duration=1.0, baselines=())
     assert a.loc["magnetic", "mean_load_power_W"] == b.loc["magnetic", "mean_load_power_W"]  # 25 m/s == 90 km/h
+
+
+@pytest.mark.parametrize("delay", [0.2, 2.5])
+def test_ctrl_c_gives_one_line_never_a_traceback(tmp_path, delay):
+    """A Ctrl-C while the command starts (imports) or while it computes: one readable line, exit 130."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    study = Path(__file__).resolve().parents[1] / "examples" / "fig5-grid.toml"
+    proc = subprocess.Popen([sys.executable, "-m", "magspring", "sweep", str(study), "--out", str(tmp_path / "s")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path,
+                            env={**os.environ, "MPLBACKEND": "Agg"})
+    time.sleep(delay)
+    proc.send_signal(signal.SIGINT)
+    _out, err = proc.communicate(timeout=120)
+    if proc.returncode == 0:
+        pytest.skip("the sweep finished before the signal")
+    # 130, or killed by SIGINT at interpreter shutdown while worker threads join (-2; a shell shows 130 for both)
+    assert proc.returncode in (130, -signal.SIGINT), err
+    assert "Traceback" not in err and "KeyboardInterrupt" not in err, err
+    assert "magspring: error: interrupted" in err
+
+
+def test_written_files_are_readable_like_any_new_file(tmp_path, capsys):
+    """mkstemp creates 0600 files: the atomic writers must give the usual umask mode (0644 under umask 022)."""
+    import os
+    import stat
+
+    old = os.umask(0o022)
+    try:
+        csv, png = tmp_path / "r.csv", tmp_path / "r.png"
+        assert main(["road", "--iso", "C", "--length", "100m", "--out", str(csv)]) == 0
+        assert main(["road", str(csv), "--plot", str(png)]) == 0
+    finally:
+        os.umask(old)
+    capsys.readouterr()
+    for f in (csv, png):
+        assert stat.S_IMODE(f.stat().st_mode) == 0o644, (f, oct(f.stat().st_mode))
+
+
+@pytest.mark.parametrize("cmd", [["compare", "--iso", "C", "--speed", "100km/h", "--duration", "1e9"],
+                                 ["simulate", "--system", "quarter-car", "--iso", "C", "--speed", "100km/h",
+                                  "--duration", "1e9"]])
+def test_a_road_run_too_long_names_the_duration(cmd, capsys):
+    assert main(cmd) == 2
+    line = _err(capsys)
+    assert "duration" in line and "1000 km" in line and "dx" not in line

@@ -14,6 +14,7 @@ v0.1 imported ``click`` without declaring it; the test extras (dask) brought cli
 from __future__ import annotations
 
 import ast
+import functools
 import json
 import os
 import re
@@ -56,8 +57,13 @@ def _declared() -> tuple[set[str], dict[str, set[str]]]:
     return core, extras
 
 
+@functools.lru_cache(maxsize=1)
+def _packages_distributions() -> dict[str, list[str]]:
+    return metadata.packages_distributions()  # scans every installed distribution: once per session
+
+
 def _dist_of(module: str) -> str:
-    dists = metadata.packages_distributions().get(module)
+    dists = _packages_distributions().get(module)
     if dists:
         return _norm(dists[0])
     return _norm(_ALIASES.get(module, module))

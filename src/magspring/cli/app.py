@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+import warnings
 
 import typer
 
@@ -53,6 +54,9 @@ def _root(
     """Magnetic-spring suspensions with energy recovery: the paper's model as printed and the physical model."""
 
 
+_INTERRUPTED = ("interrupted (Ctrl-C); every file already written is complete, and an interrupted sweep continues "
+                "with the same command and --resume")
+
 EXIT_INPUT = 2
 EXIT_PHYSICS = 3
 EXIT_SOLVER = 4
@@ -72,18 +76,22 @@ def _register() -> None:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; returns (and exits with) 0 on success, non-zero with one error line otherwise."""
-    _register()
-    cmd = typer.main.get_command(app)
     args = sys.argv[1:] if argv is None else list(argv)
     if not args:
         args = ["--help"]
     try:
-        rv = cmd.main(args=args, prog_name="magspring", standalone_mode=False)
-    except _ABORT:
-        _err("aborted")
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning  # one line per warning, no source path or code line
+            _register()  # inside the try: a Ctrl-C while the commands import is "interrupted", not a traceback
+            cmd = typer.main.get_command(app)
+            rv = cmd.main(args=args, prog_name="magspring", standalone_mode=False)
+    except _ABORT:  # click turns a Ctrl-C inside a command into Abort
+        _err(_INTERRUPTED)
         code = 130
-    except _EXIT as exc:  # --help, --version
+    except _EXIT as exc:  # --help, --version; typer turns a Ctrl-C inside a command into Exit(130)
         code = exc.exit_code
+        if code == 130:
+            _err(_INTERRUPTED)
     except _CLICK as exc:
         _err(exc.format_message().replace("\n", " "))
         code = EXIT_INPUT
@@ -100,13 +108,22 @@ def main(argv: list[str] | None = None) -> int:
         _err(f"{type(exc).__name__}: {exc}")
         code = EXIT_INPUT
     except KeyboardInterrupt:
-        _err("interrupted")
+        _err(_INTERRUPTED)
         code = 130
     else:
         code = rv if isinstance(rv, int) else 0
+        if code == 130:  # typer >= 0.22 returns a Ctrl-C inside a command as exit code 130 (non-standalone mode)
+            _err(_INTERRUPTED)
     if argv is None:
         sys.exit(code)
     return code
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """Print a warning as one line, ``magspring: warning: <category>: <message>``."""
+    text = " ".join(str(message).split())
+    sys.stderr.write(f"magspring: warning: {category.__name__}: {text}\n")
+    sys.stderr.flush()
 
 
 def _err(msg: str) -> None:

@@ -33,7 +33,7 @@ def compare_cmd(
     road: Annotated[Optional[str], typer.Option(help="road profile file (CSV/TXT: station, elevation) or a bundled road name (magspring info)")] = None,  # noqa: UP045, E501
     iso: Annotated[Optional[str], typer.Option(help="synthetic ISO 8608 road class A-H")] = None,  # noqa: UP045
     length: Annotated[Optional[str], typer.Option(help="length of a synthetic road, e.g. 2km (default: 2 km, or longer to cover --duration)")] = None,  # noqa: UP045, E501
-    seed: Annotated[int, typer.Option(help="seed of a synthetic road (default 1)")] = 1,
+    seed: Annotated[int, typer.Option(help="seed of a synthetic road")] = 1,
     elevation_unit: Annotated[Optional[str], typer.Option(help="elevation unit of --road (m or mm)")] = None,  # noqa: UP045
     duration: Annotated[Optional[str], typer.Option(help="simulated time, e.g. 60s (default: the whole road)")] = None,  # noqa: UP045
     preset: Annotated[str, typer.Option(help="quarter-car preset")] = "medium-car",
@@ -71,10 +71,12 @@ def compare_cmd(
         print_json({"speed_m_per_s": v, **seed_kw, "road_bound_W": df.attrs["road_bound_W"],
                     "gd0_m3": df.attrs["gd0_m3"], "gd0_source": df.attrs["gd0_source"],
                     "tyre_stiffness_N_per_m": car.tyre_stiffness, "duration_s": df.attrs["duration_s"],
+                    "settle_s": df.attrs["settle_s"],
                     "suspensions": rows})
         return
     seed_txt = f" (synthetic, seed {seed})" if road is None else ""
-    t = Table(title=(f"{prof.name}{seed_txt} at {v * 3.6:.4g} km/h, {df.attrs['duration_s']:.4g} s - road bound "
+    t = Table(title=(f"{prof.name}{seed_txt} at {v * 3.6:.4g} km/h, {df.attrs['duration_s']:.4g} s (averaged after "
+                     f"{df.attrs['settle_s']:.3g} s) - road bound "
                     f"{df.attrs['road_bound_W']:.4g} W (Gd(n0) = {df.attrs['gd0_m3']:.3g} m^3, "
                     f"{df.attrs['gd0_source']})"))
     cols = [("status", "status", "{}"), ("load power [W]", "mean_load_power_W", "{:.4g}"),

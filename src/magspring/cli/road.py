@@ -149,6 +149,9 @@ def _atomic_savefig(fig, path: str) -> Path:
     os.close(fd)
     try:
         fig.savefig(tmp, format=suffix[1:], dpi=120)
+        from magspring.io.results import _umask_mode
+
+        os.chmod(tmp, _umask_mode())  # mkstemp makes 0600; a written figure is as readable as any new file
         os.replace(tmp, p)
     except BaseException:
         if os.path.exists(tmp):

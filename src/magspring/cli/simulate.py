@@ -141,7 +141,11 @@ def config_from_options(config: str | None, opts: dict[str, Any]) -> RunConfig:
                              "noise --psd 9.8e-4g2/Hz --band 2000 --seed 1, or --road FILE / --iso C --speed "
                              "100km/h (or a CONFIG.toml with an [excitation] table)")
     if exc is not None and exc not in ("sine", "noise", "road"):
-        raise InputError(f"unknown --excitation {exc!r}; valid values: sine, noise, road")
+        import difflib
+
+        close = difflib.get_close_matches(str(exc), ["sine", "noise", "road"], n=1)
+        hint = f" (did you mean {close[0]!r}?)" if close else ""
+        raise InputError(f"unknown --excitation {exc!r}{hint}; valid values: sine, noise, road")
     eff_exc = exc or file_exc.get("kind")
     for o in given:
         if eff_exc not in _KIND_OPTIONS[o]:

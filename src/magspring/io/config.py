@@ -132,6 +132,9 @@ DEFAULT_ROAD_LENGTH = 1000.0
 DEFAULT_ROAD_DX = 0.05
 """Default sample interval of a synthetic ISO 8608 road [m]."""
 
+MAX_SYNTHETIC_ROAD_LENGTH = 1.0e6
+"""Longest synthetic road a run may ask for [m] (1000 km: 2e7 samples at the default 0.05 m)."""
+
 DEFAULT_SEED = 1
 """Seed of white noise and synthetic roads when none is given (the same in every command and function); the
 seed used is printed and stored in every result's metadata."""
@@ -407,7 +410,15 @@ def synthetic_road_length(speed: float, duration: float | None, minimum: float =
     (1 s beyond the run), and at least ``minimum`` [m]; ``duration`` None gives ``minimum``."""
     if duration is None:
         return float(minimum)
-    return float(max(minimum, math.ceil(speed * (duration + _ROAD_MARGIN_S))))
+    length = float(max(minimum, math.ceil(speed * (duration + _ROAD_MARGIN_S))))
+    if length > MAX_SYNTHETIC_ROAD_LENGTH:
+        raise InputError(
+            f"a {duration:g} s run at {speed * 3.6:.4g} km/h drives {speed * duration:.4g} m of road, more than the "
+            f"{MAX_SYNTHETIC_ROAD_LENGTH / 1e3:g} km a synthetic road may have (its samples would not fit in "
+            f"memory); shorten the duration (--duration, [run] duration), e.g. to "
+            f"{MAX_SYNTHETIC_ROAD_LENGTH / speed / 2:.3g} s, or loop a shorter road (--repeat)"
+        )
+    return length
 
 
 def _set_true(label: str) -> str:

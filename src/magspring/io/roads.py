@@ -420,6 +420,9 @@ def _atomic_write(path: str | os.PathLike, text: str) -> Path:
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
             fh.write(text)
+        from magspring.io.results import _umask_mode
+
+        os.chmod(tmp, _umask_mode())  # mkstemp makes 0600; a written file is as readable as any new file
         os.replace(tmp, p)
     except BaseException:
         try:

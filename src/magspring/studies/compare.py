@@ -180,7 +180,7 @@ def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str | No
     road : RoadProfile or SampledSignal
         Road profile (driven at ``speed``) or a road already at speed [-].
     speed : float, optional
-        Speed, in ``unit`` [m/s unless ``unit`` says otherwise].
+        Speed (m/s unless ``unit`` says otherwise) [m/s or unit].
     unit : {"m/s", "km/h", "mph"}, optional
         Unit of ``speed`` [-]; default m/s, as everywhere (a bare speed above 70 m/s is refused: "did you mean
         unit='km/h'?").
@@ -237,7 +237,8 @@ def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str | No
             "ledger_residual_rel": s.get("ledger_residual_rel"),
         })
     df = pd.DataFrame(rows).set_index("suspension")
-    df.attrs.update({"speed_m_per_s": v, "duration_s": dur, "gd0_m3": level, "gd0_source": level_src,
+    df.attrs.update({"speed_m_per_s": v, "duration_s": dur, "settle_s": min(settle, 0.5 * dur), "gd0_m3": level,
+                     "gd0_source": level_src,
                      "road": exc.name, "tyre_stiffness_N_per_m": car.tyre_stiffness,
                      "road_bound_W": bound,
                      "bound": "pi^2 k_t Gd(n0) n0^2 V (Zuo & Zhang 2013; ISO 8608 one-sided convention)"})
@@ -261,7 +262,7 @@ def optimum_load_resistance(car: QuarterCar, road, *, speed: float | None = None
     road : RoadProfile or SampledSignal
         Road (profile and speed, or a road at speed) [-].
     speed : float, optional
-        Speed, in ``unit`` [m/s unless ``unit`` says otherwise].
+        Speed (m/s unless ``unit`` says otherwise) [m/s or unit].
     unit : {"m/s", "km/h", "mph"}, optional
         Unit of ``speed`` [-]; default m/s, as everywhere (a bare speed above 70 m/s is refused: "did you mean
         unit='km/h'?").

@@ -1145,11 +1145,20 @@ def _road_profile(road, *, length: float, seed: int):
         s = str(road).strip()
         if s.upper() in ISO8608_CLASSES:
             return iso8608_profile(s.upper(), length=length, dx=_ROAD_DX, seed=seed), f"ISO 8608 class {s.upper()}"
+        from magspring.io.roads import bundled_roads, resolve_road, road_file_kind
+
         p = Path(s).expanduser()
+        try:
+            p = resolve_road(p if p.exists() else s)  # a path, or a bundled road's name ('sorel')
+        except InputError:
+            raise InputError(f"road {road!r} is neither an ISO 8608 class ({', '.join(ISO8608_CLASSES)}), an existing "
+                             f"profile file nor a bundled road ({', '.join(bundled_roads())})") from None
         if p.is_file():
+            if road_file_kind(p) == "iri_table":
+                raise InputError(f"road {road!r} is an IRI table (roughness per segment), not an elevation profile; "
+                                 f"give a profile, an ISO 8608 class or the bundled profile 'sorel'")
             return read_profile(p), f"profile file {p.name}"
-        raise InputError(f"road {road!r} is neither an ISO 8608 class ({', '.join(ISO8608_CLASSES)}) nor an existing "
-                         f"profile file")
+        raise InputError(f"road {road!r} is not a file; give an ISO 8608 class, a profile file or a bundled road")
     raise InputError(f"road must be an ISO 8608 class letter, a profile file or a RoadProfile, got "
                      f"{type(road).__name__}")
 
