@@ -12,11 +12,13 @@ from magspring.cli import main
 from magspring.cli.common import fmt
 from magspring.physics.magnets import magnet_force
 
+# Eq. (9)'s frequency and damping exist only where its radicand is >= 0: present then, omitted (never null) otherwise
+EQ9_KEYS = {"paper_eq9_natural_frequency_Hz", "paper_eq9_damping_N_s_per_m"}
 SPRING_KEYS = {
     "force_model", "radius_m", "thickness_m", "travel_m", "remanence_T", "mass_kg", "equilibrium_gap_m",
     "gap_to_top_m", "bottom_force_at_equilibrium_N", "top_force_at_equilibrium_N", "tangent_stiffness_N_per_m",
     "natural_frequency_Hz", "max_load_N", "max_load_kg", "zeta", "tangent_damping_N_s_per_m",
-    "paper_eq9_radicand_1_per_s2", "paper_eq9_natural_frequency_Hz", "paper_eq9_damping_N_s_per_m",
+    "paper_eq9_radicand_1_per_s2", "paper_eq9_imaginary",
     "magnet_mass_kg", "moving_magnet_mass_kg", "contact_force_bottom_N", "contact_force_top_N",
     "preset", "preset_kind", "magnets_preset",
 }
@@ -52,7 +54,8 @@ def assert_one_line_error(code, out, err, *fragments, exit_code=None):
 
 def test_spring_preset_json_equals_python_api(capsys):
     rep = run_json(capsys, "spring", "--preset", "paper-n52")
-    assert set(rep) == SPRING_KEYS
+    assert set(rep) - EQ9_KEYS == SPRING_KEYS and None not in rep.values()
+    assert (set(rep) >= EQ9_KEYS) == (not rep["paper_eq9_imaginary"])
     p = ms.get_preset("paper-n52")
     s, m = p.spring, p.mass
     y0 = s.equilibrium(m)
@@ -80,15 +83,16 @@ def test_spring_preset_json_equals_python_api(capsys):
     assert rep["tangent_damping_N_s_per_m"] == pytest.approx(2 * p.damping.total * math.sqrt(k * m), rel=1e-14)
     # Eq. (9) with the printed signs: (top - bottom) / (m y0) = -g / y0 at a physical equilibrium -> imaginary
     assert rep["paper_eq9_radicand_1_per_s2"] == pytest.approx(-ms.G / y0, rel=1e-10)
-    assert rep["paper_eq9_natural_frequency_Hz"] is None
-    assert rep["paper_eq9_damping_N_s_per_m"] is None
+    assert rep["paper_eq9_imaginary"] is True
+    assert "paper_eq9_natural_frequency_Hz" not in rep and "paper_eq9_damping_N_s_per_m" not in rep
 
 
 def test_spring_accepts_a_quarter_car_preset_and_says_whose_magnets(capsys):
     # issue 14: `spring --preset medium-car` said the preset has no magnetic spring
     car = ms.QuarterCar.from_preset("medium-car")
     rep = run_json(capsys, "spring", "--preset", "medium-car")
-    assert set(rep) == SPRING_KEYS
+    assert set(rep) - EQ9_KEYS == SPRING_KEYS and None not in rep.values()
+    assert (set(rep) >= EQ9_KEYS) == (not rep["paper_eq9_imaginary"])
     s = car.suspension_spring
     assert s == ms.get_preset("paper-n52").spring
     assert (rep["preset"], rep["preset_kind"], rep["magnets_preset"]) == ("medium-car", "quarter-car", "paper-n52")
@@ -104,7 +108,7 @@ def test_spring_accepts_a_quarter_car_preset_and_says_whose_magnets(capsys):
     rep = run_json(capsys, "spring", "--preset", "bench")
     assert (rep["preset"], rep["preset_kind"], rep["magnets_preset"]) == ("bench", "1-dof", "bench")
     rep = run_json(capsys, "spring", "--radius", "0.01", "--thickness", "0.01", "--travel", "0.05", "--mass", "0.5")
-    assert (rep["preset"], rep["preset_kind"], rep["magnets_preset"]) == (None, None, "bench")
+    assert ("preset" not in rep, "preset_kind" not in rep, rep["magnets_preset"]) == (True, True, "bench")
 
 
 def test_spring_preset_without_a_magnetic_spring_lists_those_with_one(capsys, monkeypatch):
@@ -134,7 +138,7 @@ def test_spring_preset_overrides_and_models(capsys):
     assert rep["force_model"] == "dipole"
     assert rep["equilibrium_gap_m"] == s.equilibrium(0.3)
     assert rep["max_load_N"] is None  # infinite for a diverging law: JSON has no inf
-    assert rep["contact_force_bottom_N"] is None and rep["contact_force_top_N"] is None
+    assert "contact_force_bottom_N" not in rep and "contact_force_top_N" not in rep  # omitted, never null
     rep = run_json(capsys, "spring", "--preset", "bench", "--travel", "40mm")
     assert rep["travel_m"] == pytest.approx(0.04, rel=1e-15)
     assert rep["equilibrium_gap_m"] == ms.MagneticSpring(radius=0.01, thickness=0.01, travel=0.04).equilibrium(0.5)

@@ -128,6 +128,7 @@ def spring_report(spring: MagneticSpring, mass: float, zeta: float) -> dict:
         "zeta": zeta,
         "tangent_damping_N_s_per_m": 2.0 * zeta * mass * wn,
         "paper_eq9_radicand_1_per_s2": radicand,
+        "paper_eq9_imaginary": bool(radicand < 0),  # then the two Eq. (9) quantities below are omitted
         "paper_eq9_natural_frequency_Hz": (math.sqrt(radicand) / (2 * math.pi)) if radicand >= 0 else None,
         "paper_eq9_damping_N_s_per_m": (2.0 * zeta * mass * math.sqrt(radicand)) if radicand >= 0 else None,
         "magnet_mass_kg": spring.magnet_mass,
@@ -179,7 +180,8 @@ def spring_cmd(
     rep["preset_kind"] = p.kind if p is not None else None
     rep["magnets_preset"] = magnets
     if json_out:
-        print_json(rep)
+        # a quantity that does not exist (Eq. 9 with a negative radicand) is omitted, never null
+        print_json({k: v for k, v in rep.items() if v is not None})
         return
     if p is not None and (p.kind != "1-dof" or magnets != p.name):
         # a quarter car (or a preset borrowing another's magnets): say whose magnets, at which load and damping
