@@ -140,9 +140,10 @@ def test_python_compare_takes_si_speeds_and_refuses_a_bare_kmh_value():
     assert a.loc["magnetic", "mean_load_power_W"] == b.loc["magnetic", "mean_load_power_W"]  # 25 m/s == 90 km/h
 
 
-@pytest.mark.parametrize("delay", [0.2, 2.5])
+@pytest.mark.parametrize("delay", [0.0, 0.1, 2.5])
 def test_ctrl_c_gives_one_line_never_a_traceback(tmp_path, delay):
-    """A Ctrl-C while the command starts (imports) or while it computes: one readable line, exit 130."""
+    """A Ctrl-C while the command starts (typer and the commands importing) or while it computes: one readable line,
+    exit 130. The child says when magspring.cli (which imports nothing heavy) is loaded; the signal follows."""
     import os
     import signal
     import subprocess
@@ -150,9 +151,11 @@ def test_ctrl_c_gives_one_line_never_a_traceback(tmp_path, delay):
     import time
 
     study = Path(__file__).resolve().parents[1] / "examples" / "fig5-grid.toml"
-    proc = subprocess.Popen([sys.executable, "-m", "magspring", "sweep", str(study), "--out", str(tmp_path / "s")],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=tmp_path,
-                            env={**os.environ, "MPLBACKEND": "Agg"})
+    code = ("import sys, magspring.cli as c; print('ready', flush=True); "
+            f"sys.exit(c.main(['sweep', {str(study)!r}, '--out', {str(tmp_path / 's')!r}]))")
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            cwd=tmp_path, env={**os.environ, "MPLBACKEND": "Agg"})
+    assert proc.stdout.readline().strip() == "ready"
     time.sleep(delay)
     proc.send_signal(signal.SIGINT)
     _out, err = proc.communicate(timeout=120)

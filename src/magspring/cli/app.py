@@ -7,6 +7,7 @@ import warnings
 
 import typer
 
+from magspring.cli import _INTERRUPTED  # one wording for both Ctrl-C handlers
 from magspring.errors import InputError, PhysicsError, SolverError
 
 app = typer.Typer(
@@ -53,9 +54,6 @@ def _root(
 ) -> None:
     """Magnetic-spring suspensions with energy recovery: the paper's model as printed and the physical model."""
 
-
-_INTERRUPTED = ("interrupted (Ctrl-C); every file already written is complete, and an interrupted sweep continues "
-                "with the same command and --resume")
 
 EXIT_INPUT = 2
 EXIT_PHYSICS = 3
