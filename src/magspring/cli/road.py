@@ -5,7 +5,6 @@ types of a profile file, a summary of a per-segment IRI table, or synthesis of a
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import Annotated, Any, Optional
 
@@ -145,19 +144,9 @@ def _atomic_savefig(fig, path: str) -> Path:
     folder = p.parent if str(p.parent) else Path(".")
     if not folder.is_dir():
         raise InputError(f"folder {quote(str(folder), 200)} for --plot does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=suffix, dir=folder)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, format=suffix[1:], dpi=120)
-        from magspring.io.results import _umask_mode
+    from magspring.io.results import atomic_write
 
-        os.chmod(tmp, _umask_mode())  # mkstemp makes 0600; a written figure is as readable as any new file
-        os.replace(tmp, p)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-    return p
+    return atomic_write(p, lambda tmp: fig.savefig(tmp, format=suffix[1:], dpi=120))
 
 
 def _plot(profile: RoadProfile, rep: dict[str, Any], path: str) -> Path:

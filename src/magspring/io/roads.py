@@ -30,7 +30,6 @@ import io
 import math
 import os
 import re
-import tempfile
 from collections.abc import Mapping, Sequence
 from importlib import resources
 from pathlib import Path
@@ -416,21 +415,9 @@ def _atomic_write(path: str | os.PathLike, text: str) -> Path:
     folder = p.parent if str(p.parent) else Path(".")
     if not folder.is_dir():
         raise InputError(f"folder {_ql(str(folder))} does not exist; create it first")
-    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-            fh.write(text)
-        from magspring.io.results import _umask_mode
+    from magspring.io.results import atomic_write_text  # temporary file + fsync + umask mode + os.replace
 
-        os.chmod(tmp, _umask_mode())  # mkstemp makes 0600; a written file is as readable as any new file
-        os.replace(tmp, p)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return p
+    return atomic_write_text(p, text)
 
 
 def write_profile(profile: RoadProfile, path: str | os.PathLike) -> Path:
