@@ -105,14 +105,14 @@ def test_simulate_refuses_to_overwrite_its_road_file(tmp_path, capsys):
                  "--out", str(road)])
     assert code == 2
     line = _err(capsys)
-    assert "--out" in line and "overwrite your input" in line
+    assert "--out" in line and "overwrite the input" in line
     assert road.read_bytes() == before
     # the same file under another spelling (a relative path with '..') is recognised too
     other = tmp_path / "sub"
     other.mkdir()
     code = main(["simulate", "--system", "quarter-car", "--road", str(road), "--speed", "20m/s", "--duration", "1",
                  "--out", str(other / ".." / "r.csv")])
-    assert code == 2 and "overwrite your input" in _err(capsys)
+    assert code == 2 and "overwrite the input" in _err(capsys)
     assert road.read_bytes() == before
 
 

@@ -36,6 +36,8 @@ def refuse_overwriting_input(target: str | None, option: str, inputs: dict[str, 
     import os
     from pathlib import Path
 
+    from magspring._text import quote
+
     t = Path(target).expanduser()
     for name, src in inputs.items():
         if src is None:
@@ -44,12 +46,12 @@ def refuse_overwriting_input(target: str | None, option: str, inputs: dict[str, 
         same = t.resolve() == s.resolve()
         if not same and t.exists() and s.exists():
             try:
-                same = os.path.samefile(t, s)
+                same = os.path.samefile(t, s)  # hard links, other spellings
             except OSError:
                 same = False
         if same:
-            raise InputError(f"{option} {str(target)!r} is the input file given as {name}; writing there would "
-                             f"overwrite your input: choose another output path")
+            raise InputError(f"{option} {quote(str(target), 200)} is the input file given as {name}; writing there "
+                             f"would overwrite the input: choose another output path")
 
 
 def resolve_road_profile(arg: str, option: str = "--road") -> str:

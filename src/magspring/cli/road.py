@@ -4,7 +4,6 @@ types of a profile file, a summary of a per-segment IRI table, or synthesis of a
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 from typing import Annotated, Any, Optional
 
@@ -13,7 +12,7 @@ import typer
 
 from magspring._text import quote
 from magspring.cli.app import app
-from magspring.cli.common import console, fmt, print_json, print_table, q
+from magspring.cli.common import console, fmt, print_json, print_table, q, refuse_overwriting_input
 from magspring.errors import InputError
 from magspring.excitation.iri import IriTable, iri, iri_segments, road_types
 from magspring.excitation.roads import RoadProfile, estimate_iso8608, feature_density, iso8608_profile
@@ -115,25 +114,6 @@ def iri_table_report(table: IriTable) -> dict[str, Any]:
         "segments": table.rows(),
         "meta": table.meta,
     }
-
-
-def _same_file(a: str, b: str) -> bool:
-    pa, pb = Path(a).expanduser(), Path(b).expanduser()
-    if pa.resolve() == pb.resolve():
-        return True
-    try:
-        return pa.exists() and pb.exists() and os.path.samefile(pa, pb)
-    except OSError:
-        return False
-
-
-def _refuse_overwrite(path: Path, out: str | None, plot: str | None) -> None:
-    for opt, target in (("--out", out), ("--plot", plot)):
-        if target is not None and _same_file(target, str(path)):
-            raise InputError(
-                f"{opt} {quote(target, 200)} is the input file {quote(str(path), 200)}; writing there would "
-                f"overwrite the input: choose another output path"
-            )
 
 
 def _atomic_savefig(fig, path: str) -> Path:
@@ -257,7 +237,8 @@ def road_cmd(
             if val is not None:
                 raise InputError(f"{opt} applies to synthesis (--iso/--gd0) only")
         path = resolve_road(file)
-        _refuse_overwrite(path, out, plot)
+        for opt, target in (("--out", out), ("--plot", plot)):
+            refuse_overwriting_input(target, opt, {"FILE": str(path)})
         kind = "iri_table" if iri_unit is not None else road_file_kind(path)
         if kind == "iri_table":
             for opt, val in (("--unit", unit), ("--columns", columns), ("--v", v), ("--resample", resample)):
