@@ -101,6 +101,11 @@ def _clean(v: Any) -> Any:
     return v
 
 
+def omit_missing(d: dict[str, Any]) -> dict[str, Any]:
+    """``d`` without the entries that do not apply (None or a non-finite float): JSON never holds null for them."""
+    return {k: v for k, v in d.items() if v is not None and not (isinstance(v, float) and not math.isfinite(v))}
+
+
 def print_json(obj: dict[str, Any]) -> None:
     """Print one JSON object (non-finite numbers become null)."""
     print(json.dumps(_clean(obj), indent=2, allow_nan=False))

@@ -9,7 +9,7 @@ import typer
 from rich.table import Table
 
 from magspring.cli.app import app
-from magspring.cli.common import console, print_json, q, resolve_road_profile
+from magspring.cli.common import console, omit_missing, print_json, q, resolve_road_profile
 from magspring.errors import InputError
 from magspring.studies.compare import BASELINES, compare
 
@@ -65,8 +65,7 @@ def compare_cmd(
     df = compare(car, prof, speed=v, unit="m/s", duration=dur, baselines=names)
     if json_out:
         # a quantity that does not apply to a suspension (no coil: no load power) is left out, never null
-        rows = {k: {c: x for c, x in r.items() if x is not None and not (isinstance(x, float) and not math.isfinite(x))}
-                for k, r in df.to_dict(orient="index").items()}
+        rows = {k: omit_missing(r) for k, r in df.to_dict(orient="index").items()}
         seed_kw = {"seed": seed} if road is None else {}
         print_json({"speed_m_per_s": v, **seed_kw, "road_bound_W": df.attrs["road_bound_W"],
                     "gd0_m3": df.attrs["gd0_m3"], "gd0_source": df.attrs["gd0_source"],

@@ -24,6 +24,7 @@ from magspring.cli.app import app
 from magspring.cli.common import (
     console,
     fmt,
+    omit_missing,
     print_json,
     print_table,
     refuse_overwriting_input,
@@ -255,7 +256,7 @@ def simulate_report(cfg: RunConfig, res) -> dict[str, Any]:
         rep["dissipated_share_of_bound"] = (diss / b) if (b and diss is not None) else None
     rep["flags"] = list(getattr(res, "flags", ()))
     # a quantity that does not apply to this run (no contact, no road bound for a sine...) is left out, never null
-    return {k: v for k, v in rep.items() if v is not None and not (isinstance(v, float) and not math.isfinite(v))}
+    return omit_missing(rep)
 
 
 def _road_bound(cfg: RunConfig, gd0: float | None) -> float | None:

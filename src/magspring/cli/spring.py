@@ -181,7 +181,7 @@ def spring_cmd(
     rep["magnets_preset"] = magnets
     if json_out:
         # a quantity that does not exist (Eq. 9 with a negative radicand) is omitted, never null
-        print_json({k: v for k, v in rep.items() if v is not None})
+        print_json({k: v for k, v in rep.items() if v is not None})  # an infinite max_load stays (as null)
         return
     if p is not None and (p.kind != "1-dof" or magnets != p.name):
         # a quarter car (or a preset borrowing another's magnets): say whose magnets, at which load and damping
