@@ -140,7 +140,7 @@ def test_python_compare_takes_si_speeds_and_refuses_a_bare_kmh_value():
     assert a.loc["magnetic", "mean_load_power_W"] == b.loc["magnetic", "mean_load_power_W"]  # 25 m/s == 90 km/h
 
 
-@pytest.mark.parametrize("delay", [0.0, 0.1, 2.5])
+@pytest.mark.parametrize("delay", [0.05, 0.15, 2.5])  # inside main: typer and the commands import for ~0.3 s
 def test_ctrl_c_gives_one_line_never_a_traceback(tmp_path, delay):
     """A Ctrl-C while the command starts (typer and the commands importing) or while it computes: one readable line,
     exit 130. The child says when magspring.cli (which imports nothing heavy) is loaded; the signal follows."""
