@@ -11,15 +11,16 @@ import pandas as pd
 import pytest
 
 from magspring.cli import main
-from magspring.constants import G
+from magspring.constants import MU_0, G
 from magspring.errors import InputError, PhysicsError
+from magspring.physics.magnets import charge_model_force
 from magspring.physics.spring import MagneticSpring
+from magspring.report.design_plots import plot_tradeoff
 from magspring.studies.design import (
     DesignBounds,
     feasibility,
     optimise_design,
     pareto_front,
-    plot_tradeoff,
     spring_statics,
 )
 
@@ -58,6 +59,22 @@ def test_statics_reproduce_the_measured_numbers():
     assert st["static_gap_m"][0] == pytest.approx(0.106, abs=5e-4)
     np.testing.assert_allclose(st["natural_frequency_Hz"], [1.86, 2.03, 1.80], atol=6e-3)
     assert st["magnet_mass_kg"][0] == pytest.approx(122.0, abs=0.5)
+
+
+def test_every_static_gap_is_a_root_of_the_force_balance():
+    # the statics' Newton kept the midpoint of its bracket when a residual came out exactly 0.0 (an exact root): on
+    # this grid 339 of 62,905 load-carrying springs had gaps off by up to 1.3e-7 relative (force residuals up to
+    # 2e-8 of the weight). Every returned gap must balance the weight to the solver's tolerance.
+    R, h, L = np.meshgrid(np.linspace(0.05, 0.2, 40), np.linspace(0.02, 0.2, 40), np.linspace(0.1, 0.8, 40),
+                          indexing="ij")
+    st = spring_statics(400.0, R, h, L)
+    ok = np.isfinite(st["static_gap_m"])
+    assert ok.sum() > 60_000
+    y, r, hh, ll = st["static_gap_m"][ok], R[ok], h[ok], L[ok]
+    pref = 1.45**2 / MU_0  # B_r^2 / mu0, the default N52-like remanence
+    net = charge_model_force(y, r, hh, pref) - charge_model_force(ll - y, r, hh, pref)
+    worst = float(np.max(np.abs(net - 400.0 * G)) / (400.0 * G))
+    assert worst < 1e-10
 
 
 def test_statics_validate_and_broadcast():

@@ -167,6 +167,7 @@ def design_cmd(
     """
     from pathlib import Path
 
+    from magspring.report.design_plots import write_design
     from magspring.studies.design import DesignBounds, feasibility, optimise_design
 
     t0 = time.perf_counter()
@@ -214,7 +215,7 @@ def design_cmd(
         base=_base_car(unsprung_mass, tyre_stiffness), duration=q(duration, "time"), seed=seed, popsize=popsize,
         maxiter=maxiter, allow_infeasible=True,
     )
-    written = res.write(out) if out is not None else {}
+    written = write_design(res, out) if out is not None else {}
     rep = res.to_dict()
     rep["wall_time_s"] = time.perf_counter() - t0
     rep["written"] = written

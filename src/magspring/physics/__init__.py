@@ -1,0 +1,1 @@
+"""The physics floor: magnet force laws and vectorised statics, springs, transducers (imports nothing above it)."""

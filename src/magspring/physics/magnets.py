@@ -60,6 +60,7 @@ from magspring.errors import InputError
 __all__ = [
     "FORCE_MODELS",
     "ForceTable",
+    "charge_model_force",
     "contact_force",
     "magnet_force",
     "magnet_force_gradient",
@@ -117,19 +118,7 @@ def pair_charge_integral(z, a, b=None):
     """
     z = np.asarray(z, dtype=float)
     if b is None or b == a:
-        near = z <= _CLOSED_FORM_LIMIT * a
-        out = np.empty_like(z)
-        zn = z[near]
-        d2 = zn * zn + 4.0 * a * a
-        m = 4.0 * a * a / d2
-        p = zn * zn / d2  # 1 - m, computed without cancellation
-        with np.errstate(invalid="ignore", divide="ignore"):
-            val = 0.5 * np.pi * a * a - 0.5 * zn * np.sqrt(d2) * (special.ellipkm1(p) - special.ellipe(m))
-        # z K(m) -> 0 as z -> 0 (K diverges only like log(1/z)): G(0) = pi a^2 / 2 exactly; this also covers gaps
-        # so small that 1 - m underflows
-        out[near] = np.where(p > 0.0, val, 0.5 * np.pi * a * a)
-        out[~near] = _far_field(z[~near], a, derivative=False)
-        return out
+        return _equal_radii(z, a, derivative=False)
     return _gl_integral(z, a, b, derivative=False)
 
 
@@ -154,17 +143,28 @@ def pair_charge_integral_derivative(z, a, b=None):
     """
     z = np.asarray(z, dtype=float)
     if b is None or b == a:
-        near = z <= _CLOSED_FORM_LIMIT * a
-        out = np.empty_like(z)
-        zn = z[near]
-        d2 = zn * zn + 4.0 * a * a
-        m = 4.0 * a * a / d2
-        p = zn * zn / d2
-        with np.errstate(divide="ignore", invalid="ignore"):
-            out[near] = -((zn * zn + 2.0 * a * a) * special.ellipkm1(p) - d2 * special.ellipe(m)) / np.sqrt(d2)
-        out[~near] = _far_field(z[~near], a, derivative=True)
-        return out
+        return _equal_radii(z, a, derivative=True)
     return _gl_integral(z, a, b, derivative=True)
+
+
+def _equal_radii(z: np.ndarray, a: float, *, derivative: bool) -> np.ndarray:
+    """Equal radii: elliptic closed form (value or z-derivative) within four radii, the far-field fit beyond."""
+    near = z <= _CLOSED_FORM_LIMIT * a
+    out = np.empty_like(z)
+    zn = z[near]
+    d2 = zn * zn + 4.0 * a * a
+    m = 4.0 * a * a / d2
+    p = zn * zn / d2  # 1 - m, computed without cancellation
+    with np.errstate(invalid="ignore", divide="ignore"):
+        if derivative:
+            out[near] = -((zn * zn + 2.0 * a * a) * special.ellipkm1(p) - d2 * special.ellipe(m)) / np.sqrt(d2)
+        else:
+            val = 0.5 * np.pi * a * a - 0.5 * zn * np.sqrt(d2) * (special.ellipkm1(p) - special.ellipe(m))
+            # z K(m) -> 0 as z -> 0 (K diverges only like log(1/z)): G(0) = pi a^2 / 2 exactly; this also covers
+            # gaps so small that 1 - m underflows
+            out[near] = np.where(p > 0.0, val, 0.5 * np.pi * a * a)
+    out[~near] = _far_field(z[~near], a, derivative=derivative)
+    return out
 
 
 @lru_cache(maxsize=1)
@@ -246,13 +246,68 @@ def _check_gap(gap, model: str) -> np.ndarray:
     return g
 
 
+def charge_model_force(gap, radius, thickness, pref, *, fixed_radius=None, fixed_thickness=None,
+                       derivative: bool = False) -> np.ndarray:
+    """Exact (surface-charge) pair force [N], or its gap derivative [N/m]: the one implementation of the exact law.
+
+    Used by :func:`magnet_force` and :func:`magnet_force_gradient` (so by the spring and its force table) and,
+    over whole arrays of geometries, by :func:`magspring.physics.statics.spring_statics` (the design search). The
+    four face pairs ``pref [G(g) - G(g + h1) - G(g + h2) + G(g + h1 + h2)]`` with ``G`` of
+    :func:`pair_charge_integral` (the charge model of the module docstring; Ravaud et al. 2010).
+
+    Parameters
+    ----------
+    gap : array_like
+        Face-to-face gap g [m] (not validated: callers check it).
+    radius, thickness : float or array_like
+        Radius a [m] and thickness h1 [m] of the moving magnet; arrays broadcast with ``gap`` when the magnets are
+        equal (both ``fixed_*`` None), floats otherwise.
+    pref : float
+        ``mu0 M1 M2`` = ``B_r1 B_r2 / mu0`` [N/m^2].
+    fixed_radius, fixed_thickness : float, optional
+        The other magnet's radius b [m] and thickness h2 [m]; None where equal to the moving magnet's.
+    derivative : bool, optional
+        Return dF/dg [N/m] instead of F [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        The force [N] (repulsive positive), or its derivative [N/m], of the broadcast shape.
+
+    Notes
+    -----
+    Equal magnets use the scaling ``G_a(z) = a^2 G_1(z / a)`` (one universal function serves every radius, so a
+    grid of geometries is one vectorised call) and ``G(g + h)`` once for the two middle pairs.
+    """
+    g = np.asarray(gap, dtype=float)
+    fn = pair_charge_integral_derivative if derivative else pair_charge_integral
+    if fixed_radius is None and fixed_thickness is None:
+        if np.ndim(radius) == 0 and np.ndim(thickness) == 0:  # one geometry (a spring, its table): no broadcasting
+            a, h = float(radius), float(thickness)
+            z = np.concatenate((g.ravel(), (g + h).ravel(), (g + 2.0 * h).ravel())).reshape(3, *g.shape) / a
+        else:
+            a, h = np.asarray(radius, dtype=float), np.asarray(thickness, dtype=float)
+            z = np.stack(np.broadcast_arrays(g, g + h, g + 2.0 * h)) / a
+        v = fn(z.ravel(), 1.0).reshape(z.shape)
+        return np.asarray(pref * (a if derivative else a * a) * (v[0] - 2.0 * v[1] + v[2]))  # 0-d for one gap
+    h1 = thickness
+    h2 = h1 if fixed_thickness is None else fixed_thickness
+    shifts = [g, g + h1, g + h2, g + h1 + h2]
+    vals = fn(np.concatenate([x.ravel() for x in shifts]), radius, fixed_radius).reshape(len(shifts), -1)
+    return (pref * (vals[0] - vals[1] - vals[2] + vals[3])).reshape(g.shape)
+
+
+def _fixed(geo: _Geometry) -> dict[str, float | None]:
+    """The fixed magnet's radius and thickness for :func:`charge_model_force` (None where equal to the moving one)."""
+    return {"fixed_radius": None if geo.b == geo.a else geo.b,
+            "fixed_thickness": None if geo.h2 == geo.h1 else geo.h2}
+
+
 def _force(g: np.ndarray, geo: _Geometry, model: str) -> np.ndarray:
     a, b, h1, h2 = geo.a, geo.b, geo.h1, geo.h2
     pref = geo.mu0 * geo.m1 * geo.m2
     if model == "exact":
-        gg = np.concatenate([g.ravel(), (g + h1).ravel(), (g + h2).ravel(), (g + h1 + h2).ravel()])
-        vals = pair_charge_integral(gg, a, b).reshape(4, -1)
-        return (pref * (vals[0] - vals[1] - vals[2] + vals[3])).reshape(g.shape)
+        return charge_model_force(g, a, h1, pref, **_fixed(geo))
     if model == "dipole":
         c = 0.25 * np.pi * pref * a * a * b * b
         return c * (1.0 / g**2 - 1.0 / (g + h1) ** 2 - 1.0 / (g + h2) ** 2 + 1.0 / (g + h1 + h2) ** 2)
@@ -265,9 +320,7 @@ def _force_gradient(g: np.ndarray, geo: _Geometry, model: str) -> np.ndarray:
     a, b, h1, h2 = geo.a, geo.b, geo.h1, geo.h2
     pref = geo.mu0 * geo.m1 * geo.m2
     if model == "exact":
-        gg = np.concatenate([g.ravel(), (g + h1).ravel(), (g + h2).ravel(), (g + h1 + h2).ravel()])
-        vals = pair_charge_integral_derivative(gg, a, b).reshape(4, -1)
-        return (pref * (vals[0] - vals[1] - vals[2] + vals[3])).reshape(g.shape)
+        return charge_model_force(g, a, h1, pref, **_fixed(geo), derivative=True)
     if model == "dipole":
         c = -0.5 * np.pi * pref * a * a * b * b
         return c * (1.0 / g**3 - 1.0 / (g + h1) ** 3 - 1.0 / (g + h2) ** 3 + 1.0 / (g + h1 + h2) ** 3)
@@ -484,10 +537,41 @@ class ForceTable:
         du = float(u[1] - u[0])
         um = 0.5 * (u[:-1] + u[1:])
         exact_mid = _force(um * um, geo, "exact")
-        approx_mid = _hermite_eval(um, du, f, dfdu)
+        approx_mid = cls.interpolate(um, du, f, dfdu)
         scale = max(abs(float(f[0])), 1e-300)
         err = float(np.max(np.abs(approx_mid - exact_mid)) / scale)
         return cls(u_step=du, gap_max=gmax, f=f, dfdu=dfdu, max_rel_error=err)
+
+    @staticmethod
+    def interpolate(u, u_step: float, f: np.ndarray, dfdu: np.ndarray) -> np.ndarray:
+        """Cubic Hermite interpolant of tabulated nodes at ``u = sqrt(gap)``, from the table's raw arrays [N].
+
+        What :meth:`force` evaluates, for a caller that holds the arrays as the kernels take them (the packed
+        ``(u_step, f, dfdu)`` of a system) rather than the table object; no validation.
+
+        Parameters
+        ----------
+        u : array_like
+            ``sqrt(gap)`` [m^0.5], within ``[0, sqrt(gap_max)]``.
+        u_step : float
+            Node spacing in ``u`` [m^0.5] (:attr:`u_step`).
+        f : numpy.ndarray
+            Force at the nodes [N] (:attr:`f`).
+        dfdu : numpy.ndarray
+            ``dF/du`` at the nodes [N/m^0.5] (:attr:`dfdu`).
+
+        Returns
+        -------
+        numpy.ndarray
+            Interpolated force [N].
+        """
+        i, t = _hermite_locate(np.asarray(u, float), u_step, f.size)
+        t2, t3 = t * t, t * t * t
+        h00 = 2 * t3 - 3 * t2 + 1
+        h10 = t3 - 2 * t2 + t
+        h01 = -2 * t3 + 3 * t2
+        h11 = t3 - t2
+        return h00 * f[i] + h10 * u_step * dfdu[i] + h01 * f[i + 1] + h11 * u_step * dfdu[i + 1]
 
     def force(self, gap) -> np.ndarray:
         """Interpolated force [N] at ``gap`` [m] (``0 <= gap <= gap_max``).
@@ -500,7 +584,7 @@ class ForceTable:
         g = as_finite_array("gap", gap, "[m]")
         if np.any((g < 0.0) | (g > self.gap_max * (1 + 1e-12))):
             raise InputError(f"gap must be in [0, {self.gap_max}] [m] for this table")
-        return _hermite_eval(np.sqrt(g), self.u_step, self.f, self.dfdu)
+        return self.interpolate(np.sqrt(g), self.u_step, self.f, self.dfdu)
 
     def gradient(self, gap) -> np.ndarray:
         """Interpolated dF/dgap [N/m] at ``gap`` [m] (``0 < gap <= gap_max``).
@@ -523,16 +607,6 @@ def _hermite_locate(u, du, n):
     i = np.minimum(np.floor(x).astype(np.int64), n - 2)
     t = x - i
     return i, t
-
-
-def _hermite_eval(u, du, f, dfdu):
-    i, t = _hermite_locate(np.asarray(u, float), du, f.size)
-    t2, t3 = t * t, t * t * t
-    h00 = 2 * t3 - 3 * t2 + 1
-    h10 = t3 - 2 * t2 + t
-    h01 = -2 * t3 + 3 * t2
-    h11 = t3 - t2
-    return h00 * f[i] + h10 * du * dfdu[i] + h01 * f[i + 1] + h11 * du * dfdu[i + 1]
 
 
 def _hermite_deriv(u, du, f, dfdu):

@@ -1,0 +1,291 @@
+"""Evaluate candidate designs on one road record: the record at each speed, statics, springs, batches of runs.
+
+The evaluator behind :func:`magspring.studies.design.optimise_design`: each population of designs gets its statics
+at once (:func:`magspring.physics.statics.spring_statics`), only the designs that pass the static constraints are
+simulated, all of them (every speed) in one :func:`magspring.solve.batch.run_batch` call, and every design is cached
+by its key (geometry in whole millimetres, log10 of the coil, load and damping) and archived.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from magspring.errors import InputError, PhysicsError
+from magspring.physics.statics import spring_statics
+
+
+@dataclass
+class _Eval:
+    """One evaluated design (internal)."""
+
+    key: tuple
+    radius: float
+    thickness: float
+    travel: float
+    k_t: float
+    r_load: float
+    c_mech: float
+    r_coil: float
+    statics: dict[str, float]
+    simulated: bool = False
+    per_speed: list[dict[str, Any]] = field(default_factory=list)
+    power: float = 0.0
+    electrical: float = 0.0
+    aw: float = math.inf
+    aw_exposure: float = math.inf
+    aw_worst: float = math.inf
+    tyre_worst: float = math.inf
+    gap_margin: float = -math.inf
+    g: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    note: str = ""
+
+    @property
+    def feasible(self) -> bool:
+        return bool(self.simulated and np.all(self.g <= 0.0))
+
+    def row(self) -> dict[str, Any]:
+        out = {"radius_m": self.radius, "thickness_m": self.thickness, "travel_m": self.travel,
+               "k_t_N_per_A": self.k_t, "r_coil_ohm": self.r_coil, "r_load_ohm": self.r_load,
+               "c_mech_N_s_per_m": self.c_mech, "c_elec_N_s_per_m": self.k_t**2 / (self.r_coil + self.r_load),
+               **self.statics, "simulated": self.simulated, "mean_load_power_W": self.power if self.simulated
+               else np.nan, "mean_electrical_power_W": self.electrical if self.simulated else np.nan,
+               "a_w_m_s2": self.aw if self.simulated else np.nan,
+               "a_w_exposure_m_s2": self.aw_exposure if self.simulated else np.nan,
+               "a_w_worst_m_s2": self.aw_worst if self.simulated else np.nan,
+               "tyre_load_ratio_rms_worst": self.tyre_worst if self.simulated else np.nan,
+               "gap_margin_min_m": self.gap_margin if self.simulated else np.nan, "feasible": self.feasible}
+        return out
+
+
+class _Evaluator:
+    """Evaluates populations of designs: vectorised statics, cached springs, one batch of runs per population."""
+
+    def __init__(self, *, mass, base, remanence, coil_model, motor_constant, r_coil, excitations, speeds, weights,
+                 duration, settle, limits, workers):
+        self.mass = mass
+        self.base = base
+        self.br = remanence
+        self.motor_constant = motor_constant
+        self.r_coil = r_coil
+        self.coil_model = coil_model
+        self.exc = excitations
+        self.speeds = speeds
+        self.weights = weights
+        self.duration = duration
+        self.settle = settle
+        self.lim = limits
+        self.workers = workers
+        self.springs: dict[tuple, Any] = {}
+        self.cache: dict[tuple, _Eval] = {}
+        self.archive: list[_Eval] = []
+        self.runs = 0
+        self.names = self._names()
+
+    def _names(self) -> list[str]:
+        names = ["load_margin"]
+        if self.lim["max_magnet_mass"] is not None:
+            names.append("magnet_mass")
+        if self.lim["band"][0] > 0:
+            names.append("frequency_min")
+        if math.isfinite(self.lim["band"][1]):
+            names.append("frequency_max")
+        return [*names, "comfort", "travel", "road_holding"]
+
+    @staticmethod
+    def key_of(x: np.ndarray) -> tuple:
+        return (int(round(x[0])), int(round(x[1])), int(round(x[2])), round(float(x[3]), 9), round(float(x[4]), 9),
+                round(float(x[5]), 9))
+
+    def coil_resistance(self, k_t: float) -> float:
+        return k_t**2 / self.motor_constant if self.motor_constant is not None else self.r_coil
+
+    def spring(self, key: tuple):
+        from magspring.physics.spring import MagneticSpring
+
+        gk = key[:3]
+        sp = self.springs.get(gk)
+        if sp is None:
+            sp = MagneticSpring(radius=gk[0] * 1e-3, thickness=gk[1] * 1e-3, travel=gk[2] * 1e-3, remanence=self.br)
+            self.springs[gk] = sp
+        return sp
+
+    def car(self, e: _Eval):
+        from magspring.physics.transducer import Coil
+
+        coil = Coil(k_t=e.k_t, r_coil=e.r_coil, r_load=e.r_load, inductance=0.0)
+        return replace(self.base, suspension_spring=self.spring(e.key), sprung_mass=self.mass, c_mech=e.c_mech,
+                       coil=coil, c_elec=None)
+
+    def evaluate(self, X: np.ndarray) -> list[_Eval]:
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        keys = [self.key_of(x) for x in X]
+        new = [k for k in dict.fromkeys(keys) if k not in self.cache]
+        if new:
+            self._evaluate_new(new)
+        return [self.cache[k] for k in keys]
+
+    def _evaluate_new(self, keys: list[tuple]) -> None:
+        from magspring.solve.batch import run_batch
+
+        R = np.array([k[0] for k in keys]) * 1e-3
+        h = np.array([k[1] for k in keys]) * 1e-3
+        L = np.array([k[2] for k in keys]) * 1e-3
+        st = spring_statics(self.mass, R, h, L, remanence=self.br, g=float(self.base.g))
+        weight = self.mass * float(self.base.g)
+        todo: list[_Eval] = []
+        lim = self.lim
+        for i, k in enumerate(keys):
+            kt, rl, cm = 10.0 ** k[3], 10.0 ** k[4], 10.0 ** k[5]
+            stat = {"static_gap_m": float(st["static_gap_m"][i]),
+                    "natural_frequency_Hz": float(st["natural_frequency_Hz"][i]),
+                    "max_load_N": float(st["max_load_N"][i]), "load_margin": float(st["max_load_N"][i] / weight),
+                    "magnet_mass_kg": float(st["magnet_mass_kg"][i]),
+                    "magnet_volume_m3": float(st["magnet_volume_m3"][i])}
+            e = _Eval(k, float(R[i]), float(h[i]), float(L[i]), kt, rl, cm, self.coil_resistance(kt), stat)
+            g = {"load_margin": lim["load_margin"] / max(stat["load_margin"], 1e-12) - 1.0}
+            if lim["max_magnet_mass"] is not None:
+                g["magnet_mass"] = stat["magnet_mass_kg"] / lim["max_magnet_mass"] - 1.0
+            fn = stat["natural_frequency_Hz"]
+            if lim["band"][0] > 0:
+                g["frequency_min"] = (lim["band"][0] - fn) / lim["band"][0] if math.isfinite(fn) else 1.0
+            if math.isfinite(lim["band"][1]):
+                g["frequency_max"] = (fn - lim["band"][1]) / lim["band"][1] if math.isfinite(fn) else 1.0
+            e.g = np.array([g.get(n, 1.0) for n in self.names])  # simulation constraints: 1.0 until simulated
+            if all(v <= 0.0 for v in g.values()):
+                todo.append(e)
+            else:
+                e.note = "not simulated: fails the static constraints"
+            self.cache[k] = e
+            self.archive.append(e)
+        if not todo:
+            return
+        points, owners = [], []
+        for e in todo:
+            try:
+                car = self.car(e)
+            except (InputError, PhysicsError) as exc:
+                e.note = f"not simulated: {exc}"
+                continue
+            for ex in self.exc:
+                points.append((car, ex))
+            owners.append(e)
+        if not points:
+            return
+        res = run_batch(points, self.duration, settle=self.settle, workers=self.workers)
+        self.runs += len(points)
+        ns = len(self.exc)
+        for j, e in enumerate(owners):
+            self._score(e, res[j * ns:(j + 1) * ns])
+
+    def _score(self, e: _Eval, results) -> None:
+        lim = self.lim
+        w = self.weights
+        rows = []
+        for v, r in zip(self.speeds, results, strict=True):
+            s = r.summary
+            rows.append({
+                "speed_m_per_s": float(v), "status": r.status,
+                "mean_load_power_W": _num(s.get("mean_load_power_W")),
+                "mean_electrical_power_W": _num(s.get("mean_electrical_power_W")),
+                "mean_dissipated_power_W": _num(s.get("mean_dissipated_power_W")),
+                "mean_input_power_W": _num(s.get("mean_input_power_W")),
+                "a_w_m_s2": _num(s.get("a_w_m_s2")),
+                "tyre_load_ratio_rms": _num(s.get("tyre_load_ratio_rms")),
+                "rms_dynamic_tyre_force_N": _num(s.get("rms_dynamic_tyre_force_N")),
+                "max_travel_m": _num(s.get("max_travel_m")), "gap_margin_m": _num(s.get("gap_margin_m")),
+                "tyre_liftoff_samples": int(s.get("tyre_liftoff_samples") or 0),
+                "bump_stop_first_s": s.get("bump_stop_first_s"), "contact_time_s": s.get("contact_time_s"),
+            })
+        e.per_speed = rows
+        e.simulated = True
+        ok = all(r["status"] == "ok" for r in rows)
+        p = np.array([r["mean_load_power_W"] for r in rows])
+        pe = np.array([r["mean_electrical_power_W"] for r in rows])
+        aw = np.array([r["a_w_m_s2"] for r in rows])
+        e.power = float(np.dot(w, np.nan_to_num(p, nan=0.0)))
+        e.electrical = float(np.dot(w, np.nan_to_num(pe, nan=0.0)))
+        e.aw_exposure = float(np.sqrt(np.dot(w, aw**2))) if np.all(np.isfinite(aw)) else math.inf
+        e.aw_worst = float(np.max(aw)) if np.all(np.isfinite(aw)) else math.inf
+        e.aw = e.aw_exposure if lim["aw_measure"] == "exposure" else e.aw_worst
+        tr = np.array([r["tyre_load_ratio_rms"] for r in rows])
+        e.tyre_worst = float(np.max(tr)) if np.all(np.isfinite(tr)) else math.inf
+        gm = np.array([r["gap_margin_m"] for r in rows])
+        e.gap_margin = float(np.min(gm)) if np.all(np.isfinite(gm)) else -math.inf
+        need = lim["clearance"] + lim["travel_margin"]
+        g = dict(zip(self.names, e.g, strict=True))
+        g["comfort"] = e.aw / lim["max_aw"] - 1.0 if math.isfinite(e.aw) else 10.0
+        g["travel"] = (need - e.gap_margin) / need if math.isfinite(e.gap_margin) else 10.0
+        if not ok:
+            g["travel"] = max(g["travel"], 1.0)
+        g["road_holding"] = e.tyre_worst / lim["max_tyre_ratio"] - 1.0 if math.isfinite(e.tyre_worst) else 10.0
+        e.g = np.array([g[n] for n in self.names])
+        if not ok:
+            e.note = "; ".join(sorted({r["status"] for r in rows if r["status"] != "ok"}))
+
+
+def _num(v) -> float:
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        return math.nan
+    return f if math.isfinite(f) else math.nan
+
+
+def _synth_road(gd0: float, length: float, seed: int):
+    from magspring.excitation.roads import iso8608_profile
+
+    return iso8608_profile(gd0=gd0, length=length, dx=0.05, seed=seed)
+
+
+_ROAD_DX = 0.05
+_PPW = 4
+
+
+def _excitations(profile, speeds: Sequence[float], duration: float) -> list:
+    out = []
+    for v in speeds:
+        dt = 0.25 / _PPW / v  # sample interval of RoadProfile.at_speed with the defaults below
+        need = v * (duration + 2.0 * dt)
+        if need > profile.length * (1 + 1e-9):
+            raise InputError(
+                f"road {profile.name!r} is {profile.length:g} m long, but {duration:g} s at {v * 3.6:.4g} km/h needs "
+                f"{need:.6g} m; shorten the simulated time per speed (duration, --duration) or use a longer profile"
+            )
+        out.append(profile.at_speed(v, unit="m/s", duration=duration + 2.0 * dt, points_per_wavelength=_PPW))
+    return out
+
+
+def _road_profile(road, *, length: float, seed: int):
+    """(profile, description) from an ISO class letter, a RoadProfile or a profile file."""
+    from magspring.excitation.roads import ISO8608_CLASSES, RoadProfile, iso8608_profile
+    from magspring.io.roads import read_profile
+
+    if isinstance(road, RoadProfile):
+        return road, "given profile"
+    if isinstance(road, (str, os.PathLike)):
+        s = str(road).strip()
+        if s.upper() in ISO8608_CLASSES:
+            return iso8608_profile(s.upper(), length=length, dx=_ROAD_DX, seed=seed), f"ISO 8608 class {s.upper()}"
+        from magspring.io.roads import bundled_roads, resolve_road, road_file_kind
+
+        p = Path(s).expanduser()
+        try:
+            p = resolve_road(p if p.exists() else s)  # a path, or a bundled road's name ('sorel')
+        except InputError:
+            raise InputError(f"road {road!r} is neither an ISO 8608 class ({', '.join(ISO8608_CLASSES)}), an existing "
+                             f"profile file nor a bundled road ({', '.join(bundled_roads())})") from None
+        if p.is_file():
+            if road_file_kind(p) == "iri_table":
+                raise InputError(f"road {road!r} is an IRI table (roughness per segment), not an elevation profile; "
+                                 f"give a profile, an ISO 8608 class or the bundled profile 'sorel'")
+            return read_profile(p), f"profile file {p.name}"
+        raise InputError(f"road {road!r} is not a file; give an ISO 8608 class, a profile file or a bundled road")
+    raise InputError(f"road must be an ISO 8608 class letter, a profile file or a RoadProfile, got "
+                     f"{type(road).__name__}")

@@ -1,0 +1,418 @@
+"""What a design search returns: the best design, its constraint table with margins, the trade-off and files.
+
+:class:`DesignResult` (the best design of :func:`magspring.studies.design.optimise_design`, its metrics, margins,
+evaluations, runs, baselines and provenance, as a dict or an xarray dataset), :func:`pareto_front` (the power vs
+a_w front) and the constraint tables and messages of a search. Drawing and writing the files are in
+:mod:`magspring.report.design_plots`.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pandas as pd
+
+from magspring._moved import moved_function
+from magspring.errors import InputError, PhysicsError
+from magspring.studies.design.evaluate import _excitations, _num, _synth_road
+
+if TYPE_CHECKING:
+    from magspring.studies.design.evaluate import _Eval, _Evaluator
+
+__all__ = ["CONSTRAINTS", "DesignResult", "pareto_front"]
+
+CONSTRAINTS: dict[str, str] = {
+    "load_margin": "largest static load of the spring / corner weight >= load_margin [-]",
+    "magnet_mass": "NdFeB mass of the three magnets <= max_magnet_mass [kg]",
+    "frequency_min": "spring natural frequency >= frequency band minimum [Hz]",
+    "frequency_max": "spring natural frequency <= frequency band maximum [Hz]",
+    "comfort": "ISO 2631-1 a_w of the body <= max_aw [m/s^2]",
+    "travel": "smallest distance of the moving magnet to a magnet face >= bump-stop clearance + travel_margin [m] "
+              "(the stops are never touched)",
+    "road_holding": "RMS dynamic tyre load / static tyre load <= max_tyre_ratio at every speed [-]",
+}
+"""Optimisation constraints, by name, with their definitions."""
+
+
+@dataclass(frozen=True)
+class DesignResult:
+    """The best design found by :func:`optimise_design`, its metrics, margins, trade-off and provenance.
+
+    Attributes
+    ----------
+    feasible : bool
+        True if the optimiser found a design meeting every constraint [-].
+    message : str
+        One sentence [-]: the best design, or why nothing is feasible (naming the binding constraint and its
+        number).
+    params : dict
+        Design variables [SI units in the keys]: ``radius_m``, ``thickness_m``, ``travel_m``, ``k_t_N_per_A``,
+        ``r_coil_ohm``, ``r_load_ohm``, ``c_mech_N_s_per_m``, ``c_elec_N_s_per_m``.
+    statics : dict
+        Static gap [m], spring and ride natural frequency [Hz], damping ratio [-], largest load [N], load margin [-],
+        magnet mass [kg] and NdFeB volume [m^3].
+    per_speed : pandas.DataFrame
+        One row per speed: weight, powers (load, electrical, dissipated, input) [W], the road bound [W], a_w
+        [m/s^2], tyre-load ratio [-], travel and gap margin [m], lift-off samples, status.
+    mean_load_power_W, mean_electrical_power_W, road_bound_W, a_w_m_s2 : float
+        Speed-weighted harvested (load) and electrical power [W], the weighted road bound [W] and the comfort
+        measure a_w [m/s^2] (``aw_measure``).
+    constraints : dict
+        Each constraint [-] (units in its ``unit``): ``value``, ``limit``, ``margin`` (positive = satisfied), ``unit``,
+        ``satisfied``, ``definition``.
+    evaluations : pandas.DataFrame
+        Every design the optimiser evaluated [SI units in the column names]: parameters, statics, weighted
+        metrics, feasibility, each normalised constraint ``g_<name>`` (met when <= 0).
+    runs : pandas.DataFrame
+        Every simulation: ``evaluation`` (row of :attr:`evaluations`), speed [m/s], powers [W], the road bound at
+        that speed [W], a_w [m/s^2], tyre-load ratio [-], gap margin [m], status.
+    pareto : pandas.DataFrame
+        Non-dominated designs [SI units in the column names] (highest power for their a_w) among those meeting
+        every constraint except comfort.
+    baselines : pandas.DataFrame
+        Conventional suspensions [-] (SI units in the column names) tuned to the best design (same stiffness and
+        damping) on the same roads.
+    car : QuarterCar or None
+        The best design as a quarter car [-].
+    road : dict
+        Road and run settings [SI units in the keys] (name, Gd(n0) and its source, seed, duration, settle,
+        speeds, weights).
+    optimiser : dict
+        Optimiser settings and statistics [-] (method, seed, popsize, maxiter, generations, evaluations, runs, time).
+    limits : dict
+        The constraint limits used [SI units in the keys].
+    """
+
+    feasible: bool
+    message: str
+    params: dict[str, float]
+    statics: dict[str, float]
+    per_speed: pd.DataFrame
+    mean_load_power_W: float
+    mean_electrical_power_W: float
+    road_bound_W: float
+    a_w_m_s2: float
+    constraints: dict[str, dict[str, Any]]
+    evaluations: pd.DataFrame
+    runs: pd.DataFrame
+    pareto: pd.DataFrame
+    baselines: pd.DataFrame
+    car: Any
+    road: dict[str, Any]
+    optimiser: dict[str, Any]
+    limits: dict[str, Any]
+    _excitations: tuple = field(default=(), init=False, repr=False, compare=False)
+
+    def require_feasible(self) -> DesignResult:
+        """Return self, or raise :class:`~magspring.errors.PhysicsError` with :attr:`message`."""
+        if not self.feasible:
+            raise PhysicsError(self.message)
+        return self
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary: parameters, statics, weighted metrics, road bound, constraints with margins, per
+        speed rows, baselines, the Pareto front, road and optimiser settings (SI units in the keys)."""
+        return {
+            "feasible": self.feasible,
+            "message": self.message,
+            "params": dict(self.params),
+            "statics": dict(self.statics),
+            "mean_load_power_W": self.mean_load_power_W,
+            "mean_electrical_power_W": self.mean_electrical_power_W,
+            "road_bound_W": self.road_bound_W,
+            "harvested_share_of_bound": (self.mean_load_power_W / self.road_bound_W
+                                         if self.road_bound_W > 0 else None),
+            "a_w_m_s2": self.a_w_m_s2,
+            "aw_measure": self.limits.get("aw_measure"),
+            "constraints": {k: dict(v) for k, v in self.constraints.items()},
+            "per_speed": self.per_speed.to_dict(orient="records"),
+            "baselines": self.baselines.reset_index().to_dict(orient="records"),
+            "pareto": self.pareto.to_dict(orient="records"),
+            "road": dict(self.road),
+            "optimiser": dict(self.optimiser),
+            "limits": dict(self.limits),
+        }
+
+    def verify(self, *, road=None, seed: int | None = None) -> dict[str, Any]:
+        """Re-simulate the best design independently, one :func:`magspring.simulate` run per speed.
+
+        Parameters
+        ----------
+        road : RoadProfile, optional
+            Another road to check on [-] (default: the optimisation's road record).
+        seed : int, optional
+            Synthesise a new ISO 8608 road of the same level with this seed instead [-].
+
+        Returns
+        -------
+        dict
+            ``per_speed`` (DataFrame), ``mean_load_power_W`` [W], ``a_w_m_s2`` [m/s^2], ``road_bound_W`` [W] and
+            ``constraints`` (value, limit, margin, satisfied) recomputed from these runs and, for the statics,
+            from :class:`~magspring.physics.spring.MagneticSpring` itself.
+        """
+        from magspring.solve.api import simulate
+
+        if self.car is None:
+            raise InputError("no design to verify (the optimisation found none that could be simulated)")
+        if road is not None or seed is not None:
+            prof = road if road is not None else _synth_road(self.road["gd0_m3"], self.road["length_m"], seed)
+            excs = _excitations(prof, self.road["speeds_m_per_s"], self.road["duration_s"])
+        else:
+            excs = list(self._excitations)
+        rows = []
+        for v, ex in zip(self.road["speeds_m_per_s"], excs, strict=True):
+            r = simulate(self.car, ex, self.road["duration_s"], settle=self.road["settle_s"], store=False)
+            s = r.summary
+            rows.append({"speed_m_per_s": v, "status": r.status, "mean_load_power_W": _num(s.get("mean_load_power_W")),
+                         "mean_electrical_power_W": _num(s.get("mean_electrical_power_W")),
+                         "a_w_m_s2": _num(s.get("a_w_m_s2")), "tyre_load_ratio_rms": _num(s.get("tyre_load_ratio_rms")),
+                         "gap_margin_m": _num(s.get("gap_margin_m")),
+                         "tyre_liftoff_samples": s.get("tyre_liftoff_samples", 0),
+                         "bump_stop_first_s": s.get("bump_stop_first_s")})
+        df = pd.DataFrame(rows)
+        w = np.asarray(self.road["weights"])
+        aw = df["a_w_m_s2"].to_numpy()
+        aw_e = float(np.sqrt(np.dot(w, aw**2)))
+        aw_m = aw_e if self.limits["aw_measure"] == "exposure" else float(aw.max())
+        lim = self.limits
+        need = lim["bump_stop_clearance_m"] + lim["travel_margin_m"]
+        cons = {
+            "comfort": _cons(aw_m, lim["max_aw_m_s2"], "m/s^2", upper=True, definition=CONSTRAINTS["comfort"]),
+            "travel": _cons(float(df["gap_margin_m"].min()), need, "m", upper=False,
+                            definition=CONSTRAINTS["travel"]),
+            "road_holding": _cons(float(df["tyre_load_ratio_rms"].max()), lim["max_tyre_ratio"], "-", upper=True,
+                                  definition=CONSTRAINTS["road_holding"]),
+        }
+        if not all(df["status"] == "ok"):
+            cons["travel"]["satisfied"] = False
+        # statics from the spring model itself (not the vectorised solver used in the search)
+        spring = self.car.suspension_spring
+        mass = float(self.car.sprung_mass)
+        cons["load_margin"] = _cons(spring.max_load / (mass * float(self.car.g)), lim["load_margin"], "-",
+                                    upper=False, definition=CONSTRAINTS["load_margin"])
+        if lim.get("max_magnet_mass_kg") is not None:
+            cons["magnet_mass"] = _cons(spring.magnet_mass, lim["max_magnet_mass_kg"], "kg", upper=True,
+                                        definition=CONSTRAINTS["magnet_mass"])
+        lo, hi = lim["frequency_band_Hz"]
+        fn = spring.natural_frequency(mass, g=float(self.car.g))
+        if lo > 0:
+            cons["frequency_min"] = _cons(fn, lo, "Hz", upper=False, definition=CONSTRAINTS["frequency_min"])
+        if hi is not None:
+            cons["frequency_max"] = _cons(fn, hi, "Hz", upper=True, definition=CONSTRAINTS["frequency_max"])
+        return {"per_speed": df, "mean_load_power_W": float(np.dot(w, df["mean_load_power_W"])),
+                "mean_electrical_power_W": float(np.dot(w, df["mean_electrical_power_W"])), "a_w_m_s2": aw_m,
+                "road_bound_W": self.road_bound_W if road is None else None, "constraints": cons}
+
+    def to_dataset(self):
+        """The trade-off as an :class:`xarray.Dataset`: dims ``evaluation``, ``run``, ``pareto``, ``speed``,
+        ``baseline`` (one variable per column, named ``<dim>_<column>``), the summary in the attributes."""
+        import xarray as xr
+
+        def block(df: pd.DataFrame, dim: str) -> dict[str, tuple]:
+            out = {}
+            for c in df.columns:
+                col = df[c]
+                if col.dtype == bool:
+                    col = col.astype(np.int8)
+                if col.dtype.kind in "fiub":
+                    out[f"{dim}_{c}"] = ((dim,), col.to_numpy())
+                else:
+                    out[f"{dim}_{c}"] = ((dim,), col.astype(str).to_numpy())
+            return out
+
+        data = {}
+        data.update(block(self.evaluations, "evaluation"))
+        if not self.runs.empty:
+            data.update(block(self.runs, "run"))
+        data.update(block(self.pareto, "pareto"))
+        data.update(block(self.per_speed, "speed"))
+        data.update(block(self.baselines.reset_index(), "baseline"))
+        attrs = {"title": "magspring design: harvested power vs ride comfort", "feasible": int(self.feasible),
+                 "message": self.message, "mean_load_power_W": self.mean_load_power_W,
+                 "mean_electrical_power_W": self.mean_electrical_power_W, "road_bound_W": self.road_bound_W,
+                 "a_w_m_s2": self.a_w_m_s2, "params_json": _json(self.params), "statics_json": _json(self.statics),
+                 "constraints_json": _json(self.constraints), "road_json": _json(self.road),
+                 "optimiser_json": _json(self.optimiser), "limits_json": _json(self.limits)}
+        from magspring import __version__
+
+        attrs["magspring_version"] = __version__
+        return xr.Dataset(data, attrs=attrs)
+
+    def plot(self, ax=None):
+        """Power vs a_w trade-off. Deprecated: call :func:`magspring.report.design_plots.plot_tradeoff`.
+
+        .. deprecated:: 0.3
+            Drawing moved up to :mod:`magspring.report.design_plots`; this method warns and delegates to
+            :func:`~magspring.report.design_plots.plot_tradeoff` (it is removed in magspring 0.4).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw on [-] (default: a new figure).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        return moved_function("magspring.studies.design.DesignResult.plot", "magspring.report.design_plots",
+                              "plot_tradeoff")(self, ax=ax)
+
+    def write(self, out_dir: str | os.PathLike) -> dict[str, str]:
+        """Write the design's files and ``tradeoff.png``. Deprecated: call ``report.design_plots.write_design``.
+
+        .. deprecated:: 0.3
+            Writing the files moved up to :mod:`magspring.report.design_plots` with the drawing of
+            ``tradeoff.png``; this method warns and delegates to :func:`~magspring.report.design_plots.write_design`
+            (it is removed in magspring 0.4).
+
+        Parameters
+        ----------
+        out_dir : str or os.PathLike
+            Existing or new folder [-] (created if its parent exists).
+
+        Returns
+        -------
+        dict
+            Paths written, by kind.
+        """
+        return moved_function("magspring.studies.design.DesignResult.write", "magspring.report.design_plots",
+                              "write_design")(self, out_dir)
+
+
+def _json(obj: Any) -> str:
+    import json
+
+    from magspring.io.results import to_jsonable
+
+    return json.dumps(to_jsonable(obj), allow_nan=False)
+
+
+def _cons(value: float, limit: float, unit: str, *, upper: bool, definition: str = "") -> dict[str, Any]:
+    margin = (limit - value) if upper else (value - limit)
+    ok = bool(np.isfinite(value) and margin >= 0.0)
+    return {"value": float(value), "limit": float(limit), "margin": float(margin), "unit": unit,
+            "satisfied": ok, "kind": "upper limit" if upper else "lower limit", "definition": definition}
+
+
+def _constraint_table(e: _Eval, ev: _Evaluator, lim: dict) -> dict[str, dict[str, Any]]:
+    need = lim["clearance"] + lim["travel_margin"]
+    out = {
+        "comfort": _cons(e.aw, lim["max_aw"], "m/s^2", upper=True, definition=CONSTRAINTS["comfort"]
+                         + f" ({lim['aw_measure']} over the speeds)"),
+        "travel": _cons(e.gap_margin, need, "m", upper=False, definition=CONSTRAINTS["travel"]),
+        "road_holding": _cons(e.tyre_worst, lim["max_tyre_ratio"], "-", upper=True,
+                              definition=CONSTRAINTS["road_holding"]),
+        "load_margin": _cons(e.statics["load_margin"], lim["load_margin"], "-", upper=False,
+                             definition=CONSTRAINTS["load_margin"]),
+    }
+    if lim["max_magnet_mass"] is not None:
+        out["magnet_mass"] = _cons(e.statics["magnet_mass_kg"], lim["max_magnet_mass"], "kg", upper=True,
+                                   definition=CONSTRAINTS["magnet_mass"])
+    fn = e.statics["natural_frequency_Hz"]
+    if lim["band"][0] > 0:
+        out["frequency_min"] = _cons(fn, lim["band"][0], "Hz", upper=False, definition=CONSTRAINTS["frequency_min"])
+    if math.isfinite(lim["band"][1]):
+        out["frequency_max"] = _cons(fn, lim["band"][1], "Hz", upper=True, definition=CONSTRAINTS["frequency_max"])
+    if any(r["status"] != "ok" for r in e.per_speed):
+        out["travel"]["satisfied"] = False
+    return out
+
+
+_UNITS_OF = {"comfort": ("a_w", "m/s^2"), "travel": ("the smallest distance to a magnet face", "m"),
+             "road_holding": ("the worst RMS dynamic tyre load ratio", ""), "load_margin": ("the load margin", ""),
+             "magnet_mass": ("the magnet mass", "kg"), "frequency_min": ("f_n", "Hz"), "frequency_max": ("f_n", "Hz")}
+
+
+def _limit_text(name: str, lim: dict) -> str:
+    return {
+        "comfort": f"a_w <= {lim['max_aw']:g} m/s^2 ({lim['aw_measure']})",
+        "travel": f"{lim['travel_margin']:g} m clear of the bump stops (clearance {lim['clearance']:g} m)",
+        "road_holding": f"RMS dynamic tyre load <= {lim['max_tyre_ratio']:.3g} x static",
+        "load_margin": f"load margin >= {lim['load_margin']:g}",
+        "magnet_mass": f"magnet mass <= {lim['max_magnet_mass']} kg",
+        "frequency_min": f"f_n >= {lim['band'][0]:g} Hz",
+        "frequency_max": f"f_n <= {lim['band'][1]:g} Hz",
+    }[name]
+
+
+def _best_value(name: str, e: _Eval, lim: dict) -> str:
+    if name == "comfort":
+        return f"a_w = {e.aw:.3f} m/s^2"
+    if name == "travel":
+        need = (lim["clearance"] + lim["travel_margin"]) * 1e3
+        return f"{e.gap_margin * 1e3:.1f} mm to a magnet face (needs {need:g})"
+    if name == "road_holding":
+        return f"tyre-load ratio {e.tyre_worst:.3f}"
+    if name == "load_margin":
+        return f"load margin {e.statics['load_margin']:.2f}"
+    if name == "magnet_mass":
+        return f"{e.statics['magnet_mass_kg']:.1f} kg of magnets"
+    return f"f_n = {e.statics['natural_frequency_Hz']:.2f} Hz"
+
+
+def _infeasible_message(ev: _Evaluator, lim: dict) -> str:
+    """Name the binding constraint(s): those that, ignored alone, leave some evaluated design feasible."""
+    names = ev.names
+    sims = [e for e in ev.archive if e.simulated]
+    head = (f"no design among the {len(ev.archive)} evaluated ({len(sims)} simulated) meets every constraint")
+    if not sims:
+        return head + ": none passed the static constraints (load margin, budget, frequency band)"
+    binding = []
+    for j, name in enumerate(names):
+        others = [e for e in sims if np.all(np.delete(e.g, j) <= 0.0)]
+        if others:
+            best = min(others, key=lambda e: e.g[j])
+            binding.append(f"{_limit_text(name, lim)}: the best design meeting the other constraints has "
+                           f"{_best_value(name, best, lim)} (R = {best.radius:.3f} m, h = {best.thickness:.3f} m, "
+                           f"L = {best.travel:.3f} m, c_e = {best.k_t**2 / (best.r_coil + best.r_load):.0f} N s/m, "
+                           f"c_m = {best.c_mech:.0f} N s/m)")
+    if binding:
+        return head + "; binding: " + "; ".join(binding)
+    least = min(sims, key=lambda e: float(np.maximum(e.g, 0).sum()))
+    viol = [_limit_text(n, lim) for n, v in zip(names, least.g, strict=True) if v > 0]
+    return (head + "; no single constraint relaxed alone would admit an evaluated design; the least violating "
+            "design misses " + ", ".join(viol) + " (relax them or search longer: more maxiter/popsize)")
+
+
+def pareto_front(evaluations: pd.DataFrame, *, power: str = "mean_load_power_W", comfort: str = "a_w_m_s2",
+                 constraints: Sequence[str] | None = None) -> pd.DataFrame:
+    """Non-dominated designs: no other design has both more ``power`` and less ``comfort`` (a_w).
+
+    Parameters
+    ----------
+    evaluations : pandas.DataFrame
+        Designs with columns ``power`` [W] and ``comfort`` [m/s^2] (e.g. :attr:`DesignResult.evaluations`).
+    power, comfort : str, optional
+        Column names [-].
+    constraints : sequence of str, optional
+        Boolean columns that must be True for a design to count [-]. Default: for a DesignResult table, the
+        designs that meet every constraint except comfort (column ``feasible_but_comfort``) if present.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The front, sorted by increasing a_w (and so increasing power).
+    """
+    df = evaluations
+    if df.empty:
+        return df.copy()
+    for c in (power, comfort):
+        if c not in df.columns:
+            raise InputError(f"evaluations has no column {c!r}")
+    mask = np.isfinite(df[power].to_numpy(dtype=float)) & np.isfinite(df[comfort].to_numpy(dtype=float))
+    cols = list(constraints) if constraints is not None else (
+        ["feasible_but_comfort"] if "feasible_but_comfort" in df.columns else [])
+    for c in cols:
+        mask &= df[c].to_numpy(dtype=bool)
+    sub = df[mask].sort_values([comfort, power], ascending=[True, False], kind="stable")
+    keep, best = [], -math.inf
+    for i, p in zip(sub.index, sub[power].to_numpy(dtype=float), strict=True):
+        if p > best:
+            keep.append(i)
+            best = p
+    return sub.loc[keep].reset_index(drop=True)

@@ -1,0 +1,438 @@
+"""Search for the design that harvests most on a road over a speed range: bounds, differential evolution.
+
+:func:`optimise_design` maximises the speed-weighted mean harvested (load) power on one seeded road record under
+ride comfort (ISO 2631-1 a_w), travel (no bump-stop contact, with margin), road holding (dynamic tyre load RMS over
+static) and the magnet budget. Variables: R, h, L, the coil constant K_t, the load resistance R_L and the
+mechanical damping c_m (:class:`DesignBounds`). The optimiser is :func:`scipy.optimize.differential_evolution`
+(seeded, constraints by :class:`scipy.optimize.NonlinearConstraint`, whole generations through the evaluator of
+:mod:`magspring.studies.design.evaluate`).
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+import time
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from magspring._validate import check_choice, check_nonnegative, check_positive
+from magspring.errors import InputError, PhysicsError, PhysicsWarning
+from magspring.studies.design.evaluate import _PPW, _Evaluator, _excitations, _num, _road_profile
+from magspring.studies.design.feasibility import _band, _resolve_remanence, feasibility
+from magspring.studies.design.results import DesignResult, _constraint_table, _infeasible_message, pareto_front
+
+__all__ = ["DesignBounds", "optimise_design"]
+
+REFERENCE_MOTOR_CONSTANT: float = 75.0**2 / 2.0
+"""Motor constant ``K_t^2 / R_c`` of the medium-car coil (75 N/A, 2 ohm) [N s/m], the default coil technology."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class DesignBounds:
+    """Bounds of the design variables.
+
+    Parameters
+    ----------
+    radius : (float, float), optional
+        Magnet radius R [m] (default 0.05-0.15 m).
+    thickness : (float, float), optional
+        Magnet thickness h [m] (default 0.02-0.15 m).
+    travel : (float, float), optional
+        Travel L between the fixed magnets [m] (default 0.15-0.6 m).
+    k_t : (float, float), optional
+        Coil transduction constant K_t [N/A] (default 20-200 N/A; searched on a log scale).
+    r_load : (float, float), optional
+        Load resistance R_L [ohm] (default 0.2-50 ohm; log scale).
+    c_mech : (float, float), optional
+        Mechanical damping c_m [N s/m] (default 20-1000 N s/m; log scale). Its lower end stands for the seal
+        friction that no design avoids.
+    """
+
+    radius: tuple[float, float] = (0.05, 0.15)
+    thickness: tuple[float, float] = (0.02, 0.15)
+    travel: tuple[float, float] = (0.15, 0.6)
+    k_t: tuple[float, float] = (20.0, 200.0)
+    r_load: tuple[float, float] = (0.2, 50.0)
+    c_mech: tuple[float, float] = (20.0, 1000.0)
+
+    def __post_init__(self) -> None:
+        for name, unit in _VAR_UNITS.items():
+            pair = getattr(self, name)
+            try:
+                lo, hi = (float(v) for v in pair)
+            except (TypeError, ValueError):
+                raise InputError(f"bounds.{name} must be a pair (low, high) {unit}, got {pair!r}") from None
+            check_positive(f"bounds.{name} low", lo, unit)
+            check_positive(f"bounds.{name} high", hi, unit)
+            if not lo < hi:
+                raise InputError(f"bounds.{name} must be increasing {unit}, got {pair!r}")
+            if name in ("radius", "thickness", "travel") and round(hi * 1e3) <= round(lo * 1e3):
+                raise InputError(f"bounds.{name} must span at least 1 mm (geometry is searched in whole mm), "
+                                 f"got {pair!r}")
+
+    def as_dict(self) -> dict[str, list[float]]:
+        """The bounds by variable name [SI units]."""
+        return {k: [float(v) for v in getattr(self, k)] for k in _VAR_UNITS}
+
+
+_VAR_UNITS = {"radius": "[m]", "thickness": "[m]", "travel": "[m]", "k_t": "[N/A]", "r_load": "[ohm]",
+              "c_mech": "[N s/m]"}
+
+
+def _de_kwargs(seed: int) -> dict[str, Any]:
+    from scipy.optimize import differential_evolution
+
+    params = inspect.signature(differential_evolution).parameters
+    return {"rng": seed} if "rng" in params else {"seed": seed}
+
+
+def optimise_design(
+    mass: float,
+    road="C",
+    speeds: Sequence[float] = (30 / 3.6, 80 / 3.6, 130 / 3.6),
+    weights: Sequence[float] | None = None,
+    *,
+    grade: str | None = None,
+    remanence: float | None = None,
+    max_aw: float = 1.6,
+    aw_measure: str = "exposure",
+    max_tyre_ratio: float = 1.0 / 3.0,
+    travel_margin: float = 0.01,
+    load_margin: float = 1.5,
+    max_magnet_mass: float | None = None,
+    frequency: float | tuple[float, float] | None = None,
+    bounds: DesignBounds | None = None,
+    base=None,
+    motor_constant: float | None = REFERENCE_MOTOR_CONSTANT,
+    r_coil: float = 2.0,
+    duration: float = 20.0,
+    settle: float = 2.0,
+    seed: int = 1,
+    popsize: int = 5,
+    maxiter: int = 15,
+    tol: float = 0.01,
+    workers: int | None = None,
+    baselines: bool = True,
+    allow_infeasible: bool = False,
+    gd0: float | None = None,
+) -> DesignResult:
+    """Find the magnet geometry, coil, load and damping that harvest most on a road over a speed range.
+
+    Maximises the speed-weighted mean load power ``sum_i w_i P_load(V_i)`` [W] over one seeded road record
+    (the same for every candidate, each speed a batch point) with :func:`scipy.optimize.differential_evolution`
+    (``vectorized=True``, ``updating="deferred"``: one :func:`~magspring.solve.batch.run_batch` call per
+    generation; ``polish=False``), subject to (:data:`CONSTRAINTS`, each normalised to ``g <= 0``):
+
+    * comfort: a_w <= ``max_aw`` (ISO 2631-1 Wk-weighted RMS of the absolute body acceleration; ``aw_measure``
+      "exposure" = ``sqrt(sum w_i a_w,i^2)``, "worst" = the largest over the speeds);
+    * travel: the moving magnet stays ``travel_margin`` clear of the bump stops at every speed (no stop contact,
+      no magnet contact);
+    * road holding: RMS dynamic tyre load <= ``max_tyre_ratio`` x static at every speed;
+    * statics and budget: largest load >= ``load_margin`` x weight, magnet mass <= ``max_magnet_mass``, and the
+      natural frequency in ``frequency`` if given.
+
+    Candidates that fail the static constraints are not simulated. Infeasible candidates are ranked by their total
+    normalised violation (Lampinen's rule, as scipy implements it), so the search moves towards feasibility.
+
+    Parameters
+    ----------
+    mass : float
+        Corner (sprung) mass, moving magnet included [kg].
+    road : str, RoadProfile or path, optional
+        ISO 8608 class letter (synthesised with ``seed``), a profile, or a profile file [-]. Default "C".
+    speeds : sequence of float, optional
+        Vehicle speeds [m/s] (default 30, 80, 130 km/h).
+    weights : sequence of float, optional
+        Share of driving time at each speed [-] (normalised; default equal).
+    grade : str, optional
+        Magnet grade (default N52) [-].
+    remanence : float, optional
+        Remanence B_r [T] (instead of ``grade``).
+    max_aw : float, optional
+        Comfort limit on a_w [m/s^2]. Default 1.6, the upper end of ISO 2631-1 Annex C's "uncomfortable" band:
+        on an ISO class C road at 30-130 km/h no magnetic spring within the default bounds gets below ~1.25
+        (its natural frequency stays above ~1.7 Hz), so a comfort-led limit such as 0.315 is only reachable on
+        smoother roads; set it for yours.
+    aw_measure : {"exposure", "worst"}, optional
+        How the speeds' a_w values combine [-].
+    max_tyre_ratio : float, optional
+        Limit of RMS dynamic tyre load over static load [-] (default 1/3: lift-off below ~0.1 % of the time for a
+        Gaussian load).
+    travel_margin : float, optional
+        Clearance kept from the bump stops [m] (default 0.01 m).
+    load_margin : float, optional
+        Required ratio of the spring's largest load to the corner weight [-] (default 1.5).
+    max_magnet_mass : float, optional
+        NdFeB budget for the three magnets [kg] (default none).
+    frequency : float or (float, float), optional
+        Natural-frequency band [Hz] (float: upper limit); default none (comfort is judged by a_w).
+    bounds : DesignBounds, optional
+        Variable bounds [SI units] (default :class:`DesignBounds`).
+    base : QuarterCar, optional
+        [-] Vehicle template: unsprung mass, tyre, bump stops, efficiency (default the "medium-car" preset).
+    motor_constant : float or None, optional
+        Coil motor constant ``K_t^2 / R_c`` [N s/m] held while K_t varies (default 2812.5, the medium-car coil);
+        None holds the coil resistance at ``r_coil`` instead.
+    r_coil : float, optional
+        Coil resistance [ohm] when ``motor_constant`` is None.
+    duration : float, optional
+        Simulated time per speed [s] (default 20 s: with the default population the whole search is ~1,400
+        runs, 15-40 s on two cores).
+    settle : float, optional
+        Start of the averaging window [s] (default 2 s).
+    seed : int, optional
+        Seed of the road synthesis and of the optimiser [-].
+    popsize : int, optional
+        Population size multiplier (population = popsize x 6 variables) [-].
+    maxiter : int, optional
+        Generations after the initial one [-].
+    tol : float, optional
+        scipy's relative convergence tolerance [-].
+    workers : int, optional
+        Threads for the batch engine [-] (default: all CPUs).
+    baselines : bool, optional
+        Also run conventional baselines tuned to the best design [-].
+    allow_infeasible : bool, optional
+        Return a result with ``feasible=False`` instead of raising [-].
+    gd0 : float, optional
+        ISO 8608 level Gd(n0) [m^3] for the road bound (default: the synthesis level, or fitted to the profile).
+
+    Returns
+    -------
+    DesignResult
+
+    Raises
+    ------
+    PhysicsError
+        If no magnet geometry within the bounds can carry the corner with the load margin (checked before any
+        simulation, with the size it would take), or if no evaluated design meets every constraint (the message
+        names the binding constraint and the best value reached), unless ``allow_infeasible``.
+    """
+    from scipy.optimize import NonlinearConstraint, differential_evolution
+
+    from magspring.dynamics.quarter_car import QuarterCar
+    from magspring.metrics.bound import road_bound
+    from magspring.studies.compare import road_level
+
+    t0 = time.perf_counter()
+    m = check_positive("mass", mass, "[kg]")
+    br, gname = _resolve_remanence(grade, remanence)
+    sp = np.asarray(speeds, dtype=float).ravel()
+    if sp.size == 0 or not np.all(np.isfinite(sp)) or np.any(sp <= 0):
+        raise InputError(f"speeds must be one or more positive speeds [m/s], got {speeds!r}")
+    if weights is None:
+        wts = np.full(sp.size, 1.0 / sp.size)
+    else:
+        wts = np.asarray(weights, dtype=float).ravel()
+        if wts.size != sp.size:
+            raise InputError(f"weights must have one value per speed ({sp.size}), got {wts.size}")
+        if not np.all(np.isfinite(wts)) or np.any(wts < 0) or wts.sum() <= 0:
+            raise InputError(f"weights must be >= 0 with a positive sum [-], got {list(wts)}")
+        wts = wts / wts.sum()
+    aw_lim = check_positive("max_aw", max_aw, "[m/s^2]")
+    check_choice("aw_measure", aw_measure, ("exposure", "worst"))
+    tyre_lim = check_positive("max_tyre_ratio", max_tyre_ratio, "[-]")
+    tm = check_nonnegative("travel_margin", travel_margin, "[m]")
+    lm = check_positive("load_margin", load_margin, "[-]")
+    if lm < 1.0:
+        raise InputError(f"load_margin must be >= 1 [-], got {lm!r}")
+    mmax = None if max_magnet_mass is None else check_positive("max_magnet_mass", max_magnet_mass, "[kg]")
+    band = _band(frequency)
+    bnd = DesignBounds() if bounds is None else bounds
+    if not isinstance(bnd, DesignBounds):
+        raise InputError(f"bounds must be a DesignBounds, got {type(bnd).__name__}")
+    if base is None:
+        base = QuarterCar.from_preset("medium-car")
+    if not isinstance(base, QuarterCar):
+        raise InputError(f"base must be a QuarterCar (vehicle template), got {type(base).__name__}")
+    mc = None if motor_constant is None else check_positive("motor_constant", motor_constant, "[N s/m]")
+    rc = check_positive("r_coil", r_coil, "[ohm]")
+    dur = check_positive("duration", duration, "[s]")
+    st_ = check_nonnegative("settle", settle, "[s]")
+    if st_ >= dur:
+        raise InputError(f"settle ({st_} s) must be shorter than the duration ({dur} s)")
+    for name, v, lo in (("popsize", popsize, 2), ("maxiter", maxiter, 0)):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
+            raise InputError(f"{name} must be an integer >= {lo}, got {v!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise InputError(f"seed must be an integer, got {seed!r}")
+    clearance = float(base.bump_stop.clearance) if base.bump_stop is not None else 0.0
+    if 2.0 * clearance >= bnd.travel[0]:
+        raise InputError(f"bounds.travel low ({bnd.travel[0]} m) must exceed twice the bump-stop clearance "
+                         f"({2 * clearance} m)")
+
+    # ---- can anything in the bounds carry the corner? (statics only, ~0.1 s) ------------------------------------
+    for pts in (16, 32):  # a coarse grid first; a finer one before refusing
+        feas = feasibility(m, frequency=frequency, remanence=br, load_margin=lm, min_stroke=clearance + tm,
+                           max_radius=bnd.radius[1], max_thickness=bnd.thickness[1], max_travel=bnd.travel[1],
+                           min_radius=bnd.radius[0], min_thickness=bnd.thickness[0], min_travel=bnd.travel[0],
+                           max_magnet_mass=mmax, points=pts, g=float(base.g))
+        if feas.feasible:
+            break
+    else:
+        raise PhysicsError(feas.message)
+
+    # ---- road record, bound ----------------------------------------------------------------------------------------
+    length = float(sp.max()) * (dur + 1.0) + 10.0
+    profile, road_desc = _road_profile(road, length=length, seed=int(seed))
+    excs = _excitations(profile, sp, dur)
+    level, level_src = road_level(profile, gd0)
+    bounds_w = np.array([road_bound(gd0=level, speed=float(v), tyre_stiffness=float(base.tyre_stiffness))
+                         for v in sp])
+    limits = {"max_aw": aw_lim, "aw_measure": aw_measure, "max_tyre_ratio": tyre_lim, "travel_margin": tm,
+              "clearance": clearance, "load_margin": lm, "max_magnet_mass": mmax, "band": band}
+    ev = _Evaluator(mass=m, base=base, remanence=br, coil_model="motor-constant" if mc else "fixed-resistance",
+                    motor_constant=mc, r_coil=rc, excitations=excs, speeds=sp, weights=wts, duration=dur,
+                    settle=st_, limits=limits, workers=workers)
+
+    lo = np.array([round(bnd.radius[0] * 1e3), round(bnd.thickness[0] * 1e3), round(bnd.travel[0] * 1e3),
+                   math.log10(bnd.k_t[0]), math.log10(bnd.r_load[0]), math.log10(bnd.c_mech[0])], dtype=float)
+    hi = np.array([round(bnd.radius[1] * 1e3), round(bnd.thickness[1] * 1e3), round(bnd.travel[1] * 1e3),
+                   math.log10(bnd.k_t[1]), math.log10(bnd.r_load[1]), math.log10(bnd.c_mech[1])], dtype=float)
+
+    def _cols(x: np.ndarray) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        return x[:, None] if x.ndim == 1 else x  # (N, S)
+
+    def objective(x: np.ndarray) -> np.ndarray:
+        recs = ev.evaluate(_cols(x).T)
+        return np.array([-r.power for r in recs])
+
+    def constraint(x: np.ndarray) -> np.ndarray:
+        recs = ev.evaluate(_cols(x).T)
+        return np.array([r.g for r in recs]).T  # (M, S)
+
+    nlc = NonlinearConstraint(constraint, -np.inf, 0.0)
+    sol = differential_evolution(
+        objective, list(zip(lo, hi, strict=True)), constraints=(nlc,), vectorized=True, updating="deferred",
+        popsize=int(popsize), maxiter=int(maxiter), tol=float(tol), polish=False, init="latinhypercube",
+        integrality=[True, True, True, False, False, False], **_de_kwargs(int(seed)),
+    )
+
+    # ---- the best design ---------------------------------------------------------------------------------------
+    evals = ev.archive
+    feasible = [e for e in evals if e.feasible]
+    road_info = {"road": road_desc, "name": profile.name, "gd0_m3": level, "gd0_source": level_src,
+                 "seed": int(seed), "length_m": float(profile.length), "duration_s": dur, "settle_s": st_,
+                 "speeds_m_per_s": [float(v) for v in sp], "speeds_km_h": [float(v * 3.6) for v in sp],
+                 "weights": [float(v) for v in wts], "tyre_stiffness_N_per_m": float(base.tyre_stiffness),
+                 "road_bound_per_speed_W": [float(b) for b in bounds_w],
+                 "sampling": f"RoadProfile.at_speed(points_per_wavelength={_PPW}), shortest wavelength 0.25 m"}
+    if feasible:
+        best = max(feasible, key=lambda e: (e.power, -e.aw))
+        msg_fail = ""
+    else:
+        simulated = [e for e in evals if e.simulated]
+        best = min(simulated, key=lambda e: float(np.maximum(e.g, 0).sum())) if simulated else None
+        msg_fail = _infeasible_message(ev, limits)
+    wall = time.perf_counter() - t0
+    opt = {"method": "scipy.optimize.differential_evolution", "strategy": "best1bin", "seed": int(seed),
+           "popsize": int(popsize), "population": int(popsize) * 6, "maxiter": int(maxiter), "tol": float(tol),
+           "generations": int(getattr(sol, "nit", 0)), "evaluations": len(evals),
+           "simulated_designs": sum(e.simulated for e in evals), "runs": ev.runs,
+           "spring_tables_built": len(ev.springs), "scipy_message": str(getattr(sol, "message", "")),
+           "wall_time_s": wall, "coil_model": ev.coil_model,
+           "motor_constant_N_s_per_m": mc, "variables": _VARIABLES, "bounds": bnd.as_dict(),
+           "constraint_handling": "scipy NonlinearConstraint (Lampinen: feasible beats infeasible, then violation)"}
+    lim_out = {"max_aw_m_s2": aw_lim, "aw_measure": aw_measure, "max_tyre_ratio": tyre_lim,
+               "travel_margin_m": tm, "bump_stop_clearance_m": clearance, "load_margin": lm,
+               "max_magnet_mass_kg": mmax, "frequency_band_Hz": [band[0], band[1] if math.isfinite(band[1]) else None],
+               "mass_kg": m, "remanence_T": br, "grade": gname}
+    evals_df = pd.DataFrame([e.row() for e in evals])
+    if not evals_df.empty:
+        ci = ev.names.index("comfort")
+        evals_df["feasible_but_comfort"] = [bool(e.simulated and np.all(np.delete(e.g, ci) <= 0.0)) for e in evals]
+        for j, name in enumerate(ev.names):
+            evals_df[f"g_{name}"] = [float(e.g[j]) for e in evals]
+    pareto = pareto_front(evals_df) if not evals_df.empty else evals_df
+    runs = pd.DataFrame([{"evaluation": i, **r, "road_bound_W": float(bounds_w[j])}
+                         for i, e in enumerate(evals) for j, r in enumerate(e.per_speed)])
+    # the bound holds for a linear tyre in permanent contact, on average over a long road: a run without lift-off
+    # that harvests more than it says means the record is too short to stand for the road
+    over = runs[(runs["mean_load_power_W"] > runs["road_bound_W"]) & (runs["tyre_liftoff_samples"] == 0)] \
+        if not runs.empty else runs
+    if len(over):
+        warnings.warn(
+            f"{len(over)} of {len(runs)} runs harvest more than the road bound at their speed (up to "
+            f"{float((over['mean_load_power_W'] / over['road_bound_W']).max()):.2f} x) with the tyre in contact: "
+            f"the bound is a mean over a long road and {dur:g} s of record is too short to estimate it; lengthen "
+            f"duration", PhysicsWarning, stacklevel=2)
+    if best is None:
+        result = DesignResult(False, msg_fail, {}, {}, pd.DataFrame(), math.nan, math.nan,
+                              float(np.dot(wts, bounds_w)), math.nan, {}, evals_df, runs, pareto, pd.DataFrame(),
+                              None, road_info, opt, lim_out)
+        object.__setattr__(result, "_excitations", tuple(excs))
+        if not allow_infeasible:
+            raise PhysicsError(msg_fail)
+        return result
+    car = ev.car(best)
+    per = pd.DataFrame(best.per_speed)
+    per.insert(1, "speed_km_h", per["speed_m_per_s"] * 3.6)
+    per.insert(2, "weight", wts)
+    per["road_bound_W"] = bounds_w
+    per["harvested_share_of_bound"] = per["mean_load_power_W"] / bounds_w
+    statics = dict(best.statics)
+    statics.update({"stiffness_N_per_m": float(car.suspension_stiffness),
+                    "ride_frequency_Hz": float(car.body_frequency),
+                    "wheel_hop_frequency_Hz": float(car.wheel_hop_frequency),
+                    "damping_ratio": float(car.damping_ratio),
+                    "moving_magnet_mass_kg": float(car.suspension_spring.moving_magnet_mass),
+                    "stack_height_m": best.travel + 3.0 * best.thickness})
+    params = {k: v for k, v in best.row().items()
+              if k in ("radius_m", "thickness_m", "travel_m", "k_t_N_per_A", "r_coil_ohm", "r_load_ohm",
+                       "c_mech_N_s_per_m", "c_elec_N_s_per_m")}
+    cons = _constraint_table(best, ev, limits)
+    bl = _baselines(car, excs, sp, wts, dur, st_, workers) if baselines else pd.DataFrame()
+    wb = float(np.dot(wts, bounds_w))
+    if feasible:
+        msg = (f"best of {len(evals)} designs ({sum(e.simulated for e in evals)} simulated): R = {best.radius:.3f} m, "
+               f"h = {best.thickness:.3f} m, L = {best.travel:.3f} m, K_t = {best.k_t:.1f} N/A, R_L = "
+               f"{best.r_load:.2f} ohm, c_m = {best.c_mech:.0f} N s/m: {best.power:.1f} W harvested "
+               f"({best.power / wb:.0%} of the {wb:.1f} W road bound), a_w = {best.aw:.3f} m/s^2, "
+               f"{best.statics['magnet_mass_kg']:.0f} kg of NdFeB")
+    else:
+        msg = msg_fail
+    result = DesignResult(bool(feasible), msg, params, statics, per, best.power, best.electrical, wb, best.aw, cons,
+                          evals_df, runs, pareto, bl, car, road_info, opt, lim_out)
+    object.__setattr__(result, "_excitations", tuple(excs))
+    if not feasible and not allow_infeasible:
+        raise PhysicsError(msg_fail)
+    return result
+
+
+_VARIABLES = {"radius_m": "whole mm", "thickness_m": "whole mm", "travel_m": "whole mm",
+              "k_t_N_per_A": "log10", "r_load_ohm": "log10", "c_mech_N_s_per_m": "log10"}
+
+
+def _baselines(car, excs, speeds, weights, duration, settle, workers) -> pd.DataFrame:
+    """Conventional suspensions tuned to the design on the same roads; plus a passive one (no harvesting)."""
+    from magspring.physics.springs import PolynomialSpring
+    from magspring.solve.batch import run_batch
+    from magspring.studies.compare import baseline_suspensions
+
+    cars = {"magnetic (design)": car}
+    cars.update({f"{k} spring, same coil": v for k, v in baseline_suspensions(car).items()})
+    cars["passive linear (no harvesting)"] = car.with_suspension(PolynomialSpring(k1=car.suspension_stiffness,
+                                                                                  name="linear coil spring"))
+    pts = [(c, ex) for c in cars.values() for ex in excs]
+    res = run_batch(pts, duration, settle=settle, workers=workers)
+    rows = []
+    ns = len(excs)
+    for i, name in enumerate(cars):
+        rr = res[i * ns:(i + 1) * ns]
+        p = np.array([_num(r.summary.get("mean_load_power_W")) for r in rr])
+        aw = np.array([_num(r.summary.get("a_w_m_s2")) for r in rr])
+        tr = np.array([_num(r.summary.get("tyre_load_ratio_rms")) for r in rr])
+        gm = np.array([_num(r.summary.get("gap_margin_m")) for r in rr])
+        rows.append({"suspension": name, "mean_load_power_W": float(np.dot(weights, np.nan_to_num(p))),
+                     "a_w_exposure_m_s2": float(np.sqrt(np.dot(weights, aw**2))),
+                     "a_w_worst_m_s2": float(np.max(aw)), "tyre_load_ratio_rms_worst": float(np.max(tr)),
+                     "gap_margin_min_m": float(np.min(gm)),
+                     "status": ",".join(sorted({r.status for r in rr}))})
+    return pd.DataFrame(rows).set_index("suspension")
