@@ -20,6 +20,7 @@ The machine may be shared: times are the best of two runs, and the load average 
 from __future__ import annotations
 
 import argparse
+import functools
 import os
 import threading
 import time
@@ -29,10 +30,11 @@ from pathlib import Path
 import numpy as np
 
 import magspring as ms
-from magspring.io import config
+from magspring.io import build as io_build
 from magspring.solve import kernels as K
-from magspring.studies import sweep as S
 from magspring.studies.sweep import Parameter, SweepSpec, run_sweep
+from magspring.studies.sweep import build as S
+from magspring.studies.sweep import execute as SX
 
 ROOT = Path(__file__).resolve().parents[1]
 _KTIME: list[float] = []
@@ -49,7 +51,8 @@ def _timed(fn):
             with _KLOCK:
                 _KTIME.append(time.perf_counter() - t)
 
-    return wrapper
+    # keep the dispatcher's attributes (overloads, _cache): the JIT-compile notice reads them
+    return functools.wraps(fn, assigned=(), updated=("__dict__",))(wrapper)
 
 
 def _time_kernels(on: bool) -> None:
@@ -75,8 +78,8 @@ def _fresh() -> None:
     """Forget what an earlier run built (sweep builders, the synthetic-road cache and with it the roads' memos),
     so that every timed run pays for its own road synthesis and splines."""
     S._BUILDERS.clear()
-    S._SPECS.clear()
-    config._synthetic_road_cached.cache_clear()
+    SX._SPECS.clear()
+    io_build._synthetic_road_cached.cache_clear()
 
 
 def _best(fn, repeat: int = 2):

@@ -16,12 +16,12 @@ from magspring import roads
 from magspring.cli import main
 from magspring.errors import ConfigError
 from magspring.io.config import build_config
+from magspring.report.sweep_plots import plot_sweep
 from magspring.studies.sweep import (
     METRICS,
     Parameter,
     Sampling,
     SweepSpec,
-    plot_sweep,
     run_sweep,
 )
 

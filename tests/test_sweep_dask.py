@@ -89,7 +89,7 @@ def test_run_points_on_dask_equals_run_batch(cluster):
 
 
 def test_unreachable_scheduler_is_a_clear_error(tmp_path, monkeypatch):
-    from magspring.studies import sweep
+    from magspring.studies.sweep import execute as sweep
 
     monkeypatch.setattr(sweep, "CONNECT_TIMEOUT_S", 1.0)
     p = tmp_path / "study.toml"

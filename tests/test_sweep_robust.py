@@ -21,7 +21,7 @@ import pytest
 import xarray as xr
 
 import magspring.io.sweepstore as store_mod
-import magspring.studies.sweep as sweep_mod
+import magspring.studies.sweep.run as sweep_mod  # where run_sweep looks up its executor and thresholds
 from magspring.cli.app import main
 from magspring.errors import InputError
 from magspring.io.sweepstore import SweepStoreWarning, file_sha256, read_chunk, read_manifest

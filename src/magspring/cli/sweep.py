@@ -12,7 +12,7 @@ Before computing, the estimated work (points x the run time of one calibration p
 sweep above :data:`~magspring.studies.sweep.CONFIRM_POINTS` points or an estimated
 :data:`~magspring.studies.sweep.CONFIRM_SECONDS` of computing asks for confirmation on a terminal, and is refused
 without ``--yes`` when stdin is not a terminal. A damaged chunk piece found on ``--resume`` is named in a warning
-on stderr and recomputed.
+on stderr and recomputed. The maps are drawn by :func:`magspring.report.sweep_plots.plot_sweep`.
 
 The study format is described in :mod:`magspring.studies.sweep`; the folder layout in
 :mod:`magspring.io.sweepstore`.
@@ -52,7 +52,7 @@ def sweep_cmd(
     ranges at the end. Points that fail (contact, divergence, invalid parameters) are recorded with their status.
     The estimated work is printed first; a large sweep needs --yes (or a yes on a terminal).
     """
-    from magspring.studies.sweep import estimate_sweep, plot_sweep, run_sweep, sweep_summary
+    from magspring.studies.sweep import estimate_sweep, run_sweep, sweep_summary
 
     if study is None and plot is None:
         raise InputError("give a STUDY.toml to run (with --out DIR), or --plot DIR to draw a finished sweep")
@@ -86,6 +86,8 @@ def sweep_cmd(
         computed_pts = summ["n_points"] if rep["chunks_reused"] == 0 else None
         rep["rate_points_per_s"] = (computed_pts / wall) if computed_pts and wall > 0 else None
     if plot is not None:
+        from magspring.report.sweep_plots import plot_sweep  # the report layer loads only to draw
+
         files = plot_sweep(plot)
         rep["plots"] = [str(f) for f in files]
     if json_out:
@@ -116,13 +118,13 @@ def sweep_cmd(
 
 def _confirm(est: dict, yes: bool) -> None:
     """Print the estimated work on stderr; for a large sweep, ask (terminal) or refuse (no --yes, no terminal)."""
-    from magspring.studies.sweep import _confirm_hint
+    from magspring.studies.sweep import confirm_hint
 
     sys.stderr.write(f"magspring sweep: {est['summary']}\n")
     sys.stderr.flush()
     if not est["needs_confirm"] or yes:
         return
-    hint = _confirm_hint(est)
+    hint = confirm_hint(est)
     if not (sys.stdin is not None and sys.stdin.isatty()):
         raise InputError(f"{hint}: pass --yes to run it (stdin is not a terminal, so nobody can be asked), or make "
                          f"the study smaller")

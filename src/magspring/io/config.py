@@ -78,17 +78,17 @@ Example
     [run]
     duration = "20s"
     method = "dp54"
+
+The vocabulary of these tables (keys, units, parsing) is :mod:`magspring.io.schema`; the builder of each table,
+public for every caller that builds systems and excitations from tables (sweeps too), is :mod:`magspring.io.build`.
 """
 
 from __future__ import annotations
 
 import copy
-import difflib
-import functools
-import math
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -97,8 +97,28 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib  # type: ignore[no-redef]
 
-from magspring.errors import ConfigError, InputError
-from magspring.units import parse_quantity
+from magspring.errors import ConfigError
+from magspring.io.build import build_excitation, build_run_options, build_system
+from magspring.io.build import synthetic_road_length as synthetic_road_length  # importable from here, as before
+from magspring.io.schema import _ROAD_MARGIN_S as _ROAD_MARGIN_S  # importable from here, as before
+from magspring.io.schema import (
+    DEFAULT_DURATIONS,
+    DEFAULT_PRESETS,
+    DEFAULT_SEED,
+    EXCITATION_FIELDS,
+    EXCITATION_KINDS,
+    RUN_FIELDS,
+    SYSTEM_FIELDS,
+    SYSTEM_KINDS,
+    Context,
+    RunOptions,
+    check_kind,
+    parse_fields,
+    suggest,
+)
+from magspring.io.schema import DEFAULT_ROAD_DX as DEFAULT_ROAD_DX
+from magspring.io.schema import DEFAULT_ROAD_LENGTH as DEFAULT_ROAD_LENGTH
+from magspring.io.schema import MAX_SYNTHETIC_ROAD_LENGTH as MAX_SYNTHETIC_ROAD_LENGTH
 
 __all__ = [
     "DEFAULT_DURATIONS",
@@ -114,134 +134,7 @@ __all__ = [
     "read_config_dict",
 ]
 
-SYSTEM_KINDS: tuple[str, ...] = ("paper", "physical", "quarter-car")
-"""``[system] kind`` values: the paper's Eq. (10) model, the physical 1-DOF model, the 2-DOF quarter car."""
-
-EXCITATION_KINDS: tuple[str, ...] = ("sine", "noise", "road")
-"""``[excitation] kind`` values."""
-
-DEFAULT_PRESETS: dict[str, str] = {"paper": "paper-n52", "physical": "paper-n52", "quarter-car": "medium-car"}
-"""Preset used when ``[system] preset`` is not given."""
-
-DEFAULT_DURATIONS: dict[str, float] = {"sine": 20.0, "noise": 500.0}
-"""Default ``[run] duration`` [s] by excitation kind (a road defaults to the time to drive the whole road)."""
-
-DEFAULT_ROAD_LENGTH = 1000.0
-"""Default length of a synthetic ISO 8608 road [m] (longer when the run needs more)."""
-
-DEFAULT_ROAD_DX = 0.05
-"""Default sample interval of a synthetic ISO 8608 road [m]."""
-
-MAX_SYNTHETIC_ROAD_LENGTH = 1.0e6
-"""Longest synthetic road a run may ask for [m] (1000 km: 2e7 samples at the default 0.05 m)."""
-
-DEFAULT_SEED = 1
-"""Seed of white noise and synthetic roads when none is given (the same in every command and function); the
-seed used is printed and stored in every result's metadata."""
-
-_ROAD_MARGIN_S = 1.0  # extra record synthesised beyond the duration [s], so the last time step is covered
-
-# key -> (parser, unit shown in messages). Parsers: a units.UNITS kind, or number/int/str/bool/path/atol.
-_Spec = dict[str, tuple[str, str]]
-
-_SPRING: _Spec = {
-    "radius": ("length", "[m]"), "thickness": ("length", "[m]"), "travel": ("length", "[m]"),
-    "remanence": ("flux_density", "[T]"), "model": ("str", ""), "fixed_radius": ("length", "[m]"),
-    "fixed_thickness": ("length", "[m]"), "fixed_remanence": ("flux_density", "[T]"), "mu0": ("number", "[H/m]"),
-}
-_DAMPING: _Spec = {"zeta_m": ("number", "[-]"), "zeta_e": ("number", "[-]"), "zeta_p": ("number", "[-]")}
-_COIL: _Spec = {"k_t": ("number", "[N/A]"), "r_coil": ("resistance", "[ohm]"), "r_load": ("resistance", "[ohm]"),
-                "inductance": ("number", "[H]")}
-_BUMP: _Spec = {"stiffness": ("stiffness", "[N/m]"), "clearance": ("length", "[m]"),
-                "damping": ("number", "[N s/m]")}
-_EFF: _Spec = {"matching": ("number", "[-]"), "mppt": ("number", "[-]"), "system": ("number", "[-]")}
-_SUBTABLES: dict[str, _Spec] = {"spring": _SPRING, "damping": _DAMPING, "coil": _COIL, "bump_stop": _BUMP,
-                                "efficiency": _EFF}
-_REQUIRED_NEW = {"coil": ("k_t", "r_coil", "r_load"), "bump_stop": ("stiffness", "clearance")}
-
-_SYSTEM_FIELDS: dict[str, _Spec] = {
-    "paper": {"mass": ("mass", "[kg]"), "force_law": ("str", ""), "gravity_sign": ("int", "[-]"),
-              "damping_law": ("str", ""), "radicand_rule": ("str", ""), "mu0": ("number", "[H/m]"),
-              "g": ("acceleration", "[m/s^2]")},
-    "physical": {"mass": ("mass", "[kg]"), "c_mech": ("number", "[N s/m]"), "c_elec": ("number", "[N s/m]"),
-                 "g": ("acceleration", "[m/s^2]")},
-    "quarter-car": {"sprung_mass": ("mass", "[kg]"), "unsprung_mass": ("mass", "[kg]"),
-                    "tyre_stiffness": ("stiffness", "[N/m]"), "tyre_damping": ("number", "[N s/m]"),
-                    "tyre_liftoff": ("bool", ""), "c_mech": ("number", "[N s/m]"),
-                    "c_elec": ("number", "[N s/m]"), "g": ("acceleration", "[m/s^2]")},
-}
-_SYSTEM_TABLES: dict[str, tuple[str, ...]] = {
-    "paper": ("spring", "damping", "efficiency"),
-    "physical": ("spring", "damping", "coil", "bump_stop", "efficiency"),
-    "quarter-car": ("spring", "coil", "bump_stop", "efficiency"),
-}
-_EXCITATION_FIELDS: dict[str, _Spec] = {
-    "sine": {"frequency": ("frequency", "[Hz]"), "amplitude": ("acceleration", "[m/s^2]"),
-             "displacement": ("length", "[m]"), "phase": ("number", "[rad]")},
-    "noise": {"psd": ("accel_psd", "[(m/s^2)^2/Hz]"), "band": ("frequency", "[Hz]"), "seed": ("int", "[-]"),
-              "sample_rate": ("frequency", "[Hz]")},
-    "road": {"speed": ("speed", "[m/s]"), "file": ("path", ""), "elevation_unit": ("str", ""),
-             "iso": ("str", ""), "gd0": ("number", "[m^3]"), "seed": ("int", "[-]"), "length": ("length", "[m]"),
-             "dx": ("length", "[m]"), "repeat": ("bool", "")},
-}
-_RUN: _Spec = {
-    "duration": ("time", "[s]"), "method": ("str", ""), "rtol": ("number", "[-]"), "atol": ("atol", "[SI]"),
-    "output_rate": ("frequency", "[Hz]"), "settle": ("time", "[s]"), "store": ("bool", ""),
-    "step": ("time", "[s]"), "max_step": ("time", "[s]"), "max_steps": ("int", "[-]"),
-}
 _TOP = ("system", "excitation", "run")
-
-
-# ------------------------------------------------------------------------------------------------------------------
-# records
-# ------------------------------------------------------------------------------------------------------------------
-@dataclass(frozen=True, kw_only=True)
-class RunOptions:
-    """Keyword options of :func:`magspring.simulate` from a ``[run]`` table.
-
-    Parameters
-    ----------
-    duration : float
-        Simulated time [s], > 0.
-    method : str, optional
-        Integrator (``auto``, ``dp54``, ``rk4``, ``reference``) [-].
-    rtol : float, optional
-        Relative tolerance [-].
-    atol : float or tuple of float, optional
-        Absolute tolerance, one value or one per state component [SI units of each state].
-    output_rate : float, optional
-        Output sample rate [Hz].
-    settle : float, optional
-        Start of the averaging window [s].
-    store : bool, optional
-        Keep the trajectories (None: the simulate default, True) [-].
-    step : float, optional
-        RK4 step [s].
-    max_step : float, optional
-        Largest adaptive step [s].
-    max_steps : int, optional
-        Step limit of the adaptive integrator [-].
-    """
-
-    duration: float
-    method: str = "auto"
-    rtol: float | None = None
-    atol: float | tuple[float, ...] | None = None
-    output_rate: float | None = None
-    settle: float | None = None
-    store: bool | None = None
-    step: float | None = None
-    max_step: float | None = None
-    max_steps: int | None = None
-
-    def kwargs(self) -> dict[str, Any]:
-        """Keywords for :func:`magspring.simulate` (``duration`` excluded; unset options left at the defaults)."""
-        out: dict[str, Any] = {"method": self.method}
-        for name in ("rtol", "atol", "output_rate", "settle", "store", "step", "max_step", "max_steps"):
-            v = getattr(self, name)
-            if v is not None:
-                out[name] = list(v) if isinstance(v, tuple) else v
-        return out
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -300,7 +193,7 @@ class RunConfig:
         -------
         SimulationResult
         """
-        from magspring import simulate
+        from magspring.solve.api import simulate
 
         kw = self.options.kwargs()
         kw.update(overrides)
@@ -392,149 +285,14 @@ def load_config(path: str | os.PathLike, *, overrides: Mapping[str, Any] | None 
 
 
 # ------------------------------------------------------------------------------------------------------------------
-# building
+# building (each table through the public builder of magspring.io.build)
 # ------------------------------------------------------------------------------------------------------------------
-class _Ctx:
-    """Error-message context: where each key came from."""
-
-    def __init__(self, labels: Mapping[tuple[str, str], str] | None, base_dir: Path | None) -> None:
-        self.labels = dict(labels or {})
-        self.base_dir = base_dir
-
-    def where(self, table: str, key: str) -> str:
-        return self.labels.get((table, key), f"[{table}] {key}")
-
-
-def synthetic_road_length(speed: float, duration: float | None, minimum: float = DEFAULT_ROAD_LENGTH) -> float:
-    """Length of a synthetic road that covers ``duration`` [s] at ``speed`` [m/s] with the record margin
-    (1 s beyond the run), and at least ``minimum`` [m]; ``duration`` None gives ``minimum``."""
-    if duration is None:
-        return float(minimum)
-    length = float(max(minimum, math.ceil(speed * (duration + _ROAD_MARGIN_S))))
-    if length > MAX_SYNTHETIC_ROAD_LENGTH:
-        raise InputError(
-            f"a {duration:g} s run at {speed * 3.6:.4g} km/h drives {speed * duration:.4g} m of road, more than the "
-            f"{MAX_SYNTHETIC_ROAD_LENGTH / 1e3:g} km a synthetic road may have (its samples would not fit in "
-            f"memory); shorten the duration (--duration, [run] duration), e.g. to "
-            f"{MAX_SYNTHETIC_ROAD_LENGTH / speed / 2:.3g} s, or loop a shorter road (--repeat)"
-        )
-    return length
-
-
-def _set_true(label: str) -> str:
-    """How to switch a boolean on where it came from: a CLI flag as it is, a TOML key as ``key = true``."""
-    return label if label.startswith("--") else f"{label} = true"
-
-
-def _suggest(key: str, valid: tuple[str, ...] | list[str]) -> str:
-    close = difflib.get_close_matches(key, list(valid), n=1)
-    return f" (did you mean {close[0]!r}?)" if close else ""
-
-
-def _check_keys(table: str, d: Mapping[str, Any], valid: tuple[str, ...] | list[str], what: str = "") -> None:
-    for k in d:
-        if k not in valid:
-            raise ConfigError(
-                f"unknown key {k!r} in [{table}]{what}{_suggest(k, valid)}; valid keys: {', '.join(valid)}"
-            )
-
-
 def _table(d: Mapping[str, Any], key: str, parent: str) -> dict[str, Any]:
     v = d.get(key, {})
     if not isinstance(v, Mapping):
         name = f"{parent}.{key}" if parent else key
         raise ConfigError(f"[{name}] must be a table (a [{name}] section), got the value {v!r}")
     return dict(v)
-
-
-def _parse(ctx: _Ctx, table: str, key: str, value: Any, spec: tuple[str, str]) -> Any:
-    kind, unit = spec
-    where = ctx.where(table, key)
-    if kind == "str":
-        if not isinstance(value, str):
-            raise ConfigError(f"{where} must be a string, got {value!r}")
-        return value
-    if kind == "path":
-        if not isinstance(value, str) or not value.strip():
-            raise ConfigError(f"{where} must be a file name (string), got {value!r}")
-        p = Path(value).expanduser()
-        if not p.is_absolute() and ctx.base_dir is not None:
-            p = ctx.base_dir / p
-        return str(p)
-    if kind == "bool":
-        if not isinstance(value, bool):
-            raise ConfigError(f"{where} must be true or false, got {value!r}")
-        return value
-    if kind == "int":
-        if isinstance(value, str):
-            try:
-                value = int(value.strip())
-            except ValueError:
-                raise ConfigError(f"{where} must be an integer, got {value!r}") from None
-        if isinstance(value, bool) or not isinstance(value, int):
-            raise ConfigError(f"{where} must be an integer, got {value!r}")
-        return value
-    if kind == "atol":
-        if isinstance(value, list):
-            return tuple(_number(where, v, unit) for v in value)
-        return _number(where, value, unit)
-    if kind == "number":
-        return _number(where, value, unit)
-    try:
-        return parse_quantity(value, kind)
-    except InputError as exc:
-        raise ConfigError(f"{where}: {exc}") from None
-
-
-def _number(where: str, value: Any, unit: str) -> float:
-    if isinstance(value, str):
-        try:
-            value = float(value.strip())
-        except ValueError:
-            raise ConfigError(
-                f"{where} must be a plain number in {unit} (this key takes no unit suffix), got {value!r}"
-            ) from None
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{where} must be a number {unit}, got {value!r}")
-    v = float(value)
-    if not math.isfinite(v):
-        raise ConfigError(f"{where} must be finite {unit}, got {value!r}")
-    return v
-
-
-def _fields(ctx: _Ctx, table: str, d: Mapping[str, Any], spec: _Spec, what: str = "") -> dict[str, Any]:
-    _check_keys(table, d, tuple(spec), what)
-    return {k: _parse(ctx, table, k, v, spec[k]) for k, v in d.items()}
-
-
-def _synthetic_road(road_class: Any, **kw: Any):
-    """:func:`~magspring.excitation.roads.iso8608_profile`, kept for the last two recipes: a sweep over speeds
-    on one synthetic road then synthesises it once, and the road's memo of its spline and samples
-    (:meth:`RoadProfile.at_speed`) serves every speed. The profile is immutable (read-only arrays)."""
-    from magspring.excitation.roads import iso8608_profile
-
-    try:
-        hash((road_class, *kw.items()))
-    except TypeError:  # not a valid recipe: let the builder say what is wrong with it
-        return iso8608_profile(road_class, **kw)
-    return _synthetic_road_cached(road_class, **kw)
-
-
-@functools.lru_cache(maxsize=2)
-def _synthetic_road_cached(road_class: Any, **kw: Any):
-    from magspring.excitation.roads import iso8608_profile
-
-    return iso8608_profile(road_class, **kw)
-
-
-def _build(label: str, fn, *args: Any, **kw: Any) -> Any:
-    """Call a constructor, turning its InputError into a ConfigError that names the table."""
-    try:
-        return fn(*args, **kw)
-    except ConfigError:
-        raise
-    except InputError as exc:
-        raise ConfigError(f"{label}: {exc}") from None
 
 
 def build_config(data: Mapping[str, Any], *, base_dir: str | os.PathLike | None = None, source: str | None = None,
@@ -558,10 +316,10 @@ def build_config(data: Mapping[str, Any], *, base_dir: str | os.PathLike | None 
     """
     if not isinstance(data, Mapping):
         raise ConfigError(f"a config must be a table of tables, got {type(data).__name__}")
-    ctx = _Ctx(labels, Path(base_dir) if base_dir is not None else None)
+    ctx = Context(labels, Path(base_dir) if base_dir is not None else None)
     for k, v in data.items():
         if k not in _TOP:
-            hint = _suggest(k, _TOP)
+            hint = suggest(k, _TOP)
             if not isinstance(v, Mapping):
                 owner = _owner(k)
                 if owner:
@@ -578,12 +336,12 @@ def build_config(data: Mapping[str, Any], *, base_dir: str | os.PathLike | None 
             "the config has no [excitation] table; add one with kind = \"sine\", \"noise\" or \"road\" "
             "(e.g. kind = \"sine\", frequency = \"2Hz\", amplitude = \"1m/s2\")"
         )
-    run_fields = _fields(ctx, "run", run_t, _RUN)
-    exc_kind = _kind(ctx, "excitation", exc_t, EXCITATION_KINDS, None)
-    system, sys_kind = _system(ctx, sys_t)
+    run_fields = parse_fields(ctx, "run", run_t, RUN_FIELDS)
+    exc_kind = check_kind(ctx, "excitation", exc_t, EXCITATION_KINDS, None)
+    system, sys_kind = build_system(ctx, sys_t)
     duration = run_fields.get("duration")
-    excitation, road, duration = _excitation(ctx, exc_kind, exc_t, duration, run_fields)
-    options = _run_options(ctx, run_fields, duration, exc_kind, excitation)
+    excitation, road, duration = build_excitation(ctx, exc_kind, exc_t, duration, run_fields)
+    options = build_run_options(ctx, run_fields, duration, exc_kind, excitation)
     seed = None
     if exc_kind == "noise" or (exc_kind == "road" and "file" not in exc_t):
         seed = int(getattr(excitation, "seed", None) or exc_t.get("seed", DEFAULT_SEED))
@@ -594,328 +352,11 @@ def build_config(data: Mapping[str, Any], *, base_dir: str | os.PathLike | None 
 
 def _owner(key: str) -> str | None:
     """The table a misplaced top-level key belongs to."""
-    if key in _RUN:
+    if key in RUN_FIELDS:
         return "run"
-    if any(key in spec for spec in _EXCITATION_FIELDS.values()):
+    if any(key in spec for spec in EXCITATION_FIELDS.values()):
         return "excitation"
-    if key in ("kind", "preset") or any(key in spec for spec in _SYSTEM_FIELDS.values()):
+    if key in ("kind", "preset") or any(key in spec for spec in SYSTEM_FIELDS.values()):
         return "system"
     return None
 
-
-def _kind(ctx: _Ctx, table: str, d: Mapping[str, Any], kinds: tuple[str, ...], default: str | None) -> str:
-    k = d.get("kind", default)
-    if k is None:
-        raise ConfigError(f"{ctx.where(table, 'kind')} is required; valid kinds: {', '.join(kinds)}")
-    if not isinstance(k, str) or k not in kinds:
-        raise ConfigError(f"unknown {ctx.where(table, 'kind')} {k!r}{_suggest(str(k), kinds)}; valid kinds: "
-                          f"{', '.join(kinds)}")
-    return k
-
-
-# -- system ---------------------------------------------------------------------------------------------------------
-def _system(ctx: _Ctx, d: dict[str, Any]) -> tuple[Any, str]:
-    from magspring.presets import get_preset, preset_names
-
-    kind = _kind(ctx, "system", d, SYSTEM_KINDS, "physical")
-    preset = d.get("preset", DEFAULT_PRESETS[kind])
-    if not isinstance(preset, str) or preset not in preset_names():
-        raise ConfigError(f"unknown {ctx.where('system', 'preset')} {preset!r}{_suggest(str(preset), preset_names())}"
-                          f"; valid presets: {', '.join(preset_names())}")
-    tables = _SYSTEM_TABLES[kind]
-    spec = _SYSTEM_FIELDS[kind]
-    scalars = {k: v for k, v in d.items() if k not in ("kind", "preset") and not isinstance(v, Mapping)}
-    subs = {k: v for k, v in d.items() if isinstance(v, Mapping)}
-    what = f" for kind {kind!r}"
-    for k in scalars:
-        if k not in spec:
-            other = [kk for kk, s in _SYSTEM_FIELDS.items() if k in s and kk != kind]
-            hint = f" (it applies to kind {' / '.join(repr(o) for o in other)})" if other else _suggest(k, tuple(spec))
-            raise ConfigError(f"unknown key {k!r} in [system]{what}{hint}; valid keys: kind, preset, "
-                              f"{', '.join(spec)}; tables: {', '.join(f'[system.{t}]' for t in tables)}")
-    for k in subs:
-        if k not in tables:
-            other = [kk for kk, ts in _SYSTEM_TABLES.items() if k in ts and kk != kind]
-            hint = (f" (it applies to kind {' / '.join(repr(o) for o in other)})" if other
-                    else _suggest(k, tables))
-            raise ConfigError(f"unknown table [system.{k}]{what}{hint}; valid tables: "
-                              f"{', '.join(f'[system.{t}]' for t in tables)}")
-    vals = {k: _parse(ctx, "system", k, v, spec[k]) for k, v in scalars.items()}
-    sub = {k: _fields(ctx, f"system.{k}", v, _SUBTABLES[k]) for k, v in subs.items()}
-    pr = get_preset(preset)
-    builder = {"paper": _paper, "physical": _physical, "quarter-car": _quarter_car}[kind]
-    return builder(ctx, preset, pr, vals, sub), kind
-
-
-def _replace_or_new(label: str, cls, current: Any, over: dict[str, Any], table: str) -> Any:
-    if current is not None:
-        return _build(label, replace, current, **over) if over else current
-    missing = [k for k in _REQUIRED_NEW.get(table, ()) if k not in over]
-    if missing:
-        raise ConfigError(f"[system.{table}] needs {', '.join(missing)} (the preset has no {table.replace('_', ' ')} "
-                          f"to start from); valid keys: {', '.join(_SUBTABLES[table])}")
-    return _build(label, cls, **over)
-
-
-def _one_dof_preset(preset: str, pr: Any, kind: str) -> Any:
-    from magspring.presets import Preset, presets_of_kind
-
-    if not isinstance(pr, Preset):
-        ok = list(presets_of_kind("1-dof"))
-        raise ConfigError(
-            f"[system] preset {preset!r} is a quarter car; use kind = \"quarter-car\" with it, or a 1-DOF preset "
-            f"for kind {kind!r}: {', '.join(ok)}"
-        )
-    return pr
-
-
-def _paper(ctx: _Ctx, preset: str, pr: Any, vals: dict[str, Any], sub: dict[str, dict[str, Any]]) -> Any:
-    from magspring.dynamics.paper_1dof import PaperModel
-    from magspring.physics.spring import MagneticSpring
-    from magspring.physics.transducer import DampingSplit, Efficiency
-
-    pr = _one_dof_preset(preset, pr, "paper")
-    kw: dict[str, Any] = {
-        "spring": _replace_or_new("[system.spring]", MagneticSpring, pr.spring, sub.get("spring", {}), "spring"),
-        "mass": pr.mass,
-        "damping": _replace_or_new("[system.damping]", DampingSplit, pr.damping, sub.get("damping", {}), "damping"),
-        "efficiency": _replace_or_new("[system.efficiency]", Efficiency, pr.efficiency, sub.get("efficiency", {}),
-                                      "efficiency"),
-    }
-    kw.update(vals)
-    return _build("[system]", PaperModel, **kw)
-
-
-def _physical(ctx: _Ctx, preset: str, pr: Any, vals: dict[str, Any], sub: dict[str, dict[str, Any]]) -> Any:
-    from magspring.dynamics.common import BumpStop
-    from magspring.dynamics.physical_1dof import PhysicalModel
-    from magspring.physics.spring import MagneticSpring
-    from magspring.physics.transducer import Coil, DampingSplit, Efficiency
-
-    pr = _one_dof_preset(preset, pr, "physical")
-    spring = _replace_or_new("[system.spring]", MagneticSpring, pr.spring, sub.get("spring", {}), "spring")
-    damp_over = sub.get("damping", {})
-    damping = _replace_or_new("[system.damping]", DampingSplit, pr.damping, damp_over, "damping")
-    eff = _replace_or_new("[system.efficiency]", Efficiency, pr.efficiency, sub.get("efficiency", {}), "efficiency")
-    coil = _replace_or_new("[system.coil]", Coil, None, sub["coil"], "coil") if "coil" in sub else None
-    bump = (_replace_or_new("[system.bump_stop]", BumpStop, None, sub["bump_stop"], "bump_stop")
-            if "bump_stop" in sub else None)
-    mass = vals.get("mass", pr.mass)
-    g_kw = {"g": vals["g"]} if "g" in vals else {}
-    explicit_e = "c_elec" in vals or coil is not None
-    if "c_mech" in vals and ({"zeta_m", "zeta_p"} & set(damp_over)):
-        raise ConfigError("[system] c_mech and [system.damping] zeta_m/zeta_p both set the mechanical damping of "
-                          "the physical model; give one of them")
-    if explicit_e and "zeta_e" in damp_over:
-        raise ConfigError("[system.damping] zeta_e and [system] c_elec / [system.coil] both set the electrical "
-                          "damping of the physical model; give one of them")
-    if "c_elec" in vals and coil is not None:
-        raise ConfigError("[system] c_elec and [system.coil] both set the electrical damping; give c_elec or a coil "
-                          "(the coil defines c_e = K_t^2/(R_c + R_L))")
-    zm = damping.zeta_m + damping.zeta_p
-    if "c_mech" not in vals and not explicit_e:
-        # exactly PhysicalModel.from_preset / from_damping_ratio
-        return _build("[system]", PhysicalModel.from_damping_ratio, spring, mass, zeta_m=zm,
-                      zeta_e=damping.zeta_e, efficiency=eff, bump_stop=bump, **g_kw)
-    c_mech = vals.get("c_mech")
-    c_elec = vals.get("c_elec")
-    if c_mech is None or (c_elec is None and coil is None):
-        y0 = _build("[system.spring]", spring.equilibrium, mass, **g_kw)
-        cc = 2.0 * math.sqrt(float(spring.stiffness(y0)) * mass)
-        if c_mech is None:
-            c_mech = zm * cc
-        if c_elec is None and coil is None:
-            c_elec = damping.zeta_e * cc
-    return _build("[system]", PhysicalModel, spring=spring, mass=mass, c_mech=c_mech, c_elec=c_elec, coil=coil,
-                  bump_stop=bump, efficiency=eff, **g_kw)
-
-
-def _quarter_car(ctx: _Ctx, preset: str, pr: Any, vals: dict[str, Any], sub: dict[str, dict[str, Any]]) -> Any:
-    from magspring.dynamics.common import BumpStop
-    from magspring.dynamics.quarter_car import QuarterCar
-    from magspring.physics.spring import MagneticSpring
-    from magspring.physics.transducer import Coil, Efficiency
-
-    if not isinstance(pr, QuarterCar):
-        from magspring.presets import get_preset, preset_names
-
-        ok = [n for n in preset_names() if isinstance(get_preset(n), QuarterCar)]
-        raise ConfigError(f"[system] preset {preset!r} is not a quarter car; quarter-car presets: {', '.join(ok)} "
-                          f"(or use kind = \"physical\" / \"paper\" with it)")
-    qc = pr
-    if not isinstance(qc.suspension_spring, MagneticSpring) and "spring" in sub:
-        raise ConfigError("[system.spring] overrides a MagneticSpring, but this preset's suspension is "
-                          f"{type(qc.suspension_spring).__name__}")
-    changes: dict[str, Any] = dict(vals)
-    if "spring" in sub:
-        changes["suspension_spring"] = _replace_or_new("[system.spring]", MagneticSpring, qc.suspension_spring,
-                                                       sub["spring"], "spring")
-    if "efficiency" in sub:
-        changes["efficiency"] = _replace_or_new("[system.efficiency]", Efficiency, qc.efficiency, sub["efficiency"],
-                                                "efficiency")
-    if "bump_stop" in sub:
-        changes["bump_stop"] = _replace_or_new("[system.bump_stop]", BumpStop, qc.bump_stop, sub["bump_stop"],
-                                               "bump_stop")
-    coil_over = sub.get("coil")
-    if "c_elec" in vals:
-        if coil_over is not None:
-            raise ConfigError("[system] c_elec and [system.coil] both set the electrical damping; give one of them")
-        changes["coil"] = None  # an explicit viscous electrical damping replaces the preset's coil
-    car = _build("[system]", replace, qc, **changes) if changes else qc
-    if coil_over is not None:
-        if set(coil_over) == {"r_load"} and car.coil is not None:
-            car = _build("[system.coil]", car.with_load_resistance, coil_over["r_load"])
-        else:
-            coil = _replace_or_new("[system.coil]", Coil, car.coil, coil_over, "coil")
-            car = _build("[system.coil]", replace, car, coil=coil)
-    return car
-
-
-# -- excitation -----------------------------------------------------------------------------------------------------
-def _positive(ctx: _Ctx, table: str, key: str, v: float | None, unit: str, fix: str = "") -> None:
-    if v is not None and not v > 0:
-        raise ConfigError(f"{ctx.where(table, key)} must be > 0 {unit}, got {v!r}{fix}")
-
-
-def _excitation(ctx: _Ctx, kind: str, d: dict[str, Any], duration: float | None,
-                run: dict[str, Any]) -> tuple[Any, Any, float]:
-    from magspring.excitation.signals import Sinusoid, WhiteNoise
-
-    body = {k: v for k, v in d.items() if k != "kind"}
-    spec = _EXCITATION_FIELDS[kind]
-    _check_keys("excitation", body, ("kind", *spec), f" (kind = {kind!r})")
-    vals = {k: _parse(ctx, "excitation", k, v, spec[k]) for k, v in body.items()}
-    if duration is not None:
-        _positive(ctx, "run", "duration", duration, "[s]", "; give a positive simulated time, e.g. 20s")
-    if kind == "sine":
-        if "frequency" not in vals:
-            raise ConfigError(f"{ctx.where('excitation', 'frequency')} is required for a sine (e.g. 10Hz)")
-        _positive(ctx, "excitation", "frequency", vals["frequency"], "[Hz]", "; give a positive frequency")
-        if ("amplitude" in vals) == ("displacement" in vals):
-            raise ConfigError(
-                f"a sine needs exactly one of {ctx.where('excitation', 'amplitude')} [m/s^2] or "
-                f"{ctx.where('excitation', 'displacement')} [m]"
-            )
-        for k in ("amplitude", "displacement"):
-            if k in vals and vals[k] < 0:
-                raise ConfigError(f"{ctx.where('excitation', k)} must be >= 0, got {vals[k]!r}")
-        exc = _build("[excitation]", Sinusoid, **vals)
-        return exc, None, DEFAULT_DURATIONS["sine"] if duration is None else duration
-    if kind == "noise":
-        vals.setdefault("seed", DEFAULT_SEED)
-        for k in ("psd", "band"):
-            if k not in vals:
-                eg = {"psd": "9.8e-4 g2/Hz", "band": "2000Hz"}[k]
-                raise ConfigError(f"{ctx.where('excitation', k)} is required for noise (e.g. {eg})")
-        _positive(ctx, "excitation", "psd", vals["psd"], "[(m/s^2)^2/Hz]",
-                  "; give a positive one-sided PSD level, e.g. 9.8e-4 g2/Hz")
-        _positive(ctx, "excitation", "band", vals["band"], "[Hz]", "; give the upper band edge, e.g. 2000Hz")
-        _positive(ctx, "excitation", "sample_rate", vals.get("sample_rate"), "[Hz]")
-        if vals["seed"] < 0:
-            raise ConfigError(f"{ctx.where('excitation', 'seed')} must be >= 0, got {vals['seed']!r}")
-        rate = run.get("output_rate")
-        if rate is not None and rate > 0 and vals["band"] > rate / 2:
-            raise ConfigError(
-                f"{ctx.where('excitation', 'band')} {vals['band']:g} Hz is above the Nyquist frequency "
-                f"{rate / 2:g} Hz of {ctx.where('run', 'output_rate')} {rate:g} Hz; raise the output rate above "
-                f"{2 * vals['band']:g} Hz or lower the band"
-            )
-        exc = _build("[excitation]", WhiteNoise, **vals)
-        return exc, None, DEFAULT_DURATIONS["noise"] if duration is None else duration
-    return _road(ctx, vals, duration)
-
-
-def _road(ctx: _Ctx, vals: dict[str, Any], duration: float | None) -> tuple[Any, Any, float]:
-    from magspring.io.roads import read_opencrg, read_profile
-
-    w = ctx.where
-    if "speed" not in vals:
-        raise ConfigError(f"{w('excitation', 'speed')} is required for a road (e.g. 100 km/h)")
-    v = vals["speed"]
-    _positive(ctx, "excitation", "speed", v, "[m/s]", "; the vehicle drives forwards, e.g. 100 km/h")
-    sources = [k for k in ("file", "iso", "gd0") if k in vals]
-    if len(sources) != 1:
-        raise ConfigError(
-            f"a road needs exactly one of {w('excitation', 'file')} (a profile), {w('excitation', 'iso')} "
-            f"(ISO 8608 class A-H) or {w('excitation', 'gd0')} [m^3]; got "
-            f"{', '.join(sources) if sources else 'none'}"
-        )
-    repeat = bool(vals.get("repeat", False))
-    if "file" in vals:
-        for k in ("seed", "length", "dx"):
-            if k in vals:
-                raise ConfigError(f"{w('excitation', k)} applies to a synthetic road (iso / gd0), not to a file")
-        f = vals["file"]
-        if not Path(f).is_file():
-            raise ConfigError(f"{w('excitation', 'file')}: road profile {f!r} does not exist")
-        if f.lower().endswith(".crg"):
-            if "elevation_unit" in vals:
-                raise ConfigError(f"{w('excitation', 'elevation_unit')} does not apply to OpenCRG files")
-            prof = _build(w("excitation", "file"), read_opencrg, f)
-        else:
-            prof = _build(w("excitation", "file"), read_profile, f, elevation_unit=vals.get("elevation_unit"))
-    else:
-        if "elevation_unit" in vals:
-            raise ConfigError(f"{w('excitation', 'elevation_unit')} applies to a profile file only")
-        vals.setdefault("seed", DEFAULT_SEED)
-        if vals["seed"] < 0:
-            raise ConfigError(f"{w('excitation', 'seed')} must be >= 0, got {vals['seed']!r}")
-        _positive(ctx, "excitation", "length", vals.get("length"), "[m]")
-        _positive(ctx, "excitation", "dx", vals.get("dx"), "[m]")
-        _positive(ctx, "excitation", "gd0", vals.get("gd0"), "[m^3]")
-        length = vals.get("length")
-        if length is None:
-            length = synthetic_road_length(v, duration if duration is not None and duration > 0 else None)
-        src_label = w("excitation", "iso" if "iso" in vals else "gd0")
-        prof = _build(src_label, _synthetic_road, vals.get("iso"), gd0=vals.get("gd0"), length=length,
-                      dx=vals.get("dx", DEFAULT_ROAD_DX), seed=vals["seed"])
-    label = "[excitation] road"
-    if duration is None:
-        sig = _build(label, prof.at_speed, v)
-        return sig, prof, sig.duration
-    _positive(ctx, "run", "duration", duration, "[s]")
-    want = duration + _ROAD_MARGIN_S
-    if v * want <= prof.length or repeat:
-        sig = _build(label, prof.at_speed, v, duration=want, repeat=repeat)
-    else:
-        sig = _build(label, prof.at_speed, v)
-        if sig.duration < duration:
-            raise ConfigError(
-                f"road {prof.name!r} is {prof.length:.6g} m long: {sig.duration:.6g} s at {v * 3.6:.4g} km/h, "
-                f"shorter than the requested {w('run', 'duration')} {duration:g} s; shorten the run, lower the "
-                f"speed, use a longer road, or loop it ({_set_true(w('excitation', 'repeat'))})"
-            )
-    return sig, prof, duration
-
-
-# -- run ------------------------------------------------------------------------------------------------------------
-def _run_options(ctx: _Ctx, vals: dict[str, Any], duration: float, exc_kind: str, excitation: Any) -> RunOptions:
-    from magspring.solve.api import METHODS
-
-    w = ctx.where
-    _positive(ctx, "run", "duration", duration, "[s]", "; give a positive simulated time, e.g. 20s")
-    method = vals.get("method", "auto")
-    if method not in METHODS:
-        raise ConfigError(f"unknown {w('run', 'method')} {method!r}{_suggest(method, METHODS)}; valid methods: "
-                          f"{', '.join(METHODS)}")
-    for k, unit in (("rtol", "[-]"), ("output_rate", "[Hz]"), ("step", "[s]"), ("max_step", "[s]")):
-        _positive(ctx, "run", k, vals.get(k), unit)
-    settle = vals.get("settle")
-    if settle is not None:
-        if settle < 0:
-            raise ConfigError(f"{w('run', 'settle')} must be >= 0 [s], got {settle!r}")
-        if settle >= duration:
-            raise ConfigError(f"{w('run', 'settle')} ({settle:g} s) must be shorter than the duration "
-                              f"({duration:g} s)")
-    atol = vals.get("atol")
-    if atol is not None:
-        items = atol if isinstance(atol, tuple) else (atol,)
-        if not items or any(a <= 0 for a in items):
-            raise ConfigError(f"{w('run', 'atol')} must be > 0 (one value, or one per state component), "
-                              f"got {atol!r}")
-    ms = vals.get("max_steps")
-    if ms is not None and ms <= 0:
-        raise ConfigError(f"{w('run', 'max_steps')} must be a positive integer, got {ms!r}")
-    return RunOptions(duration=float(duration), method=method, rtol=vals.get("rtol"), atol=atol,
-                      output_rate=vals.get("output_rate"), settle=settle, store=vals.get("store"),
-                      step=vals.get("step"), max_step=vals.get("max_step"), max_steps=ms)
