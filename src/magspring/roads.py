@@ -16,94 +16,19 @@ cycle/m with n0 = 0.1 cycle/m; temporal PSDs elsewhere in magspring are one-side
 
 from __future__ import annotations
 
-from magspring.excitation.iri import (
-    GOLDEN_CAR,
-    ROAD_TYPES,
-    GoldenCar,
-    IriTable,
-    RoadType,
-    gd_from_iri,
-    golden_car_gain,
-    iri,
-    iri_from_gd,
-    iri_gd_constant,
-    iri_segments,
-    profile_from_iri,
-    road_types,
-)
-from magspring.excitation.roads import (
-    ISO8608_BAND,
-    ISO8608_CLASSES,
-    N0,
-    Iso8608Class,
-    Iso8608Estimate,
-    RoadProfile,
-    SpeedProfile,
-    estimate_iso8608,
-    feature_density,
-    feature_hit_frequency,
-    iso8608_class,
-    iso8608_gd,
-    iso8608_gd0,
-    iso8608_profile,
-    profile_psd,
-)
-from magspring.io.roads import (
-    BUNDLED_ROADS,
-    IRI_UNITS,
-    BundledRoad,
-    bundled_roads,
-    load_brisbane_like_table,
-    load_sorel_profile,
-    read_iri_table,
-    read_opencrg,
-    read_profile,
-    resolve_road,
-    road_file_kind,
-    write_iri_table,
-    write_profile,
-)
+from magspring.excitation import iri as _iri
+from magspring.excitation import roads as _profiles
+from magspring.excitation.iri import *  # noqa: F403  (each module exports its __all__)
+from magspring.excitation.roads import *  # noqa: F403
+from magspring.io import roads as _readers
+from magspring.io.roads import *  # noqa: F403
 
-__all__ = [
-    "BUNDLED_ROADS",
-    "GOLDEN_CAR",
-    "IRI_UNITS",
-    "ISO8608_BAND",
-    "ISO8608_CLASSES",
-    "N0",
-    "ROAD_TYPES",
-    "BundledRoad",
-    "GoldenCar",
-    "IriTable",
-    "Iso8608Class",
-    "Iso8608Estimate",
-    "RoadProfile",
-    "RoadType",
-    "SpeedProfile",
-    "bundled_roads",
-    "estimate_iso8608",
-    "feature_density",
-    "feature_hit_frequency",
-    "gd_from_iri",
-    "golden_car_gain",
-    "iri",
-    "iri_from_gd",
-    "iri_gd_constant",
-    "iri_segments",
-    "iso8608_class",
-    "iso8608_gd",
-    "iso8608_gd0",
-    "iso8608_profile",
-    "load_brisbane_like_table",
-    "load_sorel_profile",
-    "profile_from_iri",
-    "profile_psd",
-    "read_iri_table",
-    "read_opencrg",
-    "read_profile",
-    "resolve_road",
-    "road_file_kind",
-    "road_types",
-    "write_iri_table",
-    "write_profile",
-]
+
+def _order(name: str) -> tuple[int, str]:
+    """Constants, then classes, then functions, each alphabetical (the order of ``ruff``'s sorted ``__all__``)."""
+    return (0 if name.isupper() else 1 if name[:1].isupper() else 2, name)
+
+
+__all__ = sorted({*_iri.__all__, *_profiles.__all__, *_readers.__all__}, key=_order)
+"""Every public name of :mod:`magspring.excitation.iri`, :mod:`magspring.excitation.roads` and
+:mod:`magspring.io.roads` (built from their ``__all__``: a name added there is exported here)."""
