@@ -301,14 +301,18 @@ def test_result_api_and_exports():
 def test_every_kernel_is_compiled_without_reference_counting():
     """The kernels run without numba's NRT (``_nrt=False``): its atomic incref/decref on every array handed between
     the inlined helpers cost the right-hand side 3-5x its arithmetic (measured; see the entry-point comment in
-    kernels.py). A kernel added without it would compile and silently bring that cost back into every loop that
+    kernels/drivers.py). A kernel added without it would compile and silently bring that cost back into every loop that
     calls it."""
+    import importlib
     import inspect
+    import pkgutil
     import re
 
     from magspring.solve import kernels as K
 
-    src = inspect.getsource(K)
+    # the kernels are a package, one module per job: read them all
+    src = "".join(inspect.getsource(importlib.import_module(f"{K.__name__}.{m.name}"))
+                  for m in pkgutil.iter_modules(K.__path__))
     decorators = re.findall(r"^@njit\((.*)\)$", src, flags=re.M)
     assert len(decorators) >= 30
     assert [d for d in decorators if "_nrt=False" not in d] == []

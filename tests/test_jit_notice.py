@@ -45,7 +45,10 @@ def test_an_empty_cache_is_detected_and_announced_once(tmp_path):
 
 
 def test_a_warm_process_says_nothing(capsys):
-    ms.simulate(ms.PhysicalModel.from_preset("paper-n52"), ms.Sinusoid(frequency=2.0, amplitude=1.0), 0.2)
+    for method in ("dp54", "rk4"):  # both entry kernels, so the test does not depend on which tests ran before
+        ms.simulate(ms.PhysicalModel.from_preset("paper-n52"), ms.Sinusoid(frequency=2.0, amplitude=1.0), 0.2,
+                    method=method)
+    capsys.readouterr()  # a cold cache announced the compile above; from here on the process is warm
     jit._reset_for_tests()
     assert not jit.compile_pending()
     assert jit.announce_compile() is False
@@ -85,3 +88,23 @@ def test_announcer_routes_the_line(fresh_notice):
     with jit.compile_announcer(got.append):
         assert jit.announce_compile()
     assert got == [jit.COMPILE_MESSAGE]
+
+
+def test_a_change_in_any_kernel_file_drops_the_whole_kernel_cache(tmp_path):
+    # numba checks only the defining file's stamp: a change in forces.py would leave drivers' cached code stale
+    from magspring.solve.kernels import _drop_stale_cache
+
+    (tmp_path / "forces.py").write_text("A = 1\n")
+    (tmp_path / "drivers.py").write_text("B = 2\n")
+    cache = tmp_path / "__pycache__"
+    cache.mkdir()
+    for name in ("drivers.integrate_dp54-22.py311.nbi", "drivers.integrate_dp54-22.py311.1.nbc"):
+        (cache / name).write_bytes(b"x")
+    assert _drop_stale_cache(tmp_path)  # no stamp yet: whatever is cached may predate the sources
+    assert not list(cache.glob("*.nb?"))
+    (cache / "drivers.integrate_dp54-22.py311.nbi").write_bytes(b"x")  # numba writes a fresh cache
+    assert not _drop_stale_cache(tmp_path)  # sources unchanged: the cache stays
+    assert (cache / "drivers.integrate_dp54-22.py311.nbi").exists()
+    (tmp_path / "forces.py").write_text("A = 3\n")  # edit a callee only
+    assert _drop_stale_cache(tmp_path)
+    assert not (cache / "drivers.integrate_dp54-22.py311.nbi").exists()

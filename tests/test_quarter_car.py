@@ -93,8 +93,8 @@ def test_tyre_liftoff_and_bump_stops_on_severe_road():
     assert s["bump_stop_first_s"] is not None and r.status == "contact"
     assert s["contact_time_s"] > s["bump_stop_first_s"] and s["contact_speed_m_per_s"] > 0
     # event counts against the stored trajectories (rising edges of "off the road" and "on a stop")
-    from magspring.dynamics.packing import pack_system
     from magspring.solve import kernels as K
+    from magspring.solve.packing import pack_system
 
     p = pack_system(CAR).p
     off = r["tyre_contact"] < 0.5

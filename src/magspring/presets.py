@@ -2,12 +2,18 @@
 
 The paper gives the corner mass (400 kg), the magnet grade (N52) and the efficiency chain; it gives no magnet size,
 travel or damping ratio. Presets say "chosen: ..." for every value the paper does not give, so nobody mistakes one
-for a published number. Later modules register more presets (quarter cars) with :func:`register`.
+for a published number. Users register more presets with :func:`register`.
+
+This module sits below the equations of motion (DESIGN.md section 2: params and presets, physics -> dynamics):
+it holds every preset's values and source and builds the physics objects itself. A system preset (the quarter
+car) is made of dynamics classes, which import this module for their ``from_preset``; those classes are named in
+``_SYSTEMS`` and imported when such a preset is asked for, so no import runs upward and none closes a cycle.
 """
 
 from __future__ import annotations
 
 import difflib
+import importlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -15,7 +21,7 @@ from typing import Any
 from magspring.constants import GRADES
 from magspring.errors import InputError
 from magspring.physics.spring import MagneticSpring
-from magspring.physics.transducer import DampingSplit, Efficiency
+from magspring.physics.transducer import Coil, DampingSplit, Efficiency
 
 __all__ = [
     "PRESET_CLASSES",
@@ -102,10 +108,36 @@ def _bench() -> Preset:
     )
 
 
-def _medium_car() -> Any:
-    from magspring.dynamics.quarter_car import _medium_car as make
+_SYSTEMS: dict[str, str] = {"QuarterCar": "magspring.dynamics.quarter_car", "BumpStop": "magspring.dynamics.common"}
+"""The dynamics classes the system presets are made of: class name -> its module, imported on first use [-]."""
 
-    return make()
+
+def _system_class(name: str) -> type:
+    return getattr(importlib.import_module(_SYSTEMS[name]), name)
+
+
+def _medium_car() -> Any:
+    quarter_car, bump_stop = _system_class("QuarterCar"), _system_class("BumpStop")
+    return quarter_car(
+        suspension_spring=get_preset("paper-n52").spring,
+        sprung_mass=400.0,
+        unsprung_mass=40.0,
+        tyre_stiffness=200e3,
+        tyre_damping=0.0,
+        c_mech=230.0,
+        coil=Coil(k_t=75.0, r_coil=2.0, r_load=2.0),
+        bump_stop=bump_stop(stiffness=5e5, clearance=0.02, damping=1000.0),
+    )
+
+
+MEDIUM_CAR_SOURCE = (
+    "paper: 400 kg on one corner, N52 magnets. chosen: the paper-n52 magnet geometry (R = h = 0.12 m, L = 0.5 m); "
+    "unsprung mass 40 kg and tyre stiffness 200 kN/m (typical passenger-car corner, e.g. Gillespie, Fundamentals "
+    "of Vehicle Dynamics, ch. 5: wheel-hop near 11-12 Hz); coil K_t = 75 N/A, R_coil = R_load = 2 ohm "
+    "(c_e = 1406 N s/m, zeta_e ~ 0.15, the paper's ratio); c_m = 230 N s/m (zeta_m ~ 0.025, seal friction); "
+    "elastomer bump stops 500 kN/m engaging 20 mm from each magnet face."
+)
+"""Where the values of the ``medium-car`` quarter car come from [-]."""
 
 
 _REGISTRY: dict[str, Callable[[], Any]] = {"paper-n52": _paper_n52, "bench": _bench, "medium-car": _medium_car}
@@ -123,13 +155,11 @@ def preset_source(name: str) -> str:
     obj = get_preset(name)
     if hasattr(obj, "source"):
         return str(obj.source)
-    from magspring.dynamics.quarter_car import MEDIUM_CAR_SOURCE
-
     return MEDIUM_CAR_SOURCE if name == "medium-car" else "not documented"
 
 
 def register(name: str, factory: Callable[[], Any]) -> None:
-    """Register a preset factory (used by the dynamics modules for their system presets).
+    """Register a preset factory (a user's own named case; the built-in presets are registered in this module).
 
     Parameters
     ----------
@@ -181,9 +211,7 @@ def _did_you_mean(name: Any, choices) -> str:
 
 
 def _kind_of(obj: Any) -> str:
-    from magspring.dynamics.quarter_car import QuarterCar
-
-    if isinstance(obj, QuarterCar):
+    if isinstance(obj, _system_class("QuarterCar")):
         return "quarter-car"
     if isinstance(obj, Preset):
         return "1-dof"

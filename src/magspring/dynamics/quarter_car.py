@@ -257,27 +257,3 @@ class QuarterCar:
             "bump_stop": None if self.bump_stop is None else vars(self.bump_stop).copy(),
         }
 
-
-def _medium_car() -> QuarterCar:
-    from magspring.presets import get_preset
-
-    spring = get_preset("paper-n52").spring
-    return QuarterCar(
-        suspension_spring=spring,
-        sprung_mass=400.0,
-        unsprung_mass=40.0,
-        tyre_stiffness=200e3,
-        tyre_damping=0.0,
-        c_mech=230.0,
-        coil=Coil(k_t=75.0, r_coil=2.0, r_load=2.0),
-        bump_stop=BumpStop(stiffness=5e5, clearance=0.02, damping=1000.0),
-    )
-
-
-MEDIUM_CAR_SOURCE = (
-    "paper: 400 kg on one corner, N52 magnets. chosen: the paper-n52 magnet geometry (R = h = 0.12 m, L = 0.5 m); "
-    "unsprung mass 40 kg and tyre stiffness 200 kN/m (typical passenger-car corner, e.g. Gillespie, Fundamentals "
-    "of Vehicle Dynamics, ch. 5: wheel-hop near 11-12 Hz); coil K_t = 75 N/A, R_coil = R_load = 2 ohm "
-    "(c_e = 1406 N s/m, zeta_e ~ 0.15, the paper's ratio); c_m = 230 N s/m (zeta_m ~ 0.025, seal friction); "
-    "elastomer bump stops 500 kN/m engaging 20 mm from each magnet face."
-)

@@ -9,18 +9,17 @@ from typing import Any
 import numpy as np
 
 from magspring._validate import check_choice, check_nonnegative, check_positive
-from magspring.dynamics.packing import (
-    PackedExcitation,
-    PackedSystem,
+from magspring.errors import InputError
+from magspring.excitation.signals import Combined, Excitation, SampledSignal, Sinusoid, WhiteNoise
+from magspring.result import SIGNALS, SimulationResult
+from magspring.solve import kernels as K
+from magspring.solve.assemble import _NAMES, build_result
+from magspring.solve.compiled import run_dp54, run_rk4
+from magspring.solve.packing import (
     initial_state,
     pack_excitation,
     pack_system,
 )
-from magspring.errors import InputError
-from magspring.excitation.signals import Combined, Excitation, SampledSignal, Sinusoid, WhiteNoise
-from magspring.result import SIGNALS, EnergyLedger, SimulationResult
-from magspring.solve import kernels as K
-from magspring.solve.compiled import RawRun, run_dp54, run_rk4
 
 __all__ = ["MAX_RUN_WORK", "MAX_STORED_BYTES", "METHODS", "MIN_STEPS_PER_PERIOD", "NEAR_CONTACT_GAP",
            "check_run_size", "simulate"]
@@ -28,11 +27,6 @@ __all__ = ["MAX_RUN_WORK", "MAX_STORED_BYTES", "METHODS", "MIN_STEPS_PER_PERIOD"
 METHODS: tuple[str, ...] = ("auto", "dp54", "rk4", "reference")
 """Integrators: ``auto`` (DP5(4) for smooth inputs, RK4 for sampled ones), ``dp54`` (compiled scipy-RK45
 clone), ``rk4`` (compiled fixed step), ``reference`` (scipy solve_ivp RK45 with a Python right-hand side)."""
-
-_STATUS = {K.ST_OK: "ok", K.ST_CONTACT: "contact", K.ST_RADICAND: "radicand-negative",
-           K.ST_STEP: "step-too-small", K.ST_NONFINITE: "non-finite", K.ST_MAXSTEPS: "max-steps"}
-_NAMES = tuple(SIGNALS)
-assert len(_NAMES) == K.NOBS
 
 
 def simulate(
@@ -364,253 +358,11 @@ def check_run_size(duration: float, dt_out: float, method: str, *, h: float | No
     return est
 
 
-def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, method: str, duration: float,
-                 settle: float, dt_out: float, solver_info: dict, *,
-                 near_contact: float = NEAR_CONTACT_GAP) -> SimulationResult:
-    """Turn raw kernel output into a SimulationResult (summary metrics, ledger, provenance).
-
-    Summary keys that do not apply to a run (no contact: no ``contact_time_s``; no Wk filter: no ``a_w_m_s2``;
-    a non-finite ledger residual...) are omitted, never None, so JSON output has no null values.
-    """
-    from magspring import __version__
-
-    info = raw.info
-    code = int(info[K.I_STATUS])
-    if code == K.ST_CONTACT and not abs(float(info[K.I_EVENT_V])) < 1e4:
-        code = K.ST_NONFINITE  # a "contact" at an absurd speed is a numerical blow-up, not a contact
-        info[K.I_STATUS] = code
-    status = _STATUS.get(code, "non-finite")
-    t_end = float(info[K.I_T])
-    summary = summarize(system, psys, raw, settle, t_end)
-    ledger = ledger_from(psys, pexc, raw, t_end)
-    res_rel = ledger.residual_rel
-    summary.update({"status": status, "duration_s": t_end,
-                    "ledger_residual_rel": res_rel if math.isfinite(res_rel) else None})
-    msg = _message(status, info, t_end, duration)
-    flags: list[str] = []
-    margin = summary.get("gap_margin_m")
-    if margin is not None:
-        near = status == "contact" or bool(margin < near_contact)
-        summary["near_contact"] = near
-        summary["near_contact_threshold_m"] = float(near_contact)
-        if near and status != "contact":
-            flags.append("near-contact")
-            side = "bottom" if summary["min_gap_m"] <= float(psys.p[K.P_L]) - summary["max_gap_m"] else "top"
-            summary["near_contact_side"] = side
-            fpk = summary.get("peak_magnetic_force_N")
-            force = f" (peak magnet force {_fmt_force(fpk)})" if fpk is not None else ""
-            msg += (f"; came within {margin * 1e3:.3g} mm of contact with the {side} magnet{force} - below the "
-                    f"near-contact threshold of {near_contact * 1e3:g} mm")
-    summary = {k: v for k, v in summary.items() if not _missing(v)}
-    signals = {_NAMES[j]: raw.obs[c] for c, j in enumerate(raw.sel)} if raw.time.size else {}  # rows: no copy
-    if signals:
-        signals = {k: v for k, v in signals.items() if _relevant(k, psys)}
-    stats = {"steps": int(info[K.I_NSTEP]), "rejected_steps": int(info[K.I_NREJ]),
-             "function_evaluations": int(info[K.I_NFEV]), "wall_time_s": raw.wall_s,
-             "output_interval_s": dt_out, **solver_info}
-    meta = {"magspring_version": __version__, "method": method, **psys.meta, **pexc.meta,
-            "settle_s": settle, "requested_duration_s": duration}
-    return SimulationResult(status=status, message=msg, time=raw.time, signals=signals, summary=summary,
-                            ledger=ledger, system=system, method=method, stats=stats, meta=meta,
-                            flags=tuple(flags))
-
-
-def _missing(v: Any) -> bool:
-    """A summary value that does not apply: None or a non-finite float."""
-    if v is None:
-        return True
-    return isinstance(v, (float, np.floating)) and not math.isfinite(float(v))
-
-
 def _fmt_bytes(n: float) -> str:
     for unit, scale in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6)):
         if n >= scale:
             return f"{n / scale:.3g} {unit}"
     return f"{n:.3g} bytes"
-
-
-def _fmt_force(f: float) -> str:
-    return f"{f / 1e3:.3g} kN" if abs(f) >= 1e3 else f"{f:.3g} N"
-
-
-def _relevant(name: str, psys: PackedSystem) -> bool:
-    two = psys.model == K.MODEL_2DOF
-    if name in ("tyre_force", "tyre_contact", "unsprung_displacement") and not two:
-        return False
-    if name == "eq9_radicand" and int(psys.p[K.P_DLAW]) != K.DAMP_EQ9:
-        return False
-    return not (name in ("coil_current", "load_voltage") and psys.p[K.P_RTOT] <= 0)
-
-
-def _message(status: str, info: np.ndarray, t_end: float, duration: float) -> str:
-    if status == "ok":
-        return f"completed {duration:g} s"
-    if status == "contact":
-        side = "bottom" if info[K.I_EVENT_SIDE] < 0 else "top"
-        return (f"contact with the {side} magnet at t = {info[K.I_EVENT_T]:.6g} s, relative speed "
-                f"{abs(info[K.I_EVENT_V]):.4g} m/s; the run stopped there (the spring cannot hold this input)")
-    if status == "radicand-negative":
-        return (f"the paper's Eq. (9) radicand turned negative at t = {info[K.I_EVENT_T]:.6g} s (the secant "
-                f"'stiffness' changed sign); rule 'stop' ended the run - use radicand_rule='abs' or 'zero' to "
-                f"continue with an explicit rule")
-    if status == "max-steps":
-        return f"step limit reached at t = {t_end:.6g} s of {duration:g} s; raise max_steps or loosen rtol"
-    if status == "step-too-small":
-        return f"step size underflow at t = {t_end:.6g} s (the response is too stiff or singular)"
-    return f"the state became non-finite at t = {t_end:.6g} s (divergence)"
-
-
-def _window_means(raw: RawRun, psys: PackedSystem, t_end: float) -> tuple[np.ndarray, float]:
-    ts = float(raw.info[K.I_SETTLE_T])
-    if ts < 0:
-        return np.zeros(psys.n), 0.0
-    return raw.s_final - raw.s_settle, max(t_end - ts, 0.0)
-
-
-def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: float) -> dict[str, Any]:
-    """Summary metrics (units in the keys) from the accumulators and the energy integrals."""
-    acc = raw.acc
-    n = float(raw.info[K.I_NACC])
-    out: dict[str, Any] = {"samples_averaged": int(n)}
-    two = psys.model == K.MODEL_2DOF
-    ds, tw = _window_means(raw, psys, t_end)
-    if two:
-        iw, im, ie, ib, it = K.S2_WIN, K.S2_EM, K.S2_EE, K.S2_EB, K.S2_ET
-    else:
-        iw, im, ie, ib, it = K.S1_WIN, K.S1_EM, K.S1_EE, K.S1_EB, None
-    def rate(i):
-        return float(ds[i] / tw) if (i is not None and tw > 0) else None
-    pe = rate(ie)
-    out["mean_input_power_W"] = rate(iw)
-    out["mean_electrical_power_W"] = pe
-    out["mean_mechanical_power_W"] = rate(im)
-    diss = [rate(i) for i in (im, ie, ib, it) if i is not None]
-    out["mean_dissipated_power_W"] = float(sum(diss)) if None not in diss else None
-    # the same total under the name the road bound is stated for: suspension (mechanical + electrical + end stops)
-    # and tyre damping; on an ISO 8608 road its mean cannot exceed metrics.bound.road_bound
-    out["mean_total_dissipation_W"] = out["mean_dissipated_power_W"]
-    if it is not None:
-        out["mean_tyre_dissipation_W"] = rate(it)
-    p = psys.p
-    load_frac = p[K.P_RLOAD] / p[K.P_RTOT] if p[K.P_RTOT] > 0 else 1.0
-    out["mean_load_power_W"] = pe * load_frac if pe is not None else None
-    eff = getattr(system, "efficiency", None)
-    if eff is not None:
-        if p[K.P_RTOT] > 0:
-            out["mean_recoverable_power_W"] = (out["mean_load_power_W"] * eff.mppt * eff.system
-                                               if pe is not None else None)
-            out["recoverable_power_definition"] = "load power x MPPT x system efficiency (coil sets the split)"
-        else:
-            out["mean_recoverable_power_W"] = pe * eff.total if pe is not None else None
-            out["recoverable_power_definition"] = (
-                "electrical dissipation x matching x MPPT x system (the paper's chain, 0.5 x 0.9 x 0.25)"
-            )
-    if n > 0:
-        mean = acc[0] / n
-        rms = np.sqrt(np.maximum(acc[1] / n, 0.0))
-        mabs = acc[2] / n
-        pk = np.maximum(np.abs(acc[3]), np.abs(acc[4]))
-        def put(name, key, unit, *, signed_mean=True, with_rms=True, with_abs=True, with_peak=True):
-            i = _NAMES.index(name)
-            if signed_mean:
-                out[f"mean_{key}_{unit}"] = float(mean[i])
-            if with_abs:
-                out[f"mean_abs_{key}_{unit}"] = float(mabs[i])
-            if with_rms:
-                out[f"rms_{key}_{unit}"] = float(rms[i])
-            if with_peak:
-                out[f"peak_{key}_{unit}"] = float(pk[i])
-        put("relative_acceleration", "relative_acceleration", "m_s2")
-        put("body_acceleration", "body_acceleration", "m_s2")
-        put("base_acceleration", "base_acceleration", "m_s2")
-        put("electrical_power", "electrical_power", "W", signed_mean=False, with_abs=False, with_rms=False)
-        put("eq11_power", "eq11_power", "W")
-        put("eq13_power_gap", "eq13_power_gap", "W", with_abs=False)
-        put("eq13_power_deviation", "eq13_power_deviation", "W", with_abs=False)
-        put("velocity", "relative_velocity", "m_s", signed_mean=False)
-        gi = _NAMES.index("gap")
-        out["min_gap_m"] = float(acc[4, gi])
-        out["max_gap_m"] = float(acc[3, gi])
-        y0 = psys.y0
-        out["max_travel_m"] = float(max(acc[3, gi] - y0, y0 - acc[4, gi]))
-        out["gap_margin_m"] = float(min(acc[4, gi], p[K.P_L] - acc[3, gi]))
-        # the net spring force is monotonic in the gap, so its largest magnitude is at one of the extreme gaps
-        fpk = [abs(float(K.spring_force(g, p, psys.tab)[0])) for g in (float(acc[4, gi]), float(acc[3, gi]))
-               if 0.0 < g < p[K.P_L]]
-        if fpk and all(math.isfinite(f) for f in fpk):
-            out["peak_magnetic_force_N"] = max(fpk)
-        if two:
-            ti = _NAMES.index("tyre_force")
-            out["rms_dynamic_tyre_force_N"] = float(rms[ti])
-            out["static_tyre_load_N"] = float(p[K.P_KTYRE] * p[K.P_XU0])
-            out["tyre_load_ratio_rms"] = float(rms[ti] / (p[K.P_KTYRE] * p[K.P_XU0]))
-            out["tyre_liftoff_samples"] = int(raw.info[K.I_LIFTOFF_N])
-            out["tyre_liftoff_first_s"] = float(raw.info[K.I_LIFTOFF_T]) if raw.info[K.I_LIFTOFF_T] >= 0 else None
-            out["tyre_liftoff_events"] = int(raw.info[K.I_LIFTOFF_EV])
-        wi = _NAMES.index("weighted_body_acceleration")
-        if raw.filt_ok:
-            dt = float(raw.dt_out)
-            out["a_w_m_s2"] = float(rms[wi])
-            out["vdv_m_s175"] = float((acc[5, wi] * dt) ** 0.25)
-            out["crest_factor_weighted"] = float(pk[wi] / rms[wi]) if rms[wi] > 0 else None
-        else:
-            out["a_w_m_s2"] = None
-        if eff is not None:
-            out["mean_eq11_recoverable_W"] = float(mean[_NAMES.index("eq11_power")] * eff.total)
-            out["mean_eq13_gap_recoverable_W"] = float(mean[_NAMES.index("eq13_power_gap")] * eff.total)
-            out["mean_eq13_deviation_recoverable_W"] = float(mean[_NAMES.index("eq13_power_deviation")] * eff.total)
-    ev_t = float(raw.info[K.I_EVENT_T])
-    out["contact_time_s"] = ev_t if int(raw.info[K.I_STATUS]) == K.ST_CONTACT else None
-    out["contact_speed_m_per_s"] = abs(float(raw.info[K.I_EVENT_V])) if out["contact_time_s"] is not None else None
-    out["contact_side"] = (("bottom" if raw.info[K.I_EVENT_SIDE] < 0 else "top")
-                           if out["contact_time_s"] is not None else None)
-    out["radicand_negative_time_s"] = ev_t if int(raw.info[K.I_STATUS]) == K.ST_RADICAND else None
-    out["bump_stop_first_s"] = float(raw.info[K.I_BUMP_T]) if raw.info[K.I_BUMP_T] >= 0 else None
-    # contact events in the averaging window, counted on the output samples (an engagement shorter than one output
-    # interval can be missed; bump_stop_first_s is from every integration step)
-    out["bump_stop_samples"] = int(raw.info[K.I_BUMP_N])
-    out["bump_stop_events"] = int(raw.info[K.I_BUMP_EV])
-    out["equilibrium_gap_m"] = psys.y0
-    if int(psys.p[K.P_DLAW]) == K.DAMP_EQ9 and n > 0:
-        out["eq9_radicand_negative_fraction"] = float(raw.info[K.I_RADNEG_N] / n)
-    from magspring.metrics.comfort import comfort_band, paper_comfort_band
-
-    if "mean_abs_relative_acceleration_m_s2" in out:
-        v = paper_comfort_band(out["mean_abs_relative_acceleration_m_s2"])
-        out["paper_comfort_band"] = v.primary
-        out["paper_comfort_bands"] = list(v.labels)
-    if out.get("a_w_m_s2") is not None:
-        v = comfort_band(out["a_w_m_s2"])
-        out["iso_comfort_band"] = v.primary
-        out["iso_comfort_bands"] = list(v.labels)
-    return out
-
-
-def ledger_from(psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, t_end: float) -> EnergyLedger:
-    """Energy ledger over the averaging window from the energy states and the stored energy at both ends."""
-    ds, tw = _window_means(raw, psys, t_end)
-    if tw <= 0:
-        return EnergyLedger(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    ts = float(raw.info[K.I_SETTLE_T])
-    law = int(psys.p[K.P_LAW])
-    singular = law in (K.LAW_PAPER, K.LAW_DIPOLE)
-
-    def stored(s, t):
-        if singular:
-            y = float(psys.y0 + (s[0] if psys.model == K.MODEL_1DOF else s[0] - s[2]))
-            if not 0.0 < y < float(psys.p[K.P_L]):
-                return math.inf  # the dipole laws' potential is infinite at contact
-        e = float(K.stored_energy(psys.model, s, psys.p, psys.tab))
-        if psys.model == K.MODEL_2DOF:
-            e += float(K.tyre_elastic_energy(s, psys.p, t, pexc.ex, pexc.exa, pexc.exv, pexc.exd))
-        return e
-
-    change = stored(raw.s_final, t_end) - stored(raw.s_settle, ts)
-    if psys.model == K.MODEL_2DOF:
-        return EnergyLedger(float(ds[K.S2_WIN]), float(ds[K.S2_EM]), float(ds[K.S2_EE]), float(ds[K.S2_EB]),
-                            float(ds[K.S2_ET]), change, tw)
-    return EnergyLedger(float(ds[K.S1_WIN]), float(ds[K.S1_EM]), float(ds[K.S1_EE]), float(ds[K.S1_EB]), 0.0,
-                        change, tw)
 
 
 _ = SampledSignal  # re-exported type for annotations in docs

@@ -18,13 +18,6 @@ from typing import Any
 import numpy as np
 
 from magspring._validate import check_choice, check_nonnegative, check_positive
-from magspring.dynamics.packing import (
-    PackedExcitation,
-    PackedSystem,
-    initial_state,
-    pack_excitation,
-    pack_system,
-)
 from magspring.errors import InputError
 from magspring.excitation.signals import Sinusoid, WhiteNoise
 from magspring.result import SimulationResult
@@ -37,10 +30,17 @@ from magspring.solve.api import (
     _rk4_grid,
     _sample_interval,
     _wk_filter,
-    build_result,
     check_run_size,
 )
+from magspring.solve.assemble import build_result
 from magspring.solve.compiled import RawRun, weighting_rows
+from magspring.solve.packing import (
+    PackedExcitation,
+    PackedSystem,
+    initial_state,
+    pack_excitation,
+    pack_system,
+)
 
 __all__ = ["BatchPoint", "run_batch"]
 

@@ -8,16 +8,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from magspring.dynamics.packing import PackedExcitation, PackedSystem
 from magspring.solve import kernels as K
 from magspring.solve.jit import announce_compile
+from magspring.solve.packing import PackedExcitation, PackedSystem
 
 __all__ = ["RawRun", "run_dp54", "run_rk4", "weighting_rows"]
 
 
 @dataclass(frozen=True)
 class RawRun:
-    """Raw kernel output (internal; :func:`magspring.solve.api.build_result` turns it into a SimulationResult).
+    """Raw kernel output (internal; :func:`magspring.solve.assemble.build_result` turns it into a SimulationResult).
 
     Parameters
     ----------

@@ -14,11 +14,11 @@ from scipy import signal
 from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicHermiteSpline
 
-from magspring.dynamics.packing import PackedExcitation, PackedSystem
 from magspring.errors import SolverError
-from magspring.physics.magnets import _hermite_eval
+from magspring.physics.magnets import ForceTable
 from magspring.solve import kernels as K
 from magspring.solve.compiled import RawRun
+from magspring.solve.packing import PackedExcitation, PackedSystem
 
 __all__ = ["run_reference"]
 
@@ -48,7 +48,8 @@ class _Model:
     def pair(self, g: float) -> float:
         p = self.p
         if self.law == K.LAW_TABLE:
-            return float(_hermite_eval(np.array([math.sqrt(max(g, 0.0))]), p[K.P_DU], self.tab[0], self.tab[1])[0])
+            return float(ForceTable.interpolate(np.array([math.sqrt(max(g, 0.0))]), p[K.P_DU], self.tab[0],
+                                                 self.tab[1])[0])
         k, h1, h2 = p[K.P_K], p[K.P_H1], p[K.P_H2]
         if self.law == K.LAW_PAPER:
             return k * (g**-2 + (g + 2 * h1) ** -2 + 2 * (g + h1) ** -2)

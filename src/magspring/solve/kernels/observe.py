@@ -1,0 +1,209 @@
+"""Compiled observables: the output quantities at a state (gap, powers, accelerations, tyre force, the paper's
+Eq. 11/13 powers) and the stored energies of the ledger."""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from magspring.solve.kernels.excitation import excite
+from magspring.solve.kernels.forces import bump, spring_force, spring_potential, tyre_force
+from magspring.solve.kernels.layout import (
+    DAMP_EQ9,
+    MODEL_1DOF,
+    NOBS,
+    O_ABASE,
+    O_ABODY,
+    O_AREL,
+    O_CONTACT,
+    O_CURRENT,
+    O_DAMP,
+    O_EXC,
+    O_FMAG,
+    O_GAP,
+    O_PELEC,
+    O_PEQ11,
+    O_PEQ13D,
+    O_PEQ13G,
+    O_PIN,
+    O_PLOAD,
+    O_PMECH,
+    O_RADIC,
+    O_ROAD,
+    O_TYRE,
+    O_VBASE,
+    O_VLOAD,
+    O_VREL,
+    O_XU,
+    P_CE,
+    P_CM,
+    P_DLAW,
+    P_FSIGN,
+    P_GY,
+    P_IND,
+    P_KB,
+    P_KT,
+    P_KTYRE,
+    P_LIFTOFF,
+    P_MASS,
+    P_MU,
+    P_RLOAD,
+    P_RTOT,
+    P_RULE,
+    P_WN,
+    P_XU0,
+    P_Y0,
+    P_ZE,
+    P_ZM,
+    RULE_ABS,
+    S1_EE,
+    S1_EM,
+    S1_I,
+    S1_V,
+    S1_WIN,
+    S1_X,
+    S2_EE,
+    S2_EM,
+    S2_I,
+    S2_VS,
+    S2_VU,
+    S2_WIN,
+    S2_XS,
+    S2_XU,
+)
+from magspring.solve.kernels.rhs import _rhs_1dof_aux, rhs
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
+    """Fill the observable vector obs (O_* indices) at (t, s); work is a scratch array of the state size."""
+    for k in range(NOBS):
+        obs[k] = 0.0
+    acc, vel, dis = excite(t, ex, exa, exv, exd)
+    if model == MODEL_1DOF:
+        fmag, rad, c = _rhs_1dof_aux(s, work, p, tab, acc)
+        m = p[P_MASS]
+        x = s[S1_X]
+        y = p[P_Y0] + x
+        v = s[S1_V]
+        arel = work[S1_V]
+        abase = -p[P_FSIGN] * acc  # the frame acceleration implied by the forcing
+        obs[O_GAP] = y
+        obs[O_VREL] = v
+        obs[O_AREL] = arel
+        obs[O_ABASE] = abase
+        obs[O_ABODY] = arel + abase
+        obs[O_EXC] = acc
+        obs[O_VBASE] = vel
+        obs[O_PELEC] = work[S1_EE]
+        obs[O_PMECH] = work[S1_EM]
+        obs[O_PEQ11] = -m * acc * vel - m * acc * v
+        obs[O_PIN] = work[S1_WIN]
+        obs[O_DAMP] = c
+        obs[O_RADIC] = rad if int(p[P_DLAW]) == DAMP_EQ9 else 0.0
+        obs[O_FMAG] = fmag
+        obs[O_ROAD] = -p[P_FSIGN] * dis
+        if int(p[P_DLAW]) == DAMP_EQ9:
+            r = rad
+            if r < 0.0:
+                r = -r if int(p[P_RULE]) == RULE_ABS else 0.0
+            wn = math.sqrt(r)
+        else:
+            wn = p[P_WN]
+        z = p[P_ZM] + p[P_ZE]
+        e13 = m * p[P_ZE] * wn * wn * wn / (4.0 * z) if z > 0.0 else 0.0
+        obs[O_PEQ13G] = e13 * y * y
+        obs[O_PEQ13D] = e13 * x * x
+        if p[P_IND] > 0.0:
+            i = s[S1_I]
+        elif p[P_RTOT] > 0.0:
+            i = p[P_KT] * v / p[P_RTOT]
+        else:
+            i = 0.0
+        obs[O_CURRENT] = i
+        if p[P_RTOT] > 0.0:
+            obs[O_PLOAD] = i * i * p[P_RLOAD]
+            obs[O_VLOAD] = i * p[P_RLOAD]
+        else:
+            obs[O_PLOAD] = obs[O_PELEC]
+        return
+    # 2-DOF
+    rhs(model, t, s, work, p, tab, ex, exa, exv, exd)
+    ms = p[P_MASS]
+    xs = s[S2_XS]
+    xu = s[S2_XU]
+    y = p[P_Y0] + xs - xu
+    v = s[S2_VS] - s[S2_VU]
+    fmag, rad = spring_force(y, p, tab)
+    ft, _defl, contact = tyre_force(dis, vel, xu, s[S2_VU], p)
+    obs[O_GAP] = y
+    obs[O_VREL] = v
+    obs[O_AREL] = work[S2_VS] - work[S2_VU]
+    obs[O_ABASE] = acc
+    obs[O_ABODY] = work[S2_VS]
+    obs[O_EXC] = acc
+    obs[O_VBASE] = vel
+    obs[O_PELEC] = work[S2_EE]
+    obs[O_PMECH] = work[S2_EM]
+    obs[O_PEQ11] = -ms * acc * vel - ms * acc * v
+    obs[O_PIN] = work[S2_WIN]
+    obs[O_DAMP] = p[P_CM] + p[P_CE]
+    obs[O_FMAG] = fmag
+    obs[O_TYRE] = ft - p[P_KTYRE] * p[P_XU0]
+    obs[O_CONTACT] = contact
+    obs[O_XU] = xu
+    obs[O_ROAD] = dis
+    if p[P_IND] > 0.0:
+        i = s[S2_I]
+    elif p[P_RTOT] > 0.0:
+        i = p[P_KT] * v / p[P_RTOT]
+    else:
+        i = 0.0
+    obs[O_CURRENT] = i
+    if p[P_RTOT] > 0.0:
+        obs[O_PLOAD] = i * i * p[P_RLOAD]
+        obs[O_VLOAD] = i * p[P_RLOAD]
+    else:
+        obs[O_PLOAD] = obs[O_PELEC]
+    z = p[P_ZM] + p[P_ZE]
+    e13 = ms * p[P_ZE] * p[P_WN] ** 3 / (4.0 * z) if z > 0.0 else 0.0
+    obs[O_PEQ13G] = e13 * y * y
+    obs[O_PEQ13D] = e13 * (xs - xu) * (xs - xu)
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def stored_energy(model, s, p, tab):
+    """Stored (kinetic + spring + gravitational + inductive + bump + tyre) energy [J] at state s."""
+    if model == MODEL_1DOF:
+        m = p[P_MASS]
+        y = p[P_Y0] + s[S1_X]
+        v = s[S1_V]
+        e = 0.5 * m * v * v + spring_potential(y, p, tab) - m * p[P_GY] * y
+        _fb, pen, _prate = bump(y, 0.0, p)
+        e += 0.5 * p[P_KB] * pen * pen
+        if p[P_IND] > 0.0:
+            e += 0.5 * p[P_IND] * s[S1_I] * s[S1_I]
+        return e
+    ms = p[P_MASS]
+    mu = p[P_MU]
+    xs = s[S2_XS]
+    xu = s[S2_XU]
+    y = p[P_Y0] + xs - xu
+    e = 0.5 * ms * s[S2_VS] ** 2 + 0.5 * mu * s[S2_VU] ** 2
+    e += spring_potential(y, p, tab) - ms * p[P_GY] * xs - mu * p[P_GY] * xu
+    _fb, pen, _prate = bump(y, 0.0, p)
+    e += 0.5 * p[P_KB] * pen * pen
+    if p[P_IND] > 0.0:
+        e += 0.5 * p[P_IND] * s[S2_I] * s[S2_I]
+    return e
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def tyre_elastic_energy(s, p, t, ex, exa, exv, exd):
+    """Elastic energy stored in the tyre [J] (0 when lifted off): 0.5 k_t d^2 for deflection d > 0."""
+    _acc, _vel, dis = excite(t, ex, exa, exv, exd)
+    defl = p[P_XU0] + dis - s[S2_XU]
+    if p[P_LIFTOFF] > 0.5 and defl < 0.0:
+        return 0.0
+    return 0.5 * p[P_KTYRE] * defl * defl

@@ -1,0 +1,170 @@
+"""Compiled bookkeeping shared by both integrators: output samples and their statistics, the weighting filter, the
+event functions and the finiteness and end-stop checks."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from magspring.solve.kernels.forces import spring_force
+from magspring.solve.kernels.layout import (
+    ACC_IDX,
+    I_BUMP_EV,
+    I_BUMP_N,
+    I_BUMP_T,
+    I_EVENT_T,
+    I_FLAGS,
+    I_LIFTOFF_EV,
+    I_LIFTOFF_N,
+    I_LIFTOFF_T,
+    I_NACC,
+    I_NOUT,
+    I_RADNEG_N,
+    I_SETTLE_T,
+    I_SIZE,
+    MODEL_1DOF,
+    MODEL_2DOF,
+    NOBS,
+    O_ABODY,
+    O_AW,
+    O_CONTACT,
+    O_GAP,
+    O_RADIC,
+    P_CLR,
+    P_KB,
+    P_L,
+    P_Y0,
+    S1_V,
+    S1_X,
+    S2_VS,
+    S2_VU,
+    S2_XS,
+    S2_XU,
+)
+from magspring.solve.kernels.observe import observe
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _gap(model, s, p):
+    if model == MODEL_1DOF:
+        return p[P_Y0] + s[S1_X]
+    return p[P_Y0] + s[S2_XS] - s[S2_XU]
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _relvel(model, s):
+    if model == MODEL_1DOF:
+        return s[S1_V]
+    return s[S2_VS] - s[S2_VU]
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _event_value(model, s, p, tab, which):
+    """Event functions: which=0 gap (bottom contact at 0), 1 L - gap (top), 2 Eq. 9 radicand."""
+    y = _gap(model, s, p)
+    if which == 0:
+        return y
+    if which == 1:
+        return p[P_L] - y
+    _f, rad = spring_force(y, p, tab)
+    return rad
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _accumulate(obs, acc, t, settle):
+    if t < settle:
+        return 0
+    for kk in range(ACC_IDX.size):
+        k = ACC_IDX[kk]
+        o = obs[k]
+        acc[0, k] += o
+        acc[1, k] += o * o
+        acc[2, k] += abs(o)
+        if o > acc[3, k]:
+            acc[3, k] = o
+        if o < acc[4, k]:
+            acc[4, k] = o
+        o2 = o * o
+        acc[5, k] += o2 * o2
+    return 1
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _weight(x, filt):
+    """One sample through the weighting filter: rows [b0, b1, b2, a0, a1, a2, z0, z1] (DF-II transposed)."""
+    for j in range(filt.shape[0]):
+        y = filt[j, 0] * x + filt[j, 6]
+        filt[j, 6] = filt[j, 1] * x - filt[j, 4] * y + filt[j, 7]
+        filt[j, 7] = filt[j, 2] * x - filt[j, 5] * y
+        x = y
+    return x
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, k,
+            s_settle, filt, sel):
+    observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
+    obs[O_AW] = _weight(obs[O_ABODY], filt) if filt.shape[0] > 0 else 0.0
+    if info[I_SETTLE_T] < 0.0 and t >= settle:
+        info[I_SETTLE_T] = t
+        for j in range(s.size):
+            s_settle[j] = s[j]
+    if obs[O_RADIC] < 0.0 and t >= settle:
+        info[I_RADNEG_N] += 1
+    if t >= settle:
+        prev = int(info[I_FLAGS])
+        flags = 0
+        if model == MODEL_2DOF and obs[O_CONTACT] < 0.5:
+            flags |= 1
+            info[I_LIFTOFF_N] += 1
+            if info[I_LIFTOFF_T] < 0.0:
+                info[I_LIFTOFF_T] = t
+            if (prev & 1) == 0:
+                info[I_LIFTOFF_EV] += 1
+        if p[P_KB] > 0.0 and (obs[O_GAP] < p[P_CLR] or obs[O_GAP] > p[P_L] - p[P_CLR]):
+            flags |= 2
+            info[I_BUMP_N] += 1
+            if (prev & 2) == 0:
+                info[I_BUMP_EV] += 1
+        info[I_FLAGS] = flags
+    info[I_NACC] += _accumulate(obs, acc, t, settle)
+    if store:
+        out_t[k] = t
+        for j in range(sel.size):
+            out_obs[j, k] = obs[sel[j]]
+        info[I_NOUT] = k + 1
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _check_finite(s, n):
+    for i in range(n):
+        if not math.isfinite(s[i]):
+            return False
+    return True
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _bump_check(model, s, p, t, info):
+    if p[P_KB] > 0.0 and info[I_BUMP_T] < 0.0:
+        y = _gap(model, s, p)
+        if y < p[P_CLR] or y > p[P_L] - p[P_CLR]:
+            info[I_BUMP_T] = t
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def init_accumulators(acc, info):
+    for k in range(NOBS):
+        acc[0, k] = 0.0
+        acc[1, k] = 0.0
+        acc[2, k] = 0.0
+        acc[3, k] = -np.inf
+        acc[4, k] = np.inf
+        acc[5, k] = 0.0
+    for i in range(I_SIZE):
+        info[i] = 0.0
+    info[I_LIFTOFF_T] = -1.0
+    info[I_BUMP_T] = -1.0
+    info[I_EVENT_T] = -1.0
+    info[I_SETTLE_T] = -1.0
