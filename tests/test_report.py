@@ -20,6 +20,7 @@ import pytest
 import xarray as xr
 
 from magspring.report import build as B
+from magspring.report import document as D
 from magspring.report import figures as F
 from magspring.report import paper_values as PV
 from magspring.studies.forensics import PAPER_SECTION32, PAPER_TABLE3
@@ -510,7 +511,7 @@ def test_explanations_state_the_measured_facts(datasets):
 def test_sections_follow_the_paper_and_name_their_reference(report):
     files, _ = report
     page = _text(files.html)
-    pos = [page.index(f'id="{B._anchor(n)}"') for n in B.STUDY_ORDER]
+    pos = [page.index(f'id="{D._anchor(n)}"') for n in B.STUDY_ORDER]
     assert pos == sorted(pos)
     assert page.index('id="summary"') < pos[0]
     for ref in ("Fig. 5, section 3.2", "Table 3 and Fig. 12, section 3.3", "Figs. 10 and 11, section 3.3"):

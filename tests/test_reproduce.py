@@ -1,5 +1,5 @@
-"""``magspring reproduce`` (magspring.studies.reproduce and the CLI): on fake studies that return synthetic
-datasets (fast), and once end to end on the real quick studies of magspring.studies.paper."""
+"""``magspring reproduce`` (magspring.report.reproduce, magspring.studies.reproduce and the CLI): on fake studies
+that return synthetic datasets (fast), and once end to end on the real quick studies of magspring.studies.paper."""
 
 from __future__ import annotations
 
@@ -12,7 +12,8 @@ import xarray as xr
 from magspring.cli import main
 from magspring.errors import InputError
 from magspring.io.results import netcdf_engine
-from magspring.studies import reproduce as R
+from magspring.report import reproduce as R
+from magspring.studies import reproduce as S
 from test_report import synthetic_datasets
 
 
@@ -107,15 +108,15 @@ def test_a_non_dataset_result_is_a_failure(tmp_path, synthetic):
 
 def test_parse_only():
     valid = ["fig3", "fig5", "fig10", "table3"]
-    assert R.parse_only(None, valid) == valid
-    assert R.parse_only("table3, fig5", valid) == ["fig5", "table3"]
-    assert R.parse_only(["FIG5", "fig5"], valid) == ["fig5"]
-    assert R.parse_only("fig11,fig12", valid) == ["fig10", "table3"]  # Fig. 11 and 12 are drawn by these
+    assert S.parse_only(None, valid) == valid
+    assert S.parse_only("table3, fig5", valid) == ["fig5", "table3"]
+    assert S.parse_only(["FIG5", "fig5"], valid) == ["fig5"]
+    assert S.parse_only("fig11,fig12", valid) == ["fig10", "table3"]  # Fig. 11 and 12 are drawn by these
     with pytest.raises(InputError, match=r"unknown study name\(s\) 'fig99', 'x' for --only; valid names: "
                                          r"fig3, fig5, fig10, table3"):
-        R.parse_only("fig5,fig99,x", valid)
+        S.parse_only("fig5,fig99,x", valid)
     with pytest.raises(InputError, match="--only is empty"):
-        R.parse_only(" , ", valid)
+        S.parse_only(" , ", valid)
 
 
 def test_cli_unknown_only_is_one_line_error_listing_valid_names(tmp_path, capsys):

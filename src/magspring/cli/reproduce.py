@@ -8,7 +8,7 @@ Examples::
     magspring reproduce --scheduler tcp://host:8786
 
 Writes ``report.html`` (self-contained), ``report.md``, ``manifest.json``, ``data/<study>.nc`` and
-``figures/<stem>.png|svg`` (:mod:`magspring.studies.reproduce`). Exits non-zero with one error line if a study
+``figures/<stem>.png|svg`` (:mod:`magspring.report.reproduce`). Exits non-zero with one error line if a study
 failed (the report is still written and marks it "not computed").
 """
 
@@ -41,7 +41,7 @@ def reproduce_cmd(
     """
     from rich.table import Table
 
-    from magspring.studies.reproduce import reproduce
+    from magspring.report.reproduce import reproduce
 
     res = reproduce(Path(out), quick=quick, only=only, scheduler=scheduler, progress=True)
     t = Table(title="magspring reproduce", show_header=True, header_style="bold")
