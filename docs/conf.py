@@ -64,12 +64,25 @@ autoclass_content = "class"
 #   their pages show the module docstring only;
 # * submodules: the public submodules of each package, found on disk (a package's ``__all__`` may re-export names
 #   and list no submodule, which would hide them from autosummary);
-# * reexporting_packages: packages with an ``__all__``, whose names are shown as links to the defining modules.
+# * reexporting_packages: packages with an ``__all__``, whose names are shown as links to the defining modules;
+# * own_members: for a module whose ``__all__`` re-exports names it imports (an old path kept when code moved, e.g.
+#   magspring.excitation.roads), the names it defines itself; the others are shown as links, not documented twice.
+def _kind(obj) -> str:
+    """The autodoc directive for a module member: autoclass, autofunction or autodata."""
+    import inspect
+
+    if inspect.isclass(obj):
+        return "autoclass"
+    return "autofunction" if callable(obj) else "autodata"
+
+
 def _module_lists() -> dict:
     import importlib
     import pkgutil
 
-    internal, subs, reexport = [], {}, []
+    from magspring_docs import _reexported
+
+    internal, subs, reexport, own = [], {}, [], {}
     for info in pkgutil.walk_packages(magspring.__path__, prefix="magspring."):
         if any(p.startswith("_") for p in info.name.split(".")):
             continue
@@ -84,7 +97,11 @@ def _module_lists() -> dict:
                 reexport.append(info.name)
         elif not hasattr(mod, "__all__"):
             internal.append(info.name)
-    return {"internal_modules": internal, "submodules": subs, "reexporting_packages": reexport}
+        else:
+            imported = _reexported(info.name) & set(mod.__all__)
+            if imported:
+                own[info.name] = [(n, _kind(getattr(mod, n))) for n in mod.__all__ if n not in imported]
+    return {"internal_modules": internal, "submodules": subs, "reexporting_packages": reexport, "own_members": own}
 
 
 autosummary_context = _module_lists()

@@ -170,26 +170,58 @@ def _restore_module_doc(app, what, name, obj, options, lines):
 # ---------------------------------------------------------------------------------------------------------------
 # ``magspring.Name`` and ``magspring.roads.Name`` are re-exports: resolve them to the defining module's entry
 # ---------------------------------------------------------------------------------------------------------------
-_ALIAS_MODULES = ("magspring.roads", "magspring")
+def _reexported(module: str) -> set[str]:
+    """Names a module imports at its top level with ``from magspring... import name`` (its re-exports)."""
+    import ast
+    import importlib.util
+
+    origin = importlib.util.find_spec(module).origin
+    tree = ast.parse(open(origin, encoding="utf-8").read())
+    return {a.asname or a.name for node in tree.body if isinstance(node, ast.ImportFrom)
+            and (node.level or (node.module or "").startswith("magspring")) for a in node.names}
+
+
+def _defining_module(module: str, name: str) -> str | None:
+    """Where ``module.name`` is defined: a class or function says so; a constant is looked for among the magspring
+    modules that list it in ``__all__`` without importing it (the re-exports of an old path are imports)."""
+    import sys
+
+    obj = getattr(importlib.import_module(module), name)
+    obj = getattr(obj, "py_func", obj)
+    home = getattr(obj, "__module__", None) if (inspect.isclass(obj) or inspect.isroutine(obj)) else None
+    if home:
+        return home if home.startswith("magspring") else None
+    for cand, mod in sorted(sys.modules.items()):
+        if (cand.startswith("magspring.") and mod is not None and name in getattr(mod, "__all__", ())
+                and getattr(mod, name, None) is getattr(importlib.import_module(module), name)
+                and not getattr(mod, "__path__", None) and name not in _reexported(cand)):
+            return cand
+    return None
 
 
 def _resolve_alias(app, env, node, contnode):
+    """A reference to a name by a path that re-exports it (``magspring.roads.X``, an old module kept when code moved)
+    resolves to the object's entry on its defining module's page."""
     if node.get("refdomain") != "py":
         return None
-    target = node.get("reftarget", "")
-    for alias in _ALIAS_MODULES:
-        if not target.startswith(alias + "."):
+    target = node.get("reftarget", "").lstrip("~")
+    if not target.startswith("magspring"):
+        return None
+    parts = target.split(".")
+    for k in range(len(parts) - 1, 0, -1):  # the longest importable module prefix
+        module, head, tail = ".".join(parts[:k]), parts[k], parts[k + 1:]
+        try:
+            mod = importlib.import_module(module)
+        except ImportError:
             continue
-        head, _, tail = target[len(alias) + 1:].partition(".")
-        mod = importlib.import_module(alias)
         if head not in getattr(mod, "__all__", ()):
-            continue
-        obj = getattr(mod, head)
-        obj = getattr(obj, "py_func", obj)
-        home, qual = getattr(obj, "__module__", None), getattr(obj, "__qualname__", None)
-        if not (home and qual and home.startswith("magspring")) or home == alias:
             return None
-        new = f"{home}.{qual}" + (f".{tail}" if tail else "")
+        home = _defining_module(module, head)
+        if not home or home == module:
+            return None
+        obj = getattr(mod, head)
+        qual = getattr(getattr(obj, "py_func", obj), "__qualname__", head)
+        new = ".".join([home, qual, *tail])
         domain = env.get_domain("py")
         return domain.resolve_xref(env, node["refdoc"], app.builder, node["reftype"], new, node, contnode)
     return None

@@ -52,7 +52,7 @@ def compare_cmd(
     if dur is not None and not dur > 0:
         raise InputError(f"--duration must be > 0, got {duration!r}")
     if length is None:
-        from magspring.io.config import synthetic_road_length
+        from magspring.io.build import synthetic_road_length
 
         L = synthetic_road_length(v, dur, minimum=2000.0)
     else:

@@ -36,7 +36,7 @@ def numba_cache_status() -> dict[str, Any]:
     Returns
     -------
     dict
-        ``cache_dir`` [-], ``writable`` (bool), ``cached_index_files`` (count of ``kernels*.nbi``),
+        ``cache_dir`` [-], ``writable`` (bool), ``cached_index_files`` (count of the kernels' ``*.nbi`` index files),
         ``NUMBA_CACHE_DIR`` (the environment override, or None) and ``note``.
     """
     env = os.environ.get("NUMBA_CACHE_DIR") or None
@@ -61,7 +61,7 @@ def numba_cache_status() -> dict[str, Any]:
             writable = True
         except OSError:
             writable = False
-    n = len(list(p.glob("kernels*.nbi"))) if p.is_dir() else 0
+    n = len(list(p.glob("*.nbi"))) if p.is_dir() else 0
     note = ("compiled kernels are reused across processes" if writable else
             "not writable: every new process recompiles the kernels (~10-20 s); set NUMBA_CACHE_DIR to a "
             "writable folder")
