@@ -68,8 +68,8 @@ __all__ = [
     "report_blocks",
 ]
 
-STUDY_ORDER: tuple[str, ...] = ("fig3", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "table3", "fig13",
-                                "forensics")
+STUDY_ORDER: tuple[str, ...] = ("fig3", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "table3", "sensitivity",
+                                "fig13", "forensics")
 """The report's order of the paper's studies (others follow in the order given)."""
 
 _DEFAULT_TITLES: dict[str, tuple[str, str]] = {
@@ -81,6 +81,7 @@ _DEFAULT_TITLES: dict[str, tuple[str, str]] = {
     "fig9": ("Frequency of hitting a road feature", "Fig. 9, section 3.3"),
     "fig10": ("The road at 50 km/h in the time domain", "Figs. 10 and 11, section 3.3"),
     "table3": ("Average response and power against speed", "Table 3 and Fig. 12, section 3.3"),
+    "sensitivity": ("Road-input sensitivity of the road studies", "Table 3, Figs. 10-13, section 3.3"),
     "fig13": ("Average response against the mass", "Fig. 13, section 3.3"),
     "forensics": ("Table 3 forensics: which reading reproduces the table", "Table 3, section 3.3"),
 }

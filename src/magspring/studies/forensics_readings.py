@@ -19,6 +19,7 @@ __all__ = [
     "ACCEL_READINGS",
     "EFFICIENCY_READINGS",
     "FEATURE_DENSITY",
+    "FEATURE_ROADS",
     "INTERPRETATIONS",
     "PAPER_SPEEDS_KMH",
     "PAPER_TABLE3",
@@ -26,8 +27,11 @@ __all__ = [
     "ROAD_READINGS",
     "Interpretation",
     "Reading",
+    "Variant",
     "fit_exponent",
+    "log10_offset",
     "paper_exponents",
+    "rms_log10_score",
 ]
 
 # ----------------------------------------------------------------------------------------------------------------
@@ -59,6 +63,68 @@ FEATURE_DENSITY: float = 10.0 / (130.0 / 3.6)
 """Roughness features per metre [1/m] implied by the paper: section 3.1 says "0.1 Hz-10 Hz is a good
 approximation for excitation frequency at varying vehicle speeds", and Fig. 9 spans 1-130 km/h; 10 Hz at
 130 km/h is 0.277 features/m (one every 3.61 m; 0.077 Hz at 1 km/h, consistent with the 0.1 Hz end)."""
+
+
+FEATURE_ROADS: tuple[str, ...] = ("feature-sine", "feature-sine-segment")
+"""The road readings that turn the IRI into features hit at ``V / spacing``: the ones the feature-spacing axis
+of the search applies to (default spacing ``1 / FEATURE_DENSITY`` = 3.61 m)."""
+
+
+def _log10_ratios(model, printed) -> np.ndarray:
+    m = np.asarray(model, dtype=float)
+    p = np.asarray(printed, dtype=float)
+    if m.shape != p.shape:
+        raise InputError(f"model and printed values need the same shape, got {m.shape} and {p.shape}")
+    ok = np.isfinite(m) & (m > 0) & np.isfinite(p) & (p > 0)
+    return np.log10(m[ok] / p[ok])
+
+
+def rms_log10_score(model: Sequence[float], printed: Sequence[float]) -> float:
+    """The search's score: RMS over the rows of ``log10(model / printed)`` [decades].
+
+    It holds magnitude and speed dependence at once: its square is the squared mean of the log ratio (the
+    magnitude offset, :func:`log10_offset`) plus its variance over speed (zero only when the model has the printed
+    speed exponent and shape). For several columns, pass them concatenated (the RMS over all their rows).
+
+    Parameters
+    ----------
+    model : sequence of float
+        Predicted values, one per row, in the unit of ``printed``; rows that are not finite and positive are
+        skipped (count them separately) [any].
+    printed : sequence of float
+        The paper's values, in the unit of ``model`` [any].
+
+    Returns
+    -------
+    float
+        The score [decades]; NaN when no row is usable.
+
+    Examples
+    --------
+    >>> round(rms_log10_score([10.0, 1.0], [1.0, 1.0]), 6)  # errors of 1 and 0 decades
+    0.707107
+    """
+    e = _log10_ratios(model, printed)
+    return float(np.sqrt(np.mean(e * e))) if e.size else math.nan
+
+
+def log10_offset(model: Sequence[float], printed: Sequence[float]) -> float:
+    """Mean over the rows of ``log10(model / printed)`` [decades]: the magnitude part of :func:`rms_log10_score`.
+
+    Parameters
+    ----------
+    model : sequence of float
+        Predicted values, one per row, in the unit of ``printed`` (as for :func:`rms_log10_score`) [any].
+    printed : sequence of float
+        The paper's values, in the unit of ``model`` [any].
+
+    Returns
+    -------
+    float
+        Mean log ratio [decades] (> 0: the model is above the paper); NaN when no row is usable.
+    """
+    e = _log10_ratios(model, printed)
+    return float(np.mean(e)) if e.size else math.nan
 
 
 def fit_exponent(speeds: Sequence[float], values: Sequence[float]) -> float:
@@ -299,3 +365,49 @@ def _build_interpretations() -> dict[str, Interpretation]:
 
 INTERPRETATIONS: dict[str, Interpretation] = _build_interpretations()
 """Every combination of the four readings (6 x 7 x 2 x 2 = 168), by name ``road/power/efficiency/accel``."""
+
+# ----------------------------------------------------------------------------------------------------------------
+# the search grid: values the paper does not state
+# ----------------------------------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One point of the search grid over what the paper does not state (beside the readings).
+
+    Parameters
+    ----------
+    natural_frequency : float or None
+        Small-amplitude natural frequency of the magnet stack [Hz]
+        (:func:`magspring.studies.forensics_roads.stiffened_model`); None: the model as given (paper-n52:
+        2.88 Hz).
+    damping : "eq9" or float
+        ``"eq9"``: Eq. 9 as printed with the model's zeta; a number: that damping ratio as constant damping [-].
+    spacing : float or None
+        Feature spacing of the :data:`FEATURE_ROADS` [m]; None: ``1 / FEATURE_DENSITY`` (3.61 m), and always None
+        for the other roads (the axis does not apply to them).
+    """
+
+    natural_frequency: float | None = None
+    damping: str | float = "eq9"
+    spacing: float | None = None
+
+    @property
+    def is_default(self) -> bool:
+        """True for today's (pre-search) setting: the model as given, Eq. 9, the 3.61 m spacing [-]."""
+        return self.natural_frequency is None and self.damping == "eq9" and self.spacing is None
+
+    def changed(self) -> int:
+        """How many of the three values differ from the default [-]."""
+        return int(self.natural_frequency is not None) + int(self.damping != "eq9") + int(self.spacing is not None)
+
+    def suffix(self) -> str:
+        """The non-default values, for a combination's name: ``" [f_n 5 Hz; zeta 0.3 constant; spacing 1 m]"``."""
+        parts = []
+        if self.natural_frequency is not None:
+            parts.append(f"f_n {self.natural_frequency:g} Hz")
+        if self.damping != "eq9":
+            parts.append(f"zeta {float(self.damping):g} constant")
+        if self.spacing is not None:
+            parts.append(f"spacing {self.spacing:g} m")
+        return f" [{'; '.join(parts)}]" if parts else ""

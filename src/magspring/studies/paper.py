@@ -51,10 +51,12 @@ from magspring.studies.paper_road import (  # noqa: F401 - TABLE3_SPEEDS kept at
     fig13_mass_sweep,
     table3_speed_sweep,
 )
+from magspring.studies.paper_sensitivity import band_sensitivity
 
 __all__ = [
     "STUDIES",
     "StudySpec",
+    "band_sensitivity",
     "fig3_restoring_force",
     "fig5_sinusoid_maps",
     "fig6_time_response",
@@ -71,26 +73,33 @@ __all__ = [
 ]
 
 
-def forensics_study(*, quick: bool = False) -> xr.Dataset:
+def forensics_study(*, quick: bool = False, **search) -> xr.Dataset:
     """Table 3 forensics (:mod:`magspring.studies.forensics`), with the best matches in attrs.
 
     Parameters
     ----------
     quick : bool, optional
         Three speeds and 60 s runs instead of the full table [-].
+    **search
+        Keywords of :func:`~magspring.studies.forensics.table3_forensics` (the searched grid:
+        ``natural_frequencies`` [Hz], ``damping_rules``, ``feature_spacings`` [m]; ``speeds`` [km/h], ``duration``
+        [s]), over the quick / full defaults [-].
 
     Returns
     -------
     xarray.Dataset
-        The forensics dataset; attrs ``best_overall``, ``best_power``, ``best_accel`` (JSON).
+        The forensics dataset; attrs ``best_overall``, ``best_power``, ``best_accel`` (JSON; ``ranking`` holds the
+        best 20).
     """
     from magspring.studies.forensics import best_match, table3_forensics
 
-    ds = table3_forensics(speeds=(20, 60, 120), duration=60.0) if quick else table3_forensics()
+    base = {"speeds": (20, 60, 120), "duration": 60.0} if quick else {}
+    ds = table3_forensics(**{**base, **search})
     for q in ("both", "power", "accel"):
         bm = best_match(ds, quantity=q)
         ds.attrs[f"best_{'overall' if q == 'both' else q}"] = json.dumps(
-            {k: v for k, v in vars(bm).items() if not hasattr(v, "shape")}, default=str)
+            {k: (v[:20] if k == "ranking" else v) for k, v in vars(bm).items() if not hasattr(v, "shape")},
+            default=str)
     ds.attrs.update({"study": "forensics", "title": "Table 3 forensics", "paper_ref": "Table 3, section 3.3",
                      "magspring_version": _version()})
     ds.attrs.setdefault("choices", json.dumps({"see": "magspring.studies.forensics"}))
@@ -166,9 +175,17 @@ STUDIES: dict[str, StudySpec] = {
                   {"length": 1000.0}),
         StudySpec("table3", "Speed sweep on the road", "Table 3 and Fig. 12, section 3.3", table3_speed_sweep, {},
                   {"length": 500.0, "speeds": (30.0, 80.0, 130.0)}),
+        StudySpec("sensitivity", "Road-input sensitivity of the road studies", "Table 3, Figs. 10-13, section 3.3",
+                  band_sensitivity, {},
+                  {"length": 500.0, "band_edges": (1.0, 2.83, 5.66), "law_speeds": (10.0, 50.0, 130.0)}),
         StudySpec("fig13", "Mass on one corner", "Fig. 13, section 3.3", fig13_mass_sweep, {},
                   {"length": 500.0, "masses": (200.0, 400.0, 1600.0)}),
-        StudySpec("forensics", "Table 3 forensics", "Table 3, section 3.3", forensics_study, {}, {"quick": True}),
+        StudySpec("forensics", "Table 3 forensics", "Table 3, section 3.3", forensics_study,
+                  {"speeds": (10, 40, 70, 100, 130),
+                   "natural_frequencies": (None, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0),
+                   "damping_rules": ("eq9", 0.1, 0.3, 0.7), "feature_spacings": (1.0, None, 10.0)},
+                  {"quick": True, "natural_frequencies": (None, 1.0, 10.0), "damping_rules": ("eq9", 0.3),
+                   "feature_spacings": (None, 1.0)}),
     )
 }
 """The studies of ``magspring reproduce`` in report order."""

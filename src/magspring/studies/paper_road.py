@@ -43,9 +43,15 @@ class _Road:
 _ROAD_CACHE: dict[tuple, _Road] = {}
 
 
-def _road(length: float | None = None, seed: int = 1) -> _Road:
-    """The synthetic Brisbane-like table, its IRI-conditioned profile (first ``length`` metres) and mean Gd."""
-    key = (length, seed)
+def _road(length: float | None = None, seed: int = 1, *, band: tuple[float, float] | None = None,
+          dx: float = 0.125, cache: bool = True) -> _Road:
+    """The synthetic Brisbane-like table, its IRI-conditioned profile (first ``length`` metres) and mean Gd.
+
+    ``band`` [cycle/m] and ``dx`` [m] go to :func:`magspring.roads.profile_from_iri` (defaults: the ISO 8608 band
+    0.011-2.83 cycle/m clipped to the record, 0.125 m: the road of Table 3 and Figs. 8-13); the cache is keyed on
+    them (``cache=False``: build it without keeping it, for one-off roads). The mean Gd is that of the default
+    band (the bound's convention), whatever ``band`` is."""
+    key = (length, seed, None if band is None else (float(band[0]), float(band[1])), float(dx))
     if key in _ROAD_CACHE:
         return _ROAD_CACHE[key]
     from magspring import roads
@@ -55,18 +61,21 @@ def _road(length: float | None = None, seed: int = 1) -> _Road:
         keep = table.end <= table.start[0] + length + 1e-9
         table = type(table)(start=table.start[keep], end=table.end[keep], iri=table.iri[keep], name=table.name,
                             source=table.source, meta=dict(table.meta))
-    prof = roads.profile_from_iri(table, seed=seed, dx=0.125)
+    prof = roads.profile_from_iri(table, seed=seed, dx=dx, band=band)
     w = table.end - table.start
     gd = np.array([roads.gd_from_iri(float(i)) for i in table.iri])
     out = _Road(table, prof, float(np.sum(gd * w) / np.sum(w)))
-    _ROAD_CACHE[key] = out
+    if cache:
+        _ROAD_CACHE[key] = out
     return out
 
 
 def _road_choices(road: _Road) -> dict[str, Any]:
     return {"road": "SYNTHETIC Brisbane-like IRI table (bundled; NOT the paper's Queensland data): 100 m segments, "
                     "mean 2.79 m/km, spikes 19.95 and 13.45 m/km",
-            "profile": "magspring.roads.profile_from_iri (ISO 8608 w = 2, scaled per segment, seed 1, dx 0.125 m)",
+            "profile": f"magspring.roads.profile_from_iri (ISO 8608 w = 2, scaled per segment, seed "
+                       f"{road.profile.meta.get('seed')}, dx {road.profile.dx:g} m)",
+            "profile_band_cycles_per_m": "-".join(f"{n:g}" for n in road.profile.meta["band_cycle_per_m"]),
             "road_length_m": float(road.table.end[-1] - road.table.start[0]),
             "paper_model_input": "base acceleration of the profile at speed",
             "physical_input": "profile elevation under the tyre of the medium-car quarter car",
