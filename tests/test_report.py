@@ -23,6 +23,9 @@ from magspring.report import build as B
 from magspring.report import document as D
 from magspring.report import figures as F
 from magspring.report import paper_values as PV
+from magspring.report import tables as T
+from magspring.report.explain import findings
+from magspring.report.numbers import VERDICTS, fmt_power, road_class_label
 from magspring.studies.forensics import PAPER_SECTION32, PAPER_TABLE3
 
 G = 9.80665
@@ -378,13 +381,17 @@ def test_summary_shows_ours_and_the_ratio(report, datasets):
     row = next(line for line in md.splitlines() if "| 183.32 kW |" in line)
     cols = [c.strip() for c in row.strip("|").split(" | ")]
     # synthetic: paper model = 0.8 x printed; physical = 0.3 x the road bound
-    assert cols[3] == "146.7 kW" and cols[4] == "0.800"
+    assert cols[3] == "146.7 kW" and cols[4] == "0.800" and cols[5] == "fails"
     phys = float(datasets["table3"]["physical_power"].values[-1])
-    assert cols[5] == f"{B.fmt_num(phys / 1e3)} kW"
-    assert cols[6] == B.fmt_num(phys / 183.32e3, 3)
-    assert "road bound" in cols[7] and "propulsion" in cols[7]
+    assert 1.0 <= phys < 1e3  # so the reader's unit is W, not kW
+    assert cols[6] == f"{B.fmt_num(phys)} W"
+    assert cols[7] == B.fmt_num(phys / 183.32e3, 3) and cols[8] == "fails"
+    assert "road bound" in cols[9] and "propulsion" in cols[9]
+    rb = float(datasets["table3"]["road_bound"].values[-1])
+    assert f"road bound {fmt_power(rb)}" in cols[9] and " kW" not in fmt_power(rb)
     comfort = next(line for line in md.splitlines() if "| &lt;0.315 m/s^2 |" in line)
-    assert "(fails)" in comfort or "(holds)" in comfort
+    ccols = [c.strip() for c in comfort.strip("|").split(" | ")]
+    assert ccols[5] in ("holds", "fails") and ccols[8] in ("holds", "fails")
     # white-noise bound beside the 3.7 kW
     row = next(line for line in md.splitlines() if "| 3.7 kW |" in line)
     assert "m G/4 = 9.42 W" in row
@@ -457,7 +464,7 @@ def test_missing_variables_say_not_computed(tmp_path, datasets):
     row = next(line for line in md.splitlines() if "| 183.32 kW |" in line)
     assert "not computed" in row
     row = next(line for line in md.splitlines() if "| 3.7 kW |" in line)
-    assert row.split(" | ")[3] == "not computed"
+    assert row.split(" | ")[3] == "not computed" and row.split(" | ")[5] == "—"
     row = next(line for line in md.splitlines() if "| 10.48 kW |" in line)
     assert row.split(" | ")[3] == "not computed"
     assert "Study fig13: not computed (not run)." in md
@@ -495,7 +502,7 @@ def test_explanations_state_the_measured_facts(datasets):
     t3 = B.explanation("table3", datasets)
     assert "v^3.01" in t3 and "v^4.02" in t3 and "83.64 kW" in t3 and "140 W" in t3
     assert f"{B.fmt_num(propulsion_power(100 / 3.6) / 1e3, 2)} kW" in t3
-    assert "reactive" in t3 and "no single reading reproduces both columns" in t3.lower()
+    assert "reactive" in t3 and "reproduces both columns" in t3 and "decades RMS from them" in t3
     f7 = B.explanation("fig7", datasets)
     assert "m G/4" in f7 and "9.4 W" in f7 and "3.7 kW" in f7
     f5 = B.explanation("fig5", datasets)
@@ -516,3 +523,226 @@ def test_sections_follow_the_paper_and_name_their_reference(report):
     assert page.index('id="summary"') < pos[0]
     for ref in ("Fig. 5, section 3.2", "Table 3 and Fig. 12, section 3.3", "Figs. 10 and 11, section 3.3"):
         assert html.escape(ref) in page
+
+
+# ------------------------------------------------------------------------------------------------------------------
+# a report that reads: findings, units, ratio and verdict, classes with their IRI
+# ------------------------------------------------------------------------------------------------------------------
+_UNIT_SI = {"MW": 1e6, "kW": 1e3, "W": 1.0, "mW": 1e-3, "µW": 1e-6, "%": 1e-2}
+# references and formula text whose digits are not measured numbers
+_NOT_NUMBERS = re.compile(r"Eqs?\. \(\d+\)|Figs?\. \d+(?:[-–]\d+)?|Tables? \d+|ISO \d+(?:-\d+)*|section [\d.]+"
+                          r"|m G/4|w = 2|\^2|\^-?\d+|class [A-H]\b")
+_NUMBER = re.compile(r"(?<![\w.])(\d+(?:\.\d+)?)(?: × 10\^(-?\d+))?(?:\s*(MW|kW|mW|µW|W|%)(?![\w/]))?")
+
+
+def _numbers_in(text: str) -> list[tuple[float, float, str]]:
+    """(value in SI, half a unit of the last printed digit in SI, the matched text) for each number of ``text``."""
+    out = []
+    # the exponent of "× 10^-4" is part of its number: keep it, drop every other reference and formula digit
+    keep = re.sub(r" × 10\^(-?\d+)", r" × 10@\1", text)
+    keep = _NOT_NUMBERS.sub(" ", keep).replace(" × 10@", " × 10^")
+    for m in _NUMBER.finditer(keep):
+        digits, exp, unit = m.group(1), m.group(2), m.group(3)
+        scale = _UNIT_SI.get(unit or "", 1.0) * (10.0 ** int(exp) if exp else 1.0)
+        decimals = len(digits.split(".")[1]) if "." in digits else 0
+        out.append((float(digits) * scale, 0.5 * 10.0 ** -decimals * scale * (1 + 1e-9), m.group(0)))
+    return out
+
+
+_MAX_CITABLE = 2000
+
+
+def _candidates(cites, datasets) -> np.ndarray:
+    """Every number the cited sources hold: dataset variables, coordinates, numeric attributes; the paper's printed
+    numbers; the IRI of the ISO 8608 classes."""
+    from magspring.excitation.iri_iso8608 import iri_from_gd
+    from magspring.excitation.iso8608 import ISO8608_CLASSES
+
+    vals: list[float] = []
+    for c in cites:
+        if c == "paper":
+            for pv in PV.PAPER_VALUES:
+                vals += [x for x in (pv.si, pv.si_high) if x is not None]
+            vals += [float(s) for s in PV.TABLE3_PRINTED]
+        elif c == "iso8608":
+            vals += [iri_from_gd(k.gd0_mean) for k in ISO8608_CLASSES.values()]
+        else:
+            ds = datasets[c]
+            for name in list(ds.variables):
+                # a long record (a time series of noise) would hold almost any number: not a citable value
+                if ds[name].dtype.kind in "iuf" and ds[name].size <= _MAX_CITABLE:
+                    vals += list(np.asarray(ds[name].values, dtype=float).ravel())
+            for v in ds.attrs.values():
+                try:
+                    vals += list(np.asarray(v, dtype=float).ravel())
+                except (TypeError, ValueError):
+                    pass
+    a = np.asarray(vals, dtype=float)
+    return a[np.isfinite(a)]
+
+
+def _check_findings(datasets) -> list:
+    fs = findings(datasets)
+    for f in fs:
+        cand = _candidates(f.cites, datasets)
+        nums = _numbers_in(f.text)
+        assert nums, f.text
+        for value, tol, txt in nums:
+            assert np.any(np.abs(cand - value) <= tol), f"{txt!r} of {f.text!r} is in none of {f.cites}"
+    return fs
+
+
+def test_numbers_in_parses_the_report_notation():
+    got = _numbers_in("Table 3 prints 183.32 kW; Eq. (11) gives 745 W and 5.60 mW, 7.812 × 10^-6 m/s^2, "
+                      "ISO 2631-1 a_w 0.548 m/s^2, m G/4 = 9.42 W, 57.1 %")
+    assert [t for _, _, t in got] == ["183.32 kW", "745 W", "5.60 mW", "7.812 × 10^-6", "0.548", "9.42 W", "57.1 %"]
+    assert got[0][0] == pytest.approx(183320.0) and got[0][1] == pytest.approx(5.0)
+    assert got[2][0] == pytest.approx(5.6e-3) and got[3][0] == pytest.approx(7.812e-6)
+
+
+def test_every_finding_number_is_in_the_data_it_cites(datasets):
+    fs = _check_findings(datasets)
+    assert 5 <= len(fs) <= 8
+    assert {f.study for f in fs} <= set(datasets)
+    # and the check can fail: a finding whose number is not in its data
+    bad = {k: v.copy() for k, v in datasets.items()}
+    bad["fig7"].attrs["white_noise_bound_W"] = 1.234567e7  # 12.3 MW: in none of the data
+    f7 = next(f for f in findings(bad) if f.study == "fig7")
+    cand = _candidates(("fig7", "paper"), datasets)  # the numbers of the unaltered data
+    assert not all(np.any(np.abs(cand - v) <= t) for v, t, _ in _numbers_in(f7.text))
+
+
+def test_findings_follow_the_data_and_skip_studies_that_did_not_run(datasets):
+    d = {k: v.copy() for k, v in datasets.items()}
+    d["table3"] = d["table3"].copy()
+    d["table3"]["physical_power"] = d["table3"]["physical_power"] * 2.0
+    f = next(f for f in _check_findings(d) if f.study == "table3" and "Table 3 prints" in f.text)
+    sp = 100.0
+    assert fmt_power(float(d["table3"]["physical_power"].sel(speed=sp))) in f.text
+    fewer = findings({k: v for k, v in datasets.items() if k not in ("fig7", "fig13")})
+    assert not {"fig7", "fig13"} & {x.study for x in fewer}
+
+
+def test_findings_open_the_report_and_link_to_sections(report):
+    files, _ = report
+    page = _text(files.html)
+    body = page[page.index("<body>") + len("<body>"):]
+    assert body.lstrip().startswith("<header>")
+    after = body[body.index("</header>") + len("</header>"):].lstrip()
+    assert after.startswith('<section class="findings" id="findings">')
+    sec = after[:after.index("</section>")]
+    links = re.findall(r'<a href="#([^"]+)">', sec)
+    assert 5 <= len(links) <= 8 and sec.count("<li>") == len(links)
+    for a in links:
+        assert f'id="{a}"' in page, a
+    assert page.index('id="findings"') < page.index('id="summary"')
+    md = _text(files.markdown)
+    assert md.index("## Findings") < md.index("## Summary")
+    assert re.search(r"^1\. .+\(\[[^\]]+\]\(#study-[a-z0-9-]+\)\)$", md, flags=re.M)
+    for a in re.findall(r"\]\(#([^)]+)\)", md):
+        assert f'<a id="{a}"></a>' in md, a
+
+
+def _summary_rows(md: str) -> list[list[str]]:
+    header = "| " + " | ".join(T._SUMMARY_HEADER) + " |"
+    lines = md.splitlines()
+    rows = []
+    for i, line in enumerate(lines):
+        if line == header:
+            for r in lines[i + 2:]:
+                if not r.startswith("|"):
+                    break
+                rows.append([c.strip() for c in r.strip().strip("|").split(" | ")])
+    return rows
+
+
+def test_ratio_columns_hold_numbers_and_verdicts_their_own_column(report):
+    files, _ = report
+    rows = _summary_rows(_text(files.markdown))
+    assert len(rows) > 60
+    number = re.compile(r"^-?\d+(?:\.\d+)?(?: × 10\^-?\d+)?$")
+    seen = set()
+    for r in rows:
+        assert len(r) == len(T._SUMMARY_HEADER), r
+        for c in T.RATIO_COLUMNS:
+            assert r[c] == "—" or number.match(r[c]), (r[c], r[:3])
+        for c in T.VERDICT_COLUMNS:
+            assert r[c] in VERDICTS, (r[c], r[:3])
+            seen.add(r[c])
+    assert {"holds", "fails", "within", "not comparable"} <= seen
+
+
+def test_values_are_in_the_unit_a_reader_would_say():
+    assert fmt_power(5.423e-1) == "542 mW" and fmt_power(5.599e-1, 4) == "559.9 mW"
+    assert fmt_power(745.1) == "745 W" and fmt_power(999.4) == "999 W" and fmt_power(1000.0) == "1.00 kW"
+    assert fmt_power(24300.0) == "24.3 kW" and fmt_power(2.5e6) == "2.50 MW" and fmt_power(None) == "not computed"
+    pv = PV.get("sec32.mean_power")  # printed 3.7 kW
+    from magspring.report.numbers import _fmt_value, _ratio, _verdict
+
+    assert _fmt_value(0.5423, pv) == "542.3 mW" and _fmt_value(60.79, pv) == "60.79 W"
+    assert _fmt_value(5423.0, pv) == "5.423 kW"
+    assert _ratio(60.79, pv) == B.fmt_num(60.79 / 3.7e3, 3) and _verdict(60.79, pv) == "fails"
+    assert _verdict(3.5e3, pv) == "within" and _verdict(None, pv) == "—" and _verdict("text", pv) == "not comparable"
+
+
+def test_choices_are_key_value_tables_not_json(report):
+    files, _ = report
+    md = _text(files.markdown)
+    blocks = md.split("**Interpretation choices**")[1:]
+    assert blocks
+    for b in blocks:
+        table = b.split("\n\n", 2)[1]
+        assert "{" not in table and '":' not in table, table[:300]
+
+
+def test_no_reference_to_files_outside_the_repository(report):
+    files, _ = report
+    root = Path(__file__).resolve().parents[1]
+    for text in (_text(files.html), _text(files.markdown)):
+        assert "DESIGN.md" not in text
+        for ref in set(re.findall(r"\b((?:docs|tests|data)/[\w/.-]+\.(?:md|py))\b", text)):
+            assert (root / ref).is_file() or (root / "src" / "magspring" / ref).is_file(), ref
+
+
+def test_every_class_name_carries_its_iri(report):
+    files, _ = report
+    from magspring.excitation.iri_iso8608 import iri_from_gd
+    from magspring.excitation.iso8608 import iso8608_gd0
+
+    assert road_class_label("C") == f"class C (IRI {B.fmt_num(iri_from_gd(iso8608_gd0('C')), 3)} m/km)"
+    n = 0
+    for text in (html.unescape(_text(files.html)), _text(files.markdown)):
+        for m in re.finditer(r"\b[Cc]lass(?:es)? ([A-H])\b", text):
+            n += 1
+            want = road_class_label(m.group(1))
+            got = text[m.start():m.start() + len(want)]
+            assert got.lower() == want.lower(), text[max(0, m.start() - 80):m.end() + 60]
+    assert n >= 2
+
+
+def test_fig13_trend_words_follow_the_data(datasets):
+    from magspring.report.lookup import _trend_word
+
+    assert _trend_word(np.array([6.57, 6.57, 6.57])) == "constant"
+    assert _trend_word(np.array([6.57, 6.571, 6.572])).startswith("constant within ")
+    assert _trend_word(np.array([1.0, 2.0, 3.0])) == "increases"
+    assert _trend_word(np.array([3.0, 2.0, 1.0])) == "decreases"
+    assert _trend_word(np.array([1.0, 3.0, 2.0])) == "not monotone"
+    t = B.explanation("fig13", datasets)  # synthetic road bound: the same at every mass
+    assert "constant" in t and "increases (35" not in t
+
+
+def test_fig3_and_fig9_texts_follow_the_data(datasets):
+    t = B.explanation("fig3", datasets)
+    # synthetic: the exact magnetic curve x / (1 - x^2)^1.5 reaches 10.9 at x = 0.9, the polynomials 1.31 and 1.63
+    assert "reach 10.9 at the largest compression x = 0.9" in t and "stiffen more" in t
+    weak = {k: v.copy() for k, v in datasets.items()}
+    f = weak["fig3"]["force"].values.copy()
+    f[3] = 0.5 * f[0]
+    weak["fig3"]["force"] = (("spring", "x"), f)
+    t2 = B.explanation("fig3", weak)
+    assert "stiffen more" not in t2 and "belongs to the point-dipole approximation" in t2
+    t9 = B.explanation("fig9", datasets)
+    # synthetic: hit frequency = V x 0.277 and V x 0.2 per metre -> spacings 3.61 m and 5.00 m
+    assert "upcrossings every 3.61 m" in t9 and "peaks every 5.00 m" in t9
+    assert "2.78 m and 3.61 m" in t9

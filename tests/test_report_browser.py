@@ -118,3 +118,43 @@ def test_report_screenshot_is_not_blank(report, tmp_path):
         px = np.asarray(im.convert("L"), dtype=float)
     assert px.std() > 10.0  # text and tables, not an empty page
     assert (px < 128).mean() > 0.005  # some dark pixels (text)
+
+
+# after load: the id of the element that follows the page's <header>, and how many findings link to a section that
+# exists in the page
+FINDINGS_CHECKER = """<script>
+window.addEventListener("load", function () {
+  var root = document.documentElement, head = document.body.firstElementChild;
+  var next = head && head.tagName === "HEADER" ? head.nextElementSibling : null;
+  var items = next ? next.querySelectorAll("li") : [], linked = 0;
+  for (var i = 0; i < items.length; i++) {
+    var a = items[i].querySelector("a[href^='#']");
+    if (a && document.getElementById(a.getAttribute("href").slice(1))) { linked++; }
+  }
+  root.setAttribute("data-first", head ? head.tagName.toLowerCase() : "");
+  root.setAttribute("data-after-header", next ? next.id : "");
+  root.setAttribute("data-findings", String(items.length));
+  root.setAttribute("data-linked", String(linked));
+  root.setAttribute("data-done", "1");
+});
+</script>"""
+
+
+def test_findings_are_the_first_block_after_the_header_in_chromium(report, tmp_path):
+    browser = _chromium()
+    page = report.html.read_text(encoding="utf-8")
+    check = report.html.with_name("report_findings_check.html")
+    check.write_text(page.replace("</body>", FINDINGS_CHECKER + "\n</body>"), encoding="utf-8")
+    try:
+        res = _run(browser, tmp_path, "--virtual-time-budget=15000", "--dump-dom", check.as_uri())
+    finally:
+        check.unlink()
+    assert res.returncode == 0, res.stderr[-2000:]
+    head = re.search(r"<html[^>]*>", res.stdout)
+    assert head, res.stdout[:500]
+    attrs = dict(re.findall(r'(data-[a-z-]+)="([^"]*)"', head.group(0)))
+    assert attrs.get("data-done") == "1", head.group(0)
+    assert attrs["data-first"] == "header" and attrs["data-after-header"] == "findings", attrs
+    n = int(attrs["data-findings"])
+    # this report has five of the studies: the findings of those that ran, each linking to its section
+    assert n >= 4 and attrs["data-linked"] == str(n), attrs

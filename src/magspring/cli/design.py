@@ -239,6 +239,16 @@ def _write_feasibility(rep, d) -> None:
     write_dataset(rep.grid, d / "feasibility.nc")
 
 
+def _road_iri(road: str) -> str:
+    """``"IRI 8.69 m/km; "`` when ``road`` names an ISO 8608 class, else ``""``."""
+    import re
+
+    from magspring.cli.road import _class_iri
+
+    m = re.search(r"\bclass ([A-H])\b", road)
+    return f"{_class_iri(m.group(1))}; " if m else ""
+
+
 def _print_design(res, written: dict[str, str], wall: float) -> None:
     from rich.table import Table
 
@@ -246,7 +256,8 @@ def _print_design(res, written: dict[str, str], wall: float) -> None:
     rows = [
         ("corner mass, magnets", f"{res.limits['mass_kg']:g} kg, {res.limits['grade'] or '-'} "
                                  f"(B_r = {res.limits['remanence_T']:g} T)"),
-        ("road", f"{res.road['road']} (Gd(n0) = {res.road['gd0_m3']:.4g} m^3, {res.road['gd0_source']}), "
+        ("road", f"{res.road['road']} ({_road_iri(res.road['road'])}Gd(n0) = {res.road['gd0_m3']:.4g} m^3, "
+                 f"{res.road['gd0_source']}), "
                  f"seed {res.road['seed']}, {res.road['duration_s']:g} s per speed"),
         ("speeds [km/h] (weights)", ", ".join(f"{v:.0f} ({w:.2f})" for v, w in
                                               zip(res.road["speeds_km_h"], res.road["weights"], strict=True))),

@@ -1,7 +1,8 @@
 """The report's document model: the blocks both writers render and the records they carry.
 
-The blocks are a heading, a paragraph, a table, a figure, preformatted text and collapsible details; the records a
-rendered figure (:class:`FigureImage`) and a study's status (:class:`StudyInfo`).
+The blocks are a heading, a paragraph, a table, a figure, preformatted text, collapsible details and the findings
+(a numbered list whose items link to sections); the records a rendered figure (:class:`FigureImage`) and a study's
+status (:class:`StudyInfo`).
 
 :mod:`magspring.report.document` arranges the blocks; :mod:`magspring.report.html` and
 :mod:`magspring.report.markdown` write them. Block text is plain text: the writers escape it.
@@ -9,6 +10,7 @@ rendered figure (:class:`FigureImage`) and a study's status (:class:`StudyInfo`)
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -108,3 +110,17 @@ class _Pre:
 class _Details:
     summary: str
     blocks: tuple[Any, ...]
+
+
+@dataclass(frozen=True)
+class _Findings:
+    """The findings: ``items`` are (sentence, anchor of the section it links to, link text)."""
+
+    title: str
+    items: tuple[tuple[str, str, str], ...]
+    anchor: str = "findings"
+
+
+def _anchor(name: str) -> str:
+    """The HTML id of study ``name``'s section (``"study-table3"``)."""
+    return "study-" + re.sub(r"[^a-z0-9_-]", "-", name.lower())

@@ -1,19 +1,18 @@
 """The outline of the report: the order of its sections, as a list of blocks for both writers.
 
-:func:`report_blocks` gives the header, the summary of every published number, one section per study, and
-Tables 1 and 2.
+:func:`report_blocks` gives the header, the findings (5-8 measured sentences, each linking to its section), the
+summary of every published number, the run's facts, one section per study, and Tables 1 and 2.
 """
 
 from __future__ import annotations
 
-import re
 from collections.abc import Mapping, Sequence
 from typing import Any
 
 from magspring.report import paper_values as PV
-from magspring.report.blocks import _H, _P, FigureImage, StudyInfo, _Fig, _Table
-from magspring.report.explain import explanation
-from magspring.report.numbers import _DASH, NOT_COMPUTED, _fmt_value, _ratio, fmt_num
+from magspring.report.blocks import _H, _P, FigureImage, StudyInfo, _anchor, _Fig, _Findings, _Table
+from magspring.report.explain import explanation, findings
+from magspring.report.numbers import _DASH, EQUAL_TOLERANCE, NOT_COMPUTED, _fmt_value, _ratio, _verdict, fmt_num
 from magspring.report.ours import ours_for
 from magspring.report.tables import (
     _SECTION_HEADER,
@@ -27,9 +26,19 @@ from magspring.report.tables import (
 
 __all__ = ["report_blocks"]
 
+_FINDINGS_TITLE = "Findings"
 
-def _anchor(name: str) -> str:
-    return "study-" + re.sub(r"[^a-z0-9_-]", "-", name.lower())
+
+def _findings_block(datasets: Mapping[str, Any], studies: Mapping[str, StudyInfo]) -> _Findings:
+    items = []
+    for f in findings(datasets):
+        st = studies.get(f.study)
+        label = st.paper_ref if st is not None and st.paper_ref else f.study
+        items.append((f.text, _anchor(f.study), label))
+    if not items:
+        items.append((f"No finding: {NOT_COMPUTED} (none of the studies the findings read ran).", "summary",
+                      "summary"))
+    return _Findings(_FINDINGS_TITLE, tuple(items))
 
 
 def report_blocks(datasets: Mapping[str, Any], images: Mapping[str, Sequence[FigureImage]],
@@ -56,19 +65,25 @@ def report_blocks(datasets: Mapping[str, Any], images: Mapping[str, Sequence[Fig
     b: list[Any] = [_H(1, "magspring reproduction report")]
     info = {"magspring version": __version__, **{str(k): str(v) for k, v in run_info.items()}}
     b.append(_P("Paper: \"An Analytical and Numerical Study of Magnetic Spring Suspension with Energy Recovery "
-                "Capabilities\". The paper model is the paper's equations as printed; the physical model is the "
-                "corrected one (DESIGN.md section 4). Every published number is shown exactly as printed."))
-    b.append(_Table(("Run", ""), tuple(info.items())))
+                "Capabilities\". The paper model is the paper's equations as printed (Eqs. (1)-(13) with their "
+                "sign and damping errors); the physical model is the corrected one: the exact magnet force, "
+                "gravity and base motion with their physical signs, a coil whose power is split between coil and "
+                "load resistance, and a 2-DOF quarter car with a tyre on road inputs (docs/paper.md, "
+                "docs/conventions.md). Every published number is shown exactly as printed."))
+    b.append(_findings_block(datasets, studies))
     srows = []
     for name, st in studies.items():
         srows.append((name, st.title, st.paper_ref, st.status + (f": {st.error}" if st.error else ""),
                       "" if st.elapsed_s is None else f"{st.elapsed_s:.1f} s"))
-    b.append(_Table(("Study", "Title", "Paper", "Status", "Time"), tuple(srows), caption="Studies"))
 
     # summary ------------------------------------------------------------------------------------------------
     b.append(_H(2, "Summary: every published number beside this run's", "summary"))
-    b.append(_P("Ratio = this run / published. For a bound (<, >) the ratio is to the bound, with whether it "
-                "holds; for a range, whether this run's value lies within it. \"not computed\": the study did "
+    b.append(_P("Ratio = this run / published, a number (for a bound, the ratio to the bound; for a range, the "
+                "ratio to its nearer end when this run lies outside it). Verdict: \"holds\" or \"fails\" for a "
+                "bound (<, >); \"within\" when this run lies within a printed range, or within "
+                f"{EQUAL_TOLERANCE:.0%} of a printed value, \"fails\" otherwise; \"not comparable\" for prose "
+                "or a value that is text. Published values keep the paper's unit; this run's values are in the "
+                "unit one would say (W below 1 kW, mW below 1 W). \"not computed\": the study did "
                 "not run or its dataset lacks the variable; \"not recorded\": the dataset does not record that "
                 "input. Unless a note says otherwise, the physical model's acceleration is the ISO 2631-1 "
                 "weighted RMS a_w of the absolute body acceleration and its power the load power of the quarter "
@@ -88,13 +103,19 @@ def report_blocks(datasets: Mapping[str, Any], images: Mapping[str, Sequence[Fig
             for pv in pvs:
                 o = ours_for(pv, datasets)
                 rows.append((pv.ref, pv.quantity, pv.display, _fmt_value(o.paper, pv), _ratio(o.paper, pv),
-                             _fmt_value(o.physical, pv), _ratio(o.physical, pv)))
-            b.append(_Table(("Where", "Quantity", "Published (as printed)", "magspring: paper reading", "Check",
-                             "magspring: ISO 2631-1", "Check"), tuple(rows),
+                             _verdict(o.paper, pv), _fmt_value(o.physical, pv), _ratio(o.physical, pv),
+                             _verdict(o.physical, pv)))
+            b.append(_Table(("Where", "Quantity", "Published (as printed)", "magspring: paper reading", "Ratio",
+                             "Verdict", "magspring: ISO 2631-1", "Ratio", "Verdict"), tuple(rows),
                             caption="Classification tables: magspring's bands beside the printed limits"))
             continue
         rows = tuple(_row(pv, ours_for(pv, datasets)) for pv in pvs)
         b.append(_Table(_SUMMARY_HEADER, rows))
+
+    # the run ------------------------------------------------------------------------------------------------
+    b.append(_H(2, "This run", "run"))
+    b.append(_Table(("Run", ""), tuple(info.items())))
+    b.append(_Table(("Study", "Title", "Paper", "Status", "Time"), tuple(srows), caption="Studies"))
 
     # per study ------------------------------------------------------------------------------------------------
     for name, st in studies.items():
@@ -112,6 +133,10 @@ def report_blocks(datasets: Mapping[str, Any], images: Mapping[str, Sequence[Fig
             b.extend(_table3_blocks(ds, datasets))
         if ds is not None and name == "forensics":
             b.extend(_forensics_blocks(ds))
+        if ds is not None and name == "sensitivity":
+            from magspring.report.sensitivity import sensitivity_blocks
+
+            b.extend(sensitivity_blocks(ds))
         for img in images.get(name, ()):
             b.append(_Fig(img))
         b.append(_H(3, "Why the numbers differ"))

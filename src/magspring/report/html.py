@@ -1,6 +1,8 @@
 """The HTML writer: the report as one self-contained page (:func:`render_html`).
 
-Inline CSS, figures as base64 PNG, no script, no external URL; all text escaped with :func:`html.escape`.
+Inline CSS, figures as base64 PNG, no script, no external URL; all text escaped with :func:`html.escape`. The page
+opens with a ``<header>`` (title and introduction), then the findings (``<section id="findings">``), then the table
+of contents and the rest.
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ import html
 from collections.abc import Sequence
 from typing import Any
 
-from magspring.report.blocks import _H, _P, _Details, _Fig, _Pre, _Table
+from magspring.report.blocks import _H, _P, _Details, _Fig, _Findings, _Pre, _Table
 from magspring.report.numbers import NOT_COMPUTED, NOT_RECORDED
 
 __all__ = ["render_html"]
@@ -26,6 +28,8 @@ td.nc,p.nc{color:#9a3b00}td.num{text-align:right;white-space:nowrap}
 figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #ddd}
 figcaption{font-size:0.9em;color:#333}pre{background:#f6f6f6;padding:0.6em;overflow-x:auto;font-size:0.85em}
 nav ul{columns:2}details{margin:0.6em 0}summary{cursor:pointer;font-weight:600}
+section.findings{background:#f4f7fb;border-left:4px solid #35a;padding:0.2em 1em 0.4em;margin:1em 0}
+section.findings li{margin:0.35em 0}
 """.strip()
 
 
@@ -59,6 +63,11 @@ def _html_block(bl: Any, out: list[str]) -> None:
                    f'alt="{_e(im.caption)}"><figcaption>{_e(im.stem)}: {_e(im.caption)}</figcaption></figure>')
     elif isinstance(bl, _Pre):
         out.append(f"<pre>{_e(bl.text)}</pre>")
+    elif isinstance(bl, _Findings):
+        out.append(f'<section class="findings" id="{_e(bl.anchor)}"><h2>{_e(bl.title)}</h2><ol>')
+        for text, anchor, label in bl.items:
+            out.append(f'<li>{_e(text)} <a href="#{_e(anchor)}">({_e(label)})</a></li>')
+        out.append("</ol></section>")
     elif isinstance(bl, _Details):
         out.append(f"<details><summary>{_e(bl.summary)}</summary>")
         for sub in bl.blocks:
@@ -87,12 +96,23 @@ def render_html(blocks: Sequence[Any]) -> str:
     out = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
            '<meta name="viewport" content="width=device-width, initial-scale=1">',
            f"<title>{_e(title)}</title><style>{_CSS}</style></head><body>"]
-    body: list[str] = []
-    for bl in blocks:
-        _html_block(bl, body)
-    # table of contents after the first heading
-    out.append(body[0])
-    out.append("<nav><ul>" + "".join(toc) + "</ul></nav>")
-    out.extend(body[1:])
+    nav = "<nav><ul>" + "".join(toc) + "</ul></nav>"
+    k = next((i for i, bl in enumerate(blocks) if isinstance(bl, _Findings)), None)
+    if k is None:  # table of contents after the first heading
+        body: list[str] = []
+        for bl in blocks:
+            _html_block(bl, body)
+        out.append(body[0])
+        out.append(nav)
+        out.extend(body[1:])
+    else:  # the header (title, introduction), the findings, then the table of contents and the rest
+        head: list[str] = []
+        for bl in blocks[:k]:
+            _html_block(bl, head)
+        out.append("<header>" + "\n".join(head) + "</header>")
+        _html_block(blocks[k], out)
+        out.append(nav)
+        for bl in blocks[k + 1:]:
+            _html_block(bl, out)
     out.append("</body></html>")
     return "\n".join(out) + "\n"

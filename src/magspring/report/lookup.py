@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from magspring.report.numbers import Value, fmt_num
+from magspring.report.numbers import Value, fmt_num, fmt_power
 
 
 def _num(ds, name: str):
@@ -108,6 +108,20 @@ def _coord_range(ds, name: str) -> tuple[float, float] | None:
     return float(np.nanmin(v)), float(np.nanmax(v))
 
 
+CONSTANT_WITHIN = 0.01
+"""A series whose spread (max - min) is below this fraction of its largest magnitude is called constant [-]."""
+
+
+def _trend_word(y: np.ndarray) -> str:
+    """``"increases"``, ``"decreases"``, ``"not monotone"`` or ``"constant within x %"`` for the series ``y``."""
+    top = float(np.max(np.abs(y)))
+    spread = float(np.max(y) - np.min(y)) / top if top > 0 else 0.0
+    if spread < CONSTANT_WITHIN:
+        return f"constant within {fmt_num(max(100 * spread, 1e-3), 1)} %" if spread > 0 else "constant"
+    d = np.diff(y)
+    return "increases" if np.all(d >= 0) else "decreases" if np.all(d <= 0) else "not monotone"
+
+
 def _trend(ds, name: str) -> Value:
     da = _num(ds, name)
     if da is None or "mass" not in da.dims:
@@ -119,10 +133,8 @@ def _trend(ds, name: str) -> Value:
         y = y[np.isfinite(y)]
         if y.size < 2:
             continue
-        d = np.diff(y)
-        word = "increases" if np.all(d >= 0) else "decreases" if np.all(d <= 0) else "not monotone"
-        parts.append(f"{word} ({fmt_num(y[0], 3)}→{fmt_num(y[-1], 3)} W)" + (f" at {s:g} km/h" if s is not None
-                                                                             else ""))
+        parts.append(f"{_trend_word(y)} ({fmt_power(y[0])}→{fmt_power(y[-1])})"
+                     + (f" at {s:g} km/h" if s is not None else ""))
     return "; ".join(parts) if parts else None
 
 
@@ -156,3 +168,44 @@ def _fig3_spread(ds, magnetic: str) -> float | None:
     if not (np.all(np.isfinite(vals)) and np.max(np.abs(vals)) > 0):
         return None
     return float((vals.max() - vals.min()) / np.max(np.abs(vals)))
+
+
+def _spacing(ds) -> dict[str, tuple[float, float]] | None:
+    """Feature spacing implied by each definition of Fig. 9: speed / hit frequency, (min, max) over speeds [m]."""
+    da = _num(ds, "hit_frequency")
+    if da is None or "speed" not in da.dims:
+        return None
+    v = np.asarray(ds["speed"].values, dtype=float) / 3.6  # the study's speeds are km/h
+    out: dict[str, tuple[float, float]] = {}
+    defs = [str(x) for x in ds["definition"].values] if "definition" in da.dims else [""]
+    for name in defs:
+        f = np.asarray((da.sel(definition=name) if name else da).values, dtype=float).ravel()
+        ok = np.isfinite(f) & (f > 0) & np.isfinite(v)
+        if ok.any():
+            s = v[ok] / f[ok]
+            out[name] = (float(s.min()), float(s.max()))
+    return out or None
+
+
+def _paper_spacing() -> tuple[float, float]:
+    """Feature spacing the paper's 0.1-10 Hz over its 1-130 km/h implies: (V_min / f_min, V_max / f_max) [m]."""
+    from magspring.report import paper_values as PV
+
+    f, v = PV.get("sec31.freq"), PV.get("fig9.speeds")
+    return (v.si / 3.6) / f.si, (v.si_high / 3.6) / f.si_high
+
+
+def _fig3_at_full(ds) -> dict[str, tuple[float, float]] | None:
+    """Each spring's normalised force at its largest finite compression: name -> (x, force) [-]."""
+    f = _num(ds, "force") if ds is not None else None
+    if f is None or "x" not in f.dims or "spring" not in f.dims:
+        return None
+    x = np.asarray(ds["x"].values, dtype=float)
+    out = {}
+    for name in (str(s) for s in ds["spring"].values):
+        y = np.asarray(f.sel(spring=name).values, dtype=float)
+        ok = np.flatnonzero(np.isfinite(y) & np.isfinite(x))
+        if ok.size:
+            i = ok[np.argmax(x[ok])]
+            out[name] = (float(x[i]), float(y[i]))
+    return out or None

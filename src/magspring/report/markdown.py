@@ -1,7 +1,7 @@
 """The Markdown writer: the report as Markdown (:func:`render_markdown`).
 
 The figures are referenced as their PNG files; text is HTML-escaped (renderers pass HTML through) with table pipes
-and newlines neutralised.
+and newlines neutralised. Sections carry an ``<a id>`` so that the findings' links reach them.
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ import html
 from collections.abc import Sequence
 from typing import Any
 
-from magspring.report.blocks import _H, _P, _Details, _Fig, _Pre, _Table
+from magspring.report.blocks import _H, _P, _Details, _Fig, _Findings, _Pre, _Table
 
 __all__ = ["render_markdown"]
 
@@ -22,7 +22,15 @@ def _m(text: Any) -> str:
 
 def _md_block(bl: Any, out: list[str]) -> None:
     if isinstance(bl, _H):
+        if bl.anchor:  # the target of the findings' links (renderers pass the HTML through)
+            out.append(f'<a id="{html.escape(bl.anchor, quote=True)}"></a>\n')
         out.append(f"{'#' * bl.level} {_m(bl.text)}\n")
+    elif isinstance(bl, _Findings):
+        out.append(f'<a id="{html.escape(bl.anchor, quote=True)}"></a>\n')
+        out.append(f"## {_m(bl.title)}\n")
+        for i, (text, anchor, label) in enumerate(bl.items, start=1):
+            out.append(f"{i}. {_m(text)} ([{_m(label)}](#{anchor}))")
+        out.append("")
     elif isinstance(bl, _P):
         out.append(f"{_m(bl.text)}\n")
     elif isinstance(bl, _Table):

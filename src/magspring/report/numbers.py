@@ -1,9 +1,11 @@
-"""How the report writes a number: in the paper's style, in the printed unit, and as a ratio to the printed value.
+"""How the report writes a number: in the paper's style, in the unit a reader would say, and as a ratio and a verdict.
 
-:func:`fmt_num` writes one number (``0.005213``, ``10480``, ``7.812 × 10^-6``); the private ``_fmt_value`` writes this
-run's value of a published number in that number's printed unit, and ``_ratio`` its ratio to the printed value with
-the verdict of a bound or a range. A value that a dataset lacks is "not computed"; an input it does not record, "not
-recorded".
+:func:`fmt_num` writes one number (``0.005213``, ``10480``, ``7.812 × 10^-6``); :func:`fmt_power` a power in the unit
+a person would say (``745 W``, ``5.60 mW``, ``24.3 kW``: kW only from 1000 W, mW below 1 W). The private
+``_fmt_value`` writes this run's value of a published number (powers and frequencies in the reader's unit, other
+quantities in the printed unit), ``_ratio`` its ratio to the printed value (a number, or the dash) and ``_verdict``
+whether the printed statement holds (one of :data:`VERDICTS`). A value that a dataset lacks is "not computed"; an
+input it does not record, "not recorded". :func:`road_class_label` names an ISO 8608 class with its IRI.
 """
 
 from __future__ import annotations
@@ -13,13 +15,20 @@ from typing import Any
 
 from magspring.report import paper_values as PV
 
-__all__ = ["NOT_COMPUTED", "NOT_RECORDED", "fmt_num"]
+__all__ = ["EQUAL_TOLERANCE", "NOT_COMPUTED", "NOT_RECORDED", "VERDICTS", "fmt_num", "fmt_power", "road_class_label"]
 
 NOT_COMPUTED = "not computed"
 """What the report shows for a value that was not computed (the study did not run, or its dataset lacks it)."""
 NOT_RECORDED = "not recorded"
 """What the report shows for an input that a dataset does not record."""
 _DASH = "—"
+VERDICTS: tuple[str, ...] = ("holds", "fails", "within", "not comparable", _DASH)
+"""The verdict column's values: a bound holds or fails; a value lies within a range (or within
+:data:`EQUAL_TOLERANCE` of a printed equality) or fails it; "not comparable" for prose or a value that is text; the dash
+when this run has no value."""
+EQUAL_TOLERANCE = 0.10
+"""Relative tolerance of the verdict "within" for a printed equality [-]: the printed numbers carry 2-4 digits and
+the paper's inputs are partly unstated, so agreement to 10 % counts as agreement, anything else fails."""
 
 Value = float | tuple[float, float] | str | None
 
@@ -55,9 +64,87 @@ def fmt_num(x: Any, sig: int = 4) -> str:
     return f"{v:.{max(0, sig - 1 - e)}f}"
 
 
+_POWER_UNITS = ((1e6, "MW"), (1e3, "kW"), (1.0, "W"), (1e-3, "mW"), (1e-6, "µW"))
+_FREQ_UNITS = ((1e3, "kHz"), (1.0, "Hz"))
+
+
+def _reader_unit(x: float, units: tuple[tuple[float, str], ...]) -> tuple[float, str]:
+    """The unit of ``units`` (largest first) a person would say for the magnitude ``x``: (scale, name)."""
+    ax = abs(x)
+    for scale, name in units:
+        if ax >= scale:
+            return scale, name
+    return units[-1]
+
+
+def fmt_power(watts: Any, sig: int = 3) -> str:
+    """A power in the unit a person would say: ``745 W``, ``16.6 W``, ``5.60 mW``, ``24.3 kW`` [-].
+
+    kW from 1000 W, MW from 10^6 W, mW below 1 W, µW below 1 mW.
+
+    Parameters
+    ----------
+    watts : float
+        The power [W]; None or NaN gives ``"not computed"``.
+    sig : int, optional
+        Significant digits [-].
+
+    Returns
+    -------
+    str
+    """
+    try:
+        w = float(watts)
+    except (TypeError, ValueError):
+        return NOT_COMPUTED
+    if not math.isfinite(w):
+        return fmt_num(w)
+    if w == 0.0:
+        return "0 W"
+    scale, unit = _reader_unit(w, _POWER_UNITS)
+    return f"{fmt_num(w / scale, sig)} {unit}"
+
+
+def road_class_label(letter: str, *, sig: int = 3) -> str:
+    """An ISO 8608 class named with its IRI: ``"class C (IRI 8.69 m/km)"`` [-].
+
+    The IRI is that of the class's geometric-mean level for waviness w = 2,
+    :func:`magspring.excitation.iri_iso8608.iri_from_gd` of :func:`magspring.excitation.iso8608.iso8608_gd0`
+    (``IRI = C sqrt(Gd(n0))``, golden car after ASTM E1926).
+
+    Parameters
+    ----------
+    letter : str
+        Class letter A-H [-].
+    sig : int, optional
+        Significant digits of the IRI [-].
+
+    Returns
+    -------
+    str
+    """
+    from magspring.excitation.iri_iso8608 import iri_from_gd
+    from magspring.excitation.iso8608 import iso8608_gd0
+
+    c = letter.strip().upper()
+    return f"class {c} (IRI {fmt_num(iri_from_gd(iso8608_gd0(c)), sig)} m/km)"
+
+
+def _reader(x: float, si_unit: str) -> tuple[float, str]:
+    """(scale, unit) for showing an SI value ``x`` of unit ``si_unit`` to a reader."""
+    if si_unit == "W":
+        return _reader_unit(x, _POWER_UNITS)
+    if si_unit == "Hz":
+        return _reader_unit(x, _FREQ_UNITS)
+    return 1.0, si_unit
+
+
 def _fmt_value(v: Value, pv: PV.PaperValue) -> str:
     unit = pv.unit if pv.unit else ("" if pv.si_unit in ("", "-") else pv.si_unit)
     scale = pv.scale if pv.unit else 1.0
+    if pv.si_unit in ("W", "Hz") and isinstance(v, (int, float, tuple)):
+        finite = [abs(float(x)) for x in (v if isinstance(v, tuple) else (v,)) if math.isfinite(float(x))]
+        scale, unit = _reader(max(finite) if finite else 1.0, pv.si_unit)
     if v is None:
         return NOT_RECORDED if pv.kind == "input" else NOT_COMPUTED
     if isinstance(v, str):
@@ -70,28 +157,55 @@ def _fmt_value(v: Value, pv: PV.PaperValue) -> str:
     return f"{fmt_num(v / scale)} {unit}".strip()
 
 
+def _span(a: float, b: float) -> str:
+    """``"0.695"`` or ``"0.695–0.812"`` (one number when both ends print alike)."""
+    x, y = fmt_num(a, 3), fmt_num(b, 3)
+    return x if x == y else f"{x}–{y}"
+
+
+def _range_of(pv: PV.PaperValue) -> tuple[float, float]:
+    return pv.si, pv.si_high if pv.si_high is not None else pv.si
+
+
 def _ratio(v: Value, pv: PV.PaperValue) -> str:
-    """Ratio ours / printed, with the verdict of a bound or a range."""
+    """Ratio ours / printed as a number (for a range: to the nearer end when outside it), or the dash."""
     if v is None or isinstance(v, str) or pv.si is None or pv.relation == "text":
         return _DASH
     if pv.relation == "range":
-        lo, hi = pv.si, pv.si_high if pv.si_high is not None else pv.si
+        lo, hi = _range_of(pv)
         a, b = (v if isinstance(v, tuple) else (float(v), float(v)))
         if not (math.isfinite(a) and math.isfinite(b)):
             return _DASH
-        if a >= lo and b <= hi:
-            return "within"
-        if b < lo:
-            return "below"
-        if a > hi:
-            return "above"
-        return "overlaps"
+        if b < lo and lo > 0:
+            return fmt_num(b / lo, 3)
+        if a > hi and math.isfinite(hi) and hi > 0:
+            return fmt_num(a / hi, 3)
+        return _DASH
     x = float(v[1] if isinstance(v, tuple) else v)
     if not math.isfinite(x) or pv.si == 0:
         return _DASH
-    r = fmt_num(x / pv.si, 3)
+    return fmt_num(x / pv.si, 3)
+
+
+def _verdict(v: Value, pv: PV.PaperValue) -> str:
+    """Whether this run's value satisfies the printed statement: one of :data:`VERDICTS`."""
+    if v is None:
+        return _DASH
+    if isinstance(v, str) or pv.si is None or pv.relation == "text":
+        return "not comparable"
+    if pv.relation == "range":
+        lo, hi = _range_of(pv)
+        a, b = (v if isinstance(v, tuple) else (float(v), float(v)))
+        if not (math.isfinite(a) and math.isfinite(b)):
+            return _DASH
+        return "within" if a >= lo and b <= hi else "fails"
+    x = float(v[1] if isinstance(v, tuple) else v)
+    if not math.isfinite(x):
+        return _DASH
     if pv.relation == "<":
-        return f"{r} ({'holds' if x < pv.si else 'fails'})"
+        return "holds" if x < pv.si else "fails"
     if pv.relation == ">":
-        return f"{r} ({'holds' if x > pv.si else 'fails'})"
-    return r
+        return "holds" if x > pv.si else "fails"
+    if pv.si == 0:
+        return "within" if x == 0 else "fails"
+    return "within" if abs(x / pv.si - 1.0) <= EQUAL_TOLERANCE else "fails"

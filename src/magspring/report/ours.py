@@ -21,14 +21,16 @@ from magspring.report.lookup import (
     _fig3_spread,
     _finite,
     _hit_range,
+    _paper_spacing,
     _range,
     _scalar,
     _series,
     _share_below,
+    _spacing,
     _stat,
     _trend,
 )
-from magspring.report.numbers import _DASH, NOT_COMPUTED, Value, fmt_num
+from magspring.report.numbers import _DASH, NOT_COMPUTED, Value, _span, fmt_num, fmt_power
 
 __all__ = ["Ours", "ours_for"]
 
@@ -70,8 +72,8 @@ def _speed_bound(d: Mapping[str, Any], speed_kmh: float) -> str:
         pp = _scalar(t3, "propulsion_power", speed=speed_kmh)
     if pp is None:
         pp = propulsion_power(speed_kmh / 3.6)
-    rb_text = f"road bound {fmt_num(rb / 1e3, 3)} kW" if rb is not None else f"road bound {NOT_COMPUTED}"
-    return f"{rb_text}; propulsion of a 1600 kg car {fmt_num(pp / 1e3, 3)} kW (scale)"
+    rb_text = f"road bound {fmt_power(rb)}" if rb is not None else f"road bound {NOT_COMPUTED}"
+    return f"{rb_text}; propulsion of a 1600 kg car {fmt_power(pp)} (scale)"
 
 
 def _crossing(speeds: np.ndarray, power: np.ndarray, level: float) -> Value:
@@ -81,7 +83,7 @@ def _crossing(speeds: np.ndarray, power: np.ndarray, level: float) -> Value:
         return None
     above = np.flatnonzero(p >= level)
     if not above.size:
-        return f"not reached (at most {fmt_num(np.max(p) / 1e3, 3)} kW up to {fmt_num(np.max(s), 3)} km/h)"
+        return f"not reached (at most {fmt_power(np.max(p))} up to {fmt_num(np.max(s), 3)} km/h)"
     i = int(above[0])
     if i == 0:
         return f"at or below {fmt_num(s[0], 3)} km/h"
@@ -131,6 +133,16 @@ def _record(ds) -> float | None:
         return None
     n = ds["time_bin"].size
     return r[1] - r[0] + ((r[1] - r[0]) / (n - 1) if n > 1 else 0.0)
+
+
+def _spacing_note(f9) -> str:
+    lo, hi = _paper_spacing()
+    paper = f"the paper's 0.1 Hz at 1 km/h and 10 Hz at 130 km/h imply {fmt_num(lo, 3)}–{fmt_num(hi, 3)} m"
+    sp = _spacing(f9)
+    if sp is None:
+        return f"Fig. 9 hit frequency, all definitions; feature spacing {NOT_COMPUTED} ({paper})"
+    ours = "; ".join(f"{k or 'features'} every {_span(a, b)} m" for k, (a, b) in sp.items())
+    return f"Fig. 9 hit frequency, all definitions; feature spacing (speed / hit frequency): {ours}; {paper}"
 
 
 def _fig10_accel(ds, model: str, var: str, fn) -> float | None:
@@ -185,7 +197,8 @@ def ours_for(pv: PV.PaperValue, datasets: Mapping[str, Any]) -> Ours:
         from magspring.physics.transducer import Efficiency
 
         v = getattr(Efficiency(), key.split(".")[1])
-        phys: Value = "coil model split instead (DESIGN.md section 4)" if key == "sec31.matching" else v
+        phys: Value = ("not applied: the coil model splits the power between coil and load resistance (load "
+                       "power i^2 R_L; docs/physics/energy.md)") if key == "sec31.matching" else v
         return Ours(v, phys, note="magspring.physics.transducer.Efficiency")
     if key == "fig3.equivalent":
         f3 = d.get("fig3")
@@ -193,7 +206,7 @@ def ours_for(pv: PV.PaperValue, datasets: Mapping[str, Any]) -> Ours:
                     note="spread of the nonlinear curves at x = 0.25")
     if key == "sec31.freq":
         r = _hit_range(f9)
-        return Ours(r, "(same road)" if r is not None else None, note="Fig. 9 hit frequency, all definitions")
+        return Ours(r, "(same road)" if r is not None else None, note=_spacing_note(f9))
     if key == "sec31.majority":
         thr = _attr(f5, "comfort_threshold_m_s2") or 0.315
         return Ours(_share_below(f5, "mean_abs_relative_acceleration", thr), _share_below(f5, "a_w", thr),
@@ -278,8 +291,7 @@ def ours_for(pv: PV.PaperValue, datasets: Mapping[str, Any]) -> Ours:
     if key == "fig10.power_peaks":
         p = _stat(f10, "power", np.max, model="paper")
         ph = _stat(f10, "power", np.max, model="physical")
-        return Ours(None if p is None else f"peak {fmt_num(p / 1e3, 3)} kW",
-                    None if ph is None else f"peak {fmt_num(ph / 1e3, 3)} kW")
+        return Ours(None if p is None else f"peak {fmt_power(p)}", None if ph is None else f"peak {fmt_power(ph)}")
     if key == "fig13.mass":
         r = _coord_range(f13, "mass")
         txt = None if r is None else f"swept {fmt_num(r[0], 3)}–{fmt_num(r[1], 3)} kg on one suspension"
@@ -312,6 +324,6 @@ def ours_for(pv: PV.PaperValue, datasets: Mapping[str, Any]) -> Ours:
         rb = _series(t3, "road_bound")
         bound = ""
         if rb is not None and rb.size == sp.size:
-            bound = f"road bound at {fmt_num(sp[-1], 3)} km/h: {fmt_num(rb[-1] / 1e3, 3)} kW"
+            bound = f"road bound at {fmt_num(sp[-1], 3)} km/h: {fmt_power(rb[-1])}"
         return Ours(out[0], out[1], bound=bound, note="one suspension, interpolated in log power")
     return Ours(_DASH, _DASH)
