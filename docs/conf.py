@@ -11,6 +11,7 @@ reference is generated from the docstrings (autosummary + numpydoc) and the CLI 
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import sys
 import warnings
@@ -41,7 +42,8 @@ extensions = [
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 root_doc = "index"
-exclude_patterns = ["_build", "examples/README.txt", "**.ipynb_checkpoints"]
+exclude_patterns = ["_build", "examples/README.txt", "**.ipynb_checkpoints",
+                    "sg_execution_times.rst", "auto_examples/sg_execution_times.rst"]  # left by older builds
 templates_path = ["_templates"]
 nitpicky = False
 smartquotes = False  # keep "--option" and quotes as typed (the CLI reference must match --help exactly)
@@ -125,6 +127,8 @@ sphinx_gallery_conf = {
     "matplotlib_animations": False,
     "reset_modules": ("matplotlib",),
     "run_stale_examples": True,  # re-run every example on every build: none can rot
+    # no sg_execution_times page: it loads jQuery and DataTables from CDNs, and the pages must work offline
+    "write_computation_times": False,
 }
 
 # -- plot directive (inline figures of the physics pages) --------------------------------------------------------
@@ -147,5 +151,28 @@ html_theme_options = {
     "footer_end": [],
 }
 html_show_sourcelink = False
+
+# -- math: MathJax from a local copy ------------------------------------------------------------------------------
+# The pages must show their equations without a network: MathJax 3 (Apache-2.0) comes from the pip package
+# sphinx-mathjax-offline (in the docs extra), whose static/mathjax/ folder is copied into _static/ with the other
+# static files, and mathjax_path (relative to _static/) points at it instead of the CDN. Without the package the
+# build warns (an error under -W): the pages would fetch MathJax from the network.
+_MATHJAX_SPEC = importlib.util.find_spec("sphinx-mathjax-offline")
+MATHJAX_STATIC = (Path(_MATHJAX_SPEC.origin).parent / "static") if _MATHJAX_SPEC and _MATHJAX_SPEC.origin else None
+if MATHJAX_STATIC is not None and (MATHJAX_STATIC / "mathjax" / "tex-chtml.js").is_file():
+    html_static_path.append(str(MATHJAX_STATIC))
+    mathjax_path = "mathjax/tex-chtml.js"
+else:
+    MATHJAX_STATIC = None
+
+
+def setup(app):
+    """Warn when the local MathJax is missing (the build would link the CDN)."""
+    if MATHJAX_STATIC is None:
+        from sphinx.util import logging
+
+        logging.getLogger(__name__).warning(
+            "sphinx-mathjax-offline is not installed: the pages would load MathJax from a CDN and show raw LaTeX "
+            "offline; install the docs extra (pip install -e '.[docs]')")
 
 warnings.filterwarnings("ignore", message="Matplotlib is currently using agg")

@@ -85,3 +85,81 @@ def test_docs_build_warnings_as_errors(tmp_path):
     for name in ("simulate", "road", "spring", "compare", "reproduce", "sweep", "design"):
         assert f"magspring {name}" in cli, f"the CLI reference lacks magspring {name}"
     assert (out / "api" / "generated" / "magspring.physics.magnets.html").is_file()
+    # equations render offline: MathJax is served from _static (sphinx-mathjax-offline), no page loads a script
+    # from the network, and the pages with math point at the local copy
+    assert (out / "_static" / "mathjax" / "tex-chtml.js").is_file(), "the local MathJax was not copied"
+    remote: dict[str, str] = {}
+    math_pages = 0
+    for page in out.rglob("*.html"):
+        text = page.read_text(encoding="utf-8")
+        for src in re.findall(r"<script\b[^>]*\bsrc=[\"']([^\"']+)[\"']", text):
+            if re.match(r"(?i)(https?:)?//", src):
+                remote.setdefault(src, str(page.relative_to(out)))
+            local = src.split("?")[0]  # Sphinx appends ?v=<hash>
+            if local.endswith("mathjax/tex-chtml.js"):
+                math_pages += 1
+                assert (page.parent / local).resolve() == (out / "_static/mathjax/tex-chtml.js").resolve(), src
+    assert not remote, f"pages load scripts from the network: {remote}"
+    bounds = (out / "physics" / "bounds.html").read_text(encoding="utf-8")
+    assert 'class="math' in bounds and "_static/mathjax/tex-chtml.js" in bounds
+    assert math_pages >= 5
+    # the front page: install box, the ten-line example's figure, citation, changelog
+    def words(name: str) -> str:  # a page's text without markup (highlighted code is split into <span>s)
+        return " ".join(re.sub(r"<[^>]+>", " ", (out / name).read_text(encoding="utf-8")).split())
+
+    index = (out / "index.html").read_text(encoding="utf-8")
+    assert re.search(r"<img[^>]+src=\"[^\"]*index-\d+\.png\"", index), "the front page shows no example figure"
+    assert "pip install ." in words("index.html") and "citing.html" in index and "changelog.html" in index
+    assert "Changelog" in words("changelog.html")
+    assert "cff-version : 1.2.0" in words("citing.html") or "cff-version: 1.2.0" in words("citing.html")
+
+
+# ------------------------------------------------------------------------------------------------------------------
+# every ISO 8608 class named in the prose carries its IRI, computed by the library
+# ------------------------------------------------------------------------------------------------------------------
+CLASS_PAGES = [DOCS / "index.md", DOCS / "paper.md", DOCS / "physics" / "bounds.md", DOCS / "howto" / "compare.md",
+               DOCS / "conventions.md", *EXAMPLES]
+_CLASS = re.compile(r"\bclass(?:es)? ([A-H])\b")
+_CLASS_IRI = re.compile(r"\bclass ([A-H])\b[^.;]{0,60}?\(IRI (?:about |of about )?(\d+(?:\.\d+)?) m/km")
+
+
+def _prose(path: Path) -> list[tuple[int, str]]:
+    """The prose lines of a page (code blocks and example code left out), with their line numbers."""
+    lines, out, fence = path.read_text(encoding="utf-8").splitlines(), [], False
+    if path.suffix == ".py":  # an example: its docstring only
+        doc = path.read_text(encoding="utf-8").split('"""')
+        return [(i, ln) for i, ln in enumerate(doc[1].splitlines() if len(doc) > 2 else [])]
+    for i, ln in enumerate(lines, 1):
+        if ln.lstrip().startswith(("```", "~~~")):
+            fence = not fence
+            continue
+        if not fence and not ln.startswith("   "):
+            out.append((i, ln))
+    return out
+
+
+def test_every_iso_class_in_the_prose_has_its_iri_beside_it():
+    missing = []
+    for page in CLASS_PAGES:
+        prose = _prose(page)
+        for k, (i, ln) in enumerate(prose):
+            if _CLASS.search(ln):
+                near = " ".join(t for _, t in prose[max(0, k - 1):k + 2])  # a sentence may wrap
+                if "IRI" not in near:
+                    missing.append(f"{page.relative_to(ROOT)}:{i}: {ln.strip()}")
+    assert not missing, "ISO 8608 classes named without their IRI:\n" + "\n".join(missing)
+
+
+def test_the_quoted_class_iri_is_the_librarys():
+    from magspring import roads
+
+    quoted = []
+    for page in CLASS_PAGES:
+        text = " ".join(t for _, t in _prose(page))
+        quoted += [(page.name, c, float(v)) for c, v in _CLASS_IRI.findall(" ".join(text.split()))]
+    assert len(quoted) >= 5, quoted
+    for name, c, v in quoted:
+        want = roads.iri_from_gd(roads.iso8608_gd0(c))
+        digits = len(str(v).split(".")[1]) if "." in str(v) else 0
+        assert abs(v - want) <= 0.5 * 10 ** -digits + 1e-9, f"{name}: class {c} quoted as IRI {v}, library {want:.3f}"
+    assert any(c == "C" and v == 8.7 for _, c, v in quoted)

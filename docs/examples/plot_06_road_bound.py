@@ -5,8 +5,9 @@ The road bound: what any suspension can harvest on a road
 A quarter car on an ISO 8608 road with waviness w = 2 dissipates on average ``P = pi^2 k_t Gd(n0) n0^2 V``
 (Zuo & Zhang 2013, in the ISO 8608 one-sided convention; :func:`magspring.metrics.bound.road_bound`), whatever its
 spring, damper and masses: the road does that much work on the tyre and no more. Harvested power is a part of
-it. For a 200 kN/m tyre on a class C road (Gd(n0) = 256e-6 m^3) at 100 km/h that is about 140 W, against the
-83.64 kW of the paper's Table 3.
+it. For a 200 kN/m tyre on a class C road (Gd(n0) = 256e-6 m^3, an IRI of about 8.7 m/km by
+:func:`magspring.roads.iri_from_gd`) at 100 km/h that is about 140 W, against the 83.64 kW of the paper's Table 3.
+The paper's own road (mean IRI 2.79 m/km) allows about 23 W at 100 km/h (:doc:`../physics/bounds`).
 
 The ``medium-car`` preset (:class:`magspring.QuarterCar`: the paper's magnets, a 40 kg wheel, a coil with
 2 ohm + 2 ohm) rides the same road at several speeds in one batch (:func:`magspring.solve.batch.run_batch`).
@@ -41,7 +42,8 @@ fig, ax = plt.subplots(figsize=(7, 3.8))
 ax.plot(speeds_kmh, bound, "k-", label="road bound pi^2 k_t Gd(n0) n0^2 V")
 ax.plot(speeds_kmh, dissipated, "o", label="simulated total dissipation")
 ax.plot(speeds_kmh, load, "s", label="simulated load (harvested) power")
-ax.set(xlabel="speed [km/h]", ylabel="mean power [W]", title="medium-car on ISO 8608 class C, 200 kN/m tyre")
+ax.set(xlabel="speed [km/h]", ylabel="mean power [W]",
+       title=f"medium-car on ISO 8608 class C (IRI {roads.iri_from_gd(gd0):.1f} m/km), 200 kN/m tyre")
 ax.legend(fontsize=8)
 ax.grid(alpha=0.3)
 fig.tight_layout()

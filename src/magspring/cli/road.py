@@ -32,6 +32,21 @@ DEFAULT_SEED = 1
 """Seed of ``magspring road --iso/--gd0`` when ``--seed`` is not given [-]."""
 
 
+def _class_iri(letter: str) -> str:
+    """``"IRI 8.69 m/km"``: the IRI of an ISO 8608 class's mean level, w = 2 (``iri_from_gd``, golden car) [-]."""
+    from magspring.excitation.iri_iso8608 import iri_from_gd
+    from magspring.excitation.iso8608 import iso8608_gd0
+
+    return f"IRI {iri_from_gd(iso8608_gd0(letter)):.3g} m/km"
+
+
+def _with_class_iri(text: str) -> str:
+    """``text`` with the IRI after every ISO 8608 class it names: ``class C`` -> ``class C (IRI 8.69 m/km)``."""
+    import re
+
+    return re.sub(r"\bclass ([A-H])\b(?! \(IRI)", lambda m: f"{m.group(0)} ({_class_iri(m.group(1))})", text)
+
+
 def road_report(profile: RoadProfile, *, segment_length: float, convention: str = "continuous") -> dict[str, Any]:
     """Everything ``magspring road`` prints, as one dict (SI units in the keys).
 
@@ -130,41 +145,15 @@ def _atomic_savefig(fig, path: str) -> Path:
 
 
 def _plot(profile: RoadProfile, rep: dict[str, Any], path: str) -> Path:
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
+    from magspring.report.road_plots import plot_road_profile
 
-    fig = Figure(figsize=(9, 5.5))
-    FigureCanvasAgg(fig)
-    ax1, ax2 = fig.subplots(2, 1, sharex=True)
-    ax1.plot(profile.distance, profile.elevation, lw=0.7)
-    ax1.set_ylabel("elevation [m]")
-    ax1.set_title(f"{profile.name}: IRI {rep['iri_m_per_km']:.3g} m/km")
-    for s in rep["segments"]:
-        ax2.hlines(s["iri_m_per_km"], s["start_m"], s["end_m"], lw=2)
-    ax2.axhline(rep["iri_m_per_km"], ls="--", lw=0.8, color="k", label="whole profile")
-    ax2.set_ylabel("IRI [m/km]")
-    ax2.set_xlabel("distance [m]")
-    ax2.legend(loc="upper right")
-    fig.tight_layout()
-    return _atomic_savefig(fig, path)
+    return _atomic_savefig(plot_road_profile(profile.distance, profile.elevation, rep, profile.name), path)
 
 
 def _plot_table(rep: dict[str, Any], path: str) -> Path:
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
+    from magspring.report.road_plots import plot_iri_table
 
-    fig = Figure(figsize=(9, 3.5))
-    FigureCanvasAgg(fig)
-    ax = fig.subplots()
-    for s in rep["segments"]:
-        ax.hlines(s["iri_m_per_km"], s["start_m"], s["end_m"], lw=2)
-    ax.axhline(rep["mean_iri_m_per_km"], ls="--", lw=0.8, color="k", label="length-weighted mean")
-    ax.set_title(f"{rep['name']}: mean IRI {rep['mean_iri_m_per_km']:.3g} m/km")
-    ax.set_ylabel("IRI [m/km]")
-    ax.set_xlabel("distance [m]")
-    ax.legend(loc="upper right")
-    fig.tight_layout()
-    return _atomic_savefig(fig, path)
+    return _atomic_savefig(plot_iri_table(rep), path)
 
 
 def _read(file: str, unit: str | None, columns: str | None, v: str | None, resample: str | None) -> RoadProfile:
@@ -260,13 +249,14 @@ def road_cmd(
         print_json(rep)
         return
     iso_rep = rep["iso8608"]
-    iso_txt = (f"class {iso_rep['class']} (Gd(n0) = {iso_rep['gd0_m3']:.3g} m^3, fit "
+    iso_txt = (f"class {iso_rep['class']} ({_class_iri(iso_rep['class'])} at the class mean; "
+               f"Gd(n0) = {iso_rep['gd0_m3']:.3g} m^3, fit "
                f"{iso_rep['band_cycle_per_m'][0]:.3g}-{iso_rep['band_cycle_per_m'][1]:.3g} cycle/m)"
                if "class" in iso_rep else f"n/a ({iso_rep['error']})")
     dens_txt = (f"{rep['feature_density_per_m']:.3g} /m: {rep['feature_hit_frequency_Hz']['50 km/h']:.3g} Hz at "
                 f"50 km/h, {rep['feature_hit_frequency_Hz']['130 km/h']:.3g} Hz at 130 km/h")
     rows = [
-        ("road", prof.name),
+        ("road", _with_class_iri(prof.name)),
         ("source", prof.source or "-"),
     ]
     if synth:

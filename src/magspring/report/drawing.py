@@ -130,6 +130,30 @@ def _line_vars(ds, dim: str, preferred: Sequence[str]) -> list[str]:
     return out
 
 
+def _panel_labels(ax, da, fallback: str) -> None:
+    """A stacked panel's quantity as its title (one line, the figure's width) and its unit as the y label.
+
+    A long name as the y label of a short panel runs past the panel into its neighbours' labels (Figs. 10-11).
+    """
+    name = str(da.attrs.get("long_name") or da.name or fallback)
+    units = da.attrs.get("units")
+    ax.set_title(_t(textwrap.shorten(name, 150, placeholder=" ...")), fontsize=8, loc="left")
+    ax.set_ylabel(_t(f"[{units}]") if units else "[-]", fontsize=8)
+
+
+def _legend_below(fig: Figure, ax) -> None:
+    """The models' legend outside the panels, under the last one: a dense record leaves no empty corner."""
+    handles, labels = ax.get_legend_handles_labels()
+    if handles:
+        fig.legend(handles, labels, loc="outside lower center", ncols=len(handles), fontsize=8, frameon=False)
+
+
+def _legend_outside(ax, fontsize: float = 7) -> None:
+    """The legend to the right of the axes (constrained layout makes room): it never covers the data."""
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=fontsize, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+
+
 def _time_panels(fig_label: str, title: str, ds, dim: str, preferred: Sequence[str], *,
                  window: tuple[float, float] | None = None, required: Sequence[str] = ()) -> Figure:
     names = _line_vars(ds, dim, preferred)
@@ -159,10 +183,10 @@ def _time_panels(fig_label: str, title: str, ds, dim: str, preferred: Sequence[s
         if not drawn:
             _not_computed(ax, f"{v} (no finite values)")
             continue
-        ax.set_ylabel(_label(ds[v], v), fontsize=8)
+        _panel_labels(ax, ds[v], v)
         ax.grid(True, alpha=0.3)
         if i == 0 and len(_models(ds)) > 1:
-            ax.legend(fontsize=8, loc="upper right")
+            _legend_below(fig, ax)
     if missing:
         _not_computed(axes[len(names), 0], ", ".join(missing))
     if names:

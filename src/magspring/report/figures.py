@@ -14,6 +14,7 @@ panel then says how many values were not shown.
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable
 from typing import Any
@@ -24,6 +25,7 @@ from matplotlib.figure import Figure
 from magspring.report.drawing import (
     _grid_figure,
     _label,
+    _legend_outside,
     _LogAxis,
     _mlabel,
     _models,
@@ -35,6 +37,7 @@ from magspring.report.drawing import (
     _time_panels,
     _var,
 )
+from magspring.report.sensitivity_plots import plot_sensitivity
 
 __all__ = [
     "FIGURES",
@@ -206,7 +209,7 @@ def plot_fig7(ds) -> list[Figure]:
         ax.set_ylabel(_t(f"{base.replace('_', ' ')}, min-max per bin" + (f" [{units}]" if units else "")),
                       fontsize=8)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7, loc="upper right")
+        _legend_outside(ax)
     axes[1, 0].set_xlabel(_label(ds["time_bin"], "time [s]") if ds is not None and "time_bin" in ds.coords
                           else "time [s]")
     pref = ("excitation", "gap", "relative_acceleration", "recoverable_power", "electrical_power")
@@ -252,7 +255,7 @@ def plot_fig8(ds) -> list[Figure]:
     ax.set_xlabel("distance [km]")
     ax.set_ylabel(_label(iri, "IRI [m/km]"))
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    _legend_outside(ax, fontsize=8)
     return [fig]
 
 
@@ -307,6 +310,11 @@ def plot_fig10(ds) -> list[Figure]:
     a = _time_panels("fig10", f"Fig. 10 - one suspension on the road at {v} km/h", ds, "time", pref,
                      required=pref)
     z = ds.attrs.get("zoom_s") if ds is not None else None
+    if isinstance(z, str):  # a dataset read back from netCDF keeps the list as its JSON text
+        try:
+            z = json.loads(z)
+        except ValueError:
+            z = None
     try:
         t0, t1 = (float(q) for q in np.asarray(z, dtype=float).ravel()[:2])
         ok = math.isfinite(t0) and math.isfinite(t1) and t1 > t0
@@ -372,7 +380,7 @@ def plot_table3(ds) -> list[Figure]:
         ax.set_xlabel(_label(ds["speed"], "speed [km/h]"))
         ax.set_ylabel(ylabel)
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=7, loc="lower right")
+        _legend_outside(ax)
     return [fig]
 
 
@@ -424,7 +432,7 @@ def plot_fig13(ds) -> list[Figure]:
         ax.set_xlabel(_label(ds["mass"], "mass [kg]"))
         ax.set_ylabel(ylabel)
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=7)
+        _legend_outside(ax)
     return [fig]
 
 
@@ -524,6 +532,7 @@ FIGURES: dict[str, Callable[[Any], list[Figure]]] = {
     "fig9": plot_fig9,
     "fig10": plot_fig10,
     "table3": plot_table3,
+    "sensitivity": plot_sensitivity,
     "fig13": plot_fig13,
     "forensics": plot_forensics,
 }

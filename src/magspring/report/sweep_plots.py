@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -11,15 +12,76 @@ import numpy as np
 
 from magspring.errors import InputError
 
-__all__ = ["plot_sweep"]
+__all__ = ["given_units", "plot_sweep"]
+
+_UNIT = re.compile(r"^\s*[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?\s*(\S.*?)\s*$")
+
+
+def _tick(v: Any) -> str:
+    """A tick label: numbers to 4 significant digits (30 km/h, not 30.000000000000004), text as it is."""
+    return f"{v:.4g}" if isinstance(v, (float, np.floating)) else str(v)
+
+
+def given_units(ds) -> dict[str, tuple[str, float]]:
+    """The unit the study gave each swept parameter in, from its TOML (``spec_toml``), where it is not the SI one.
+
+    A speed given as ``"36km/h"`` is stored in m/s (10.0); the maps show it in km/h again. The first quantity
+    string of a parameter's values, range ends or bounds names its unit; a parameter given as bare numbers (SI)
+    or in its SI unit is left out.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A sweep dataset [-].
+
+    Returns
+    -------
+    dict of str to (str, float)
+        Coordinate name -> (unit as the study wrote it, size of that unit in the coordinate's SI unit).
+    """
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib  # type: ignore[no-redef]
+
+    from magspring.units import UNITS
+
+    try:
+        params = tomllib.loads(str(ds.attrs.get("spec_toml", ""))).get("parameters", {})
+    except (tomllib.TOMLDecodeError, TypeError):
+        return {}
+    out: dict[str, tuple[str, float]] = {}
+    for c in ds.coords:
+        path = ds[c].attrs.get("path")
+        body = params.get(path) if isinstance(params, dict) and path else None
+        if isinstance(body, list):
+            body = {"values": body}
+        if not isinstance(body, dict):
+            continue
+        rng = body.get("range") if isinstance(body.get("range"), dict) else {}
+        given = [*list(body.get("values") or ()), rng.get("start"), rng.get("stop"), *list(body.get("bounds") or ())]
+        unit = next((m.group(1) for v in given if isinstance(v, str) and (m := _UNIT.match(v))), None)
+        si = str(ds[c].attrs.get("units", "")).replace("^", "").lower()
+        for table in UNITS.values():
+            names = {k.replace("^", "").lower(): f for k, f in table.items()}
+            base = next((k for k, f in names.items() if f == 1.0), None)
+            if unit is not None and base == si and unit.replace("^", "").lower() in names:
+                factor = float(table.get(unit, names[unit.replace("^", "").lower()]))
+                if factor != 1.0:
+                    out[str(c)] = (unit, factor)
+                break
+    return out
 
 
 def plot_sweep(source: Any, out_dir: str | os.PathLike | None = None, *, metrics: Sequence[str] | None = None,
-               dpi: int = 110) -> list[Path]:
+               dpi: int = 110, skipped: list[str] | None = None) -> list[Path]:
     """Draw maps of a 2-D sweep (line plots of a 1-D one, scatter maps of a 2-parameter sampled design).
 
     Points that are not ok are drawn grey. Axes use log scales where the parameter was log-spaced; colour
-    scales are logarithmic for positive metrics that span more than three decades.
+    scales are logarithmic for positive metrics that span more than three decades. Parameters are shown in the
+    unit the study gave them in (:func:`given_units`: a speed given in km/h is labelled in km/h, not in m/s). A
+    metric without one finite value at the ok points gets no (empty) map: it is named in ``skipped`` and in a
+    :class:`UserWarning` instead.
 
     Parameters
     ----------
@@ -31,12 +93,16 @@ def plot_sweep(source: Any, out_dir: str | os.PathLike | None = None, *, metrics
         Metrics to draw (default: every numeric one) [-].
     dpi : int, optional
         Resolution [dots per inch].
+    skipped : list of str, optional
+        If given, a note for each metric whose map was not drawn (every ok point NaN) is appended to it [-].
 
     Returns
     -------
     list of pathlib.Path
-        The files written (one per metric, plus ``status.png``).
+        The files written (one per drawn metric, plus ``status.png``).
     """
+    import warnings
+
     import matplotlib
 
     matplotlib.use("Agg")
@@ -79,9 +145,16 @@ def plot_sweep(source: Any, out_dir: str | os.PathLike | None = None, *, metrics
         raise InputError(f"maps need a 1-D or 2-D grid or a 2-parameter sampled design; this sweep has dimensions "
                          f"{dims} - select a slice in Python (ds.sel(...)) and plot it")
 
+    shown = given_units(ds)
+
     def label(c: str) -> str:
-        u = ds[c].attrs.get("units", "")
+        u = shown[c][0] if c in shown else ds[c].attrs.get("units", "")
         return f"{c} [{u}]" if u else c
+
+    def coord(c: str) -> np.ndarray:
+        """A parameter's values in the unit the study gave."""
+        v = np.asarray(ds[c].values)
+        return v / shown[c][1] if c in shown and v.dtype.kind in "fi" else v
 
     def logscale(c: str) -> bool:
         return ds[c].attrs.get("spacing") == "log"
@@ -89,6 +162,13 @@ def plot_sweep(source: Any, out_dir: str | os.PathLike | None = None, *, metrics
     written: list[Path] = []
     title = ds.attrs.get("study", "sweep")
     for m in [*names, "status"]:
+        if m != "status" and not np.isfinite(np.where(ok, np.asarray(ds[m].values, dtype=float), np.nan)).any():
+            note = (f"{m}: no map drawn - no finite value at the {int(ok.sum())} ok point(s) of {ok.size} "
+                    f"(see status.png and the message variable)")
+            if skipped is not None:
+                skipped.append(note)
+            warnings.warn(note, UserWarning, stacklevel=2)
+            continue
         fig, ax = plt.subplots(figsize=(6.4, 4.8))
         try:
             if m == "status":
@@ -104,7 +184,7 @@ def plot_sweep(source: Any, out_dir: str | os.PathLike | None = None, *, metrics
                 norm = (LogNorm(vmin=fin.min(), vmax=fin.max()) if fin.size and fin.min() > 0 and
                         fin.max() / fin.min() > 1e3 else None)
             if sampled:
-                x, y = (np.asarray(ds[c].values, dtype=float) for c in pnames)
+                x, y = (np.asarray(coord(c), dtype=float) for c in pnames)
                 sc = ax.scatter(x, y, c=z, cmap=cmap, norm=norm, s=18, edgecolors="none", plotnonfinite=True)
                 ax.set_xlabel(label(pnames[0]))
                 ax.set_ylabel(label(pnames[1]))
@@ -114,7 +194,7 @@ def plot_sweep(source: Any, out_dir: str | os.PathLike | None = None, *, metrics
                     ax.set_yscale("log")
                 cb = fig.colorbar(sc, ax=ax)
             elif len(dims) == 1:
-                x = np.asarray(ds[dims[0]].values)
+                x = coord(dims[0])
                 if m == "status":
                     ax.plot(x, z, "o")
                     ax.set_yticks(range(len(codes)), codes)
@@ -129,13 +209,13 @@ def plot_sweep(source: Any, out_dir: str | os.PathLike | None = None, *, metrics
                 cb = None
             else:
                 xcoord, ycoord = dims  # x: first parameter, y: second
-                x = np.asarray(ds[xcoord].values)
-                y = np.asarray(ds[ycoord].values)
+                x = coord(xcoord)
+                y = coord(ycoord)
                 z = z.T
                 if x.dtype.kind in "OU" or y.dtype.kind in "OU":
                     mesh = ax.imshow(z, cmap=cmap, norm=norm, aspect="auto", origin="lower")
-                    ax.set_xticks(range(len(x)), [str(v) for v in x])
-                    ax.set_yticks(range(len(y)), [str(v) for v in y])
+                    ax.set_xticks(range(len(x)), [_tick(v) for v in x])
+                    ax.set_yticks(range(len(y)), [_tick(v) for v in y])
                 else:
                     mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(z), cmap=cmap, norm=norm, shading="nearest")
                     if logscale(xcoord):
