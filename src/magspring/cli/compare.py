@@ -10,6 +10,7 @@ from rich.table import Table
 
 from magspring.cli.app import app
 from magspring.cli.common import console, omit_missing, print_json, q, resolve_road_profile
+from magspring.cli.simulate import fmt_pm
 from magspring.errors import InputError
 from magspring.studies.compare import BASELINES, compare
 
@@ -67,20 +68,26 @@ def compare_cmd(
         # a quantity that does not apply to a suspension (no coil: no load power) is left out, never null
         rows = {k: omit_missing(r) for k, r in df.to_dict(orient="index").items()}
         seed_kw = {"seed": seed} if road is None else {}
-        print_json({"speed_m_per_s": v, **seed_kw, "road_bound_W": df.attrs["road_bound_W"],
+        realised = ({"road_bound_realised_W": df.attrs["road_bound_realised_W"]}
+                    if "road_bound_realised_W" in df.attrs else {})
+        print_json({"speed_m_per_s": v, **seed_kw, "road_bound_W": df.attrs["road_bound_W"], **realised,
+                    "bound_sigmas": df.attrs["bound_sigmas"], "bound_notes": df.attrs["bound_notes"],
+                    "standard_error": df.attrs["standard_error"],
                     "gd0_m3": df.attrs["gd0_m3"], "gd0_source": df.attrs["gd0_source"],
                     "tyre_stiffness_N_per_m": car.tyre_stiffness, "duration_s": df.attrs["duration_s"],
                     "settle_s": df.attrs["settle_s"],
                     "suspensions": rows})
         return
     seed_txt = f" (synthetic, seed {seed})" if road is None else ""
+    realised = df.attrs.get("road_bound_realised_W")
+    realised_txt = f"; realised spectrum {realised:.4g} W" if realised is not None else ""
     t = Table(title=(f"{prof.name}{seed_txt} at {v * 3.6:.4g} km/h, {df.attrs['duration_s']:.4g} s (averaged after "
                      f"{df.attrs['settle_s']:.3g} s) - road bound "
                     f"{df.attrs['road_bound_W']:.4g} W (Gd(n0) = {df.attrs['gd0_m3']:.3g} m^3, "
-                    f"{df.attrs['gd0_source']})"))
-    cols = [("status", "status", "{}"), ("load power [W]", "mean_load_power_W", "{:.4g}"),
-            ("dissipated [W]", "mean_dissipated_power_W", "{:.4g}"),
-            ("share of bound", "harvested_share_of_bound", "{:.1%}"), ("a_w [m/s^2]", "a_w_m_s2", "{:.3g}"),
+                    f"{df.attrs['gd0_source']}{realised_txt}); ± batch-means standard error"))
+    cols = [("status", "status", "{}"), ("load power [W]", "mean_load_power_W", "pm"),
+            ("dissipated [W]", "mean_total_dissipation_W", "pm"), ("vs bound", "bound_verdict", "{}"),
+            ("share of bound", "harvested_share_of_bound", "{:.1%}"), ("a_w [m/s^2]", "a_w_m_s2", "pm"),
             ("ISO comfort", "iso_comfort_band", "{}"), ("max travel [m]", "max_travel_m", "{:.3g}"),
             ("tyre load rms/static", "tyre_load_ratio_rms", "{:.3f}"),
             ("lift-offs", "tyre_liftoff_events", "{}"), ("end-stop hits", "bump_stop_events", "{}"),
@@ -92,6 +99,16 @@ def compare_cmd(
         cells = []
         for _, key, f in cols:
             x = row[key]
+            if key == "bound_verdict":  # short in the table: below / within 2 SE / above
+                cells.append(str(x).replace("consistent with the bound (", "").replace(")", "")
+                             .replace(" the bound", ""))
+                continue
+            if f == "pm":
+                se = row.get(f"{key}_se")
+                cells.append(fmt_pm(x, se if se is not None and math.isfinite(se) else None, digits=4))
+                continue
             cells.append("-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f.format(x))
         t.add_row(str(name), *cells)
     console.print(t)
+    for note in df.attrs.get("bound_notes", []):
+        console.print(f"note: {note}")

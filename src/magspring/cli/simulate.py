@@ -41,7 +41,7 @@ from magspring.io.config import (
 )
 from magspring.io.results import FIGURE_FORMATS, RESULT_FORMATS, atomic_savefig, check_output_path, write_result
 
-__all__ = ["config_from_options", "simulate_cmd", "simulate_report"]
+__all__ = ["config_from_options", "fmt_pm", "simulate_cmd", "simulate_report"]
 
 # option -> the excitation kinds it applies to
 _KIND_OPTIONS: dict[str, tuple[str, ...]] = {
@@ -183,6 +183,38 @@ def config_from_options(config: str | None, opts: dict[str, Any]) -> RunConfig:
     return build_config(merged, base_dir=base_dir, source=config, labels=labels)
 
 
+def fmt_pm(v: float | None, se: float | None, unit: str = "", digits: int = 5) -> str:
+    """Format ``value ± standard error`` with the error to two significant digits and the value to the same
+    decimal place (no error: the value alone, as :func:`magspring.cli.common.fmt`).
+
+    Parameters
+    ----------
+    v : float or None
+        The value (unit ``unit``) [-].
+    se : float or None
+        Its standard error (same unit) [-].
+    unit : str, optional
+        Unit text [-].
+    digits : int, optional
+        Significant digits of a value without an error [-].
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> fmt_pm(186.234, 3.71, "W")
+    '186.2 ± 3.7 W'
+    """
+    if v is None or not math.isfinite(float(v)):
+        return "-"
+    if se is None or not math.isfinite(float(se)) or not float(se) > 0:
+        return fmt(v, unit, digits)
+    d = max(0, 1 - math.floor(math.log10(float(se))))
+    return f"{float(v):.{d}f} ± {float(se):.{d}f} {unit}".rstrip()
+
+
 def _finite(v: Any) -> float | None:
     try:
         f = float(v)
@@ -254,6 +286,10 @@ def simulate_report(cfg: RunConfig, res) -> dict[str, Any]:
         rep["harvested_share_of_bound"] = (load / b) if (b and load is not None) else None
         diss = rep.get("mean_dissipated_power_W")
         rep["dissipated_share_of_bound"] = (diss / b) if (b and diss is not None) else None
+        for share, key in (("harvested_share_of_bound", "mean_load_power_W"),
+                           ("dissipated_share_of_bound", "mean_dissipated_power_W")):
+            if b and rep.get(share) is not None and rep.get(f"{key}_se") is not None:
+                rep[f"{share}_se"] = rep[f"{key}_se"] / b
     rep["flags"] = list(getattr(res, "flags", ()))
     # a quantity that does not apply to this run (no contact, no road bound for a sine...) is left out, never null
     return omit_missing(rep)
@@ -335,24 +371,27 @@ def _print_summary(cfg: RunConfig, rep: dict[str, Any], written: list[str]) -> N
     t.add_column("power")
     t.add_column("mean", justify="right")
     t.add_column("peak", justify="right")
+    def pm(key, unit):  # value ± batch-means standard error (random input), else the value
+        return fmt_pm(rep.get(key), rep.get(f"{key}_se"), unit)
+
     for label, key, unit in _POWER_ROWS:
-        t.add_row(label, fmt(rep.get(f"mean_{key}"), unit), fmt(rep.get(f"peak_{key}"), unit))
-    t.add_row("load power i^2 R_L", fmt(rep.get("mean_load_power_W"), "W"), "")
-    t.add_row("recoverable (after electronics)", fmt(rep.get("mean_recoverable_power_W"), "W"), "")
-    t.add_row("dissipated (all dampers)", fmt(rep.get("mean_dissipated_power_W"), "W"), "")
+        t.add_row(label, pm(f"mean_{key}", unit), fmt(rep.get(f"peak_{key}"), unit))
+    t.add_row("load power i^2 R_L", pm("mean_load_power_W", "W"), "")
+    t.add_row("recoverable (after electronics)", pm("mean_recoverable_power_W", "W"), "")
+    t.add_row("dissipated (all dampers)", pm("mean_dissipated_power_W", "W"), "")
     console.print(t)
     t = Table(show_header=True, header_style="bold")
     t.add_column("acceleration")
     t.add_column("mean |a|", justify="right")
     t.add_column("RMS", justify="right")
     t.add_column("comfort", justify="left")
-    t.add_row("relative y'' (paper)", fmt(rep.get("mean_abs_relative_acceleration_m_s2"), "m/s^2"),
-              fmt(rep.get("rms_relative_acceleration_m_s2"), "m/s^2"),
+    t.add_row("relative y'' (paper)", pm("mean_abs_relative_acceleration_m_s2", "m/s^2"),
+              pm("rms_relative_acceleration_m_s2", "m/s^2"),
               f"paper Table 1: {rep.get('paper_comfort_band') or '-'}")
-    t.add_row("absolute body y'' + u''", fmt(rep.get("mean_abs_body_acceleration_m_s2"), "m/s^2"),
-              fmt(rep.get("rms_body_acceleration_m_s2"), "m/s^2"),
+    t.add_row("absolute body y'' + u''", pm("mean_abs_body_acceleration_m_s2", "m/s^2"),
+              pm("rms_body_acceleration_m_s2", "m/s^2"),
               (f"ISO 2631-1: {rep['iso_comfort_band']} "
-               f"(a_w = {fmt(rep.get('a_w_m_s2'), 'm/s^2')})")
+               f"(a_w = {pm('a_w_m_s2', 'm/s^2')})")
               if rep.get("iso_comfort_band") else f"ISO 2631-1: n/a ({rep.get('iso_comfort_source') or '-'})")
     console.print(t)
 

@@ -22,6 +22,23 @@ PSD per rad/m (``Omega = 2 pi n``) or a two-sided PSD, the same number carries a
 "factor of pi" that is easy to lose. magspring checks this form against simulation
 (tests/test_quarter_car.py::test_linear_quarter_car_dissipation_matches_road_bound).
 
+The bound of a realised road spectrum
+------------------------------------
+For a linear car the road's mean power is a weighted integral of the road-velocity spectrum,
+``P = k_t int_0^inf G_v(f) w(f) df`` with ``w(f) = -Re H(f)``, ``H`` the transfer function from the road velocity
+to the unsprung displacement (plus the tyre-damping term), and ``int_0^inf w df = 1/4``: the white-velocity result
+above is this integral with ``G_v`` constant. A *realised* road (a finite record, an IRI-conditioned road whose level
+varies by segment) has a velocity periodogram ``G^_v(f) = (2 pi n)^2 V G^_d(n)`` (``n = f / V``) that scatters about
+its nominal level; where it is flat over the band in which ``w`` lives (the body and wheel-hop modes) the same
+identity gives
+
+``P_real = (k_t / 4) <G^_v>_[f1, f2] = pi^2 k_t V <n^2 G^_d(n)>_[f1/V, f2/V]``  [W],
+
+the band average of the realised w = 2-normalised periodogram in place of ``G_d(n0) n0^2``. For the nominal
+w = 2 spectrum ``n^2 G_d(n) = n0^2 G_d(n0)`` and it is the closed form. :func:`realised_road_bound` evaluates it
+with a Welch periodogram of the profile (the band [0.5, 25] Hz: a stated choice covering the body and wheel-hop
+modes, about 1 and 10-15 Hz on a car; outside it ``w`` is small).
+
 White-noise base acceleration on a 1-DOF system
 ------------------------------------------------
 A mass ``m`` driven by a white base acceleration of one-sided PSD ``G_a`` [(m/s^2)^2/Hz] (force ``-m u''``) receives
@@ -33,10 +50,14 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+from scipy import signal
+
 from magspring._validate import check_positive
 from magspring.constants import G
+from magspring.errors import InputError
 
-__all__ = ["N0", "propulsion_power", "road_bound", "white_noise_bound"]
+__all__ = ["N0", "propulsion_power", "realised_road_bound", "road_bound", "white_noise_bound"]
 
 N0: float = 0.1
 """ISO 8608 reference spatial frequency n0 [cycle/m]."""
@@ -74,6 +95,51 @@ def road_bound(*, gd0: float, speed: float, tyre_stiffness: float, n0: float = N
     kt = check_positive("tyre_stiffness", tyre_stiffness, "[N/m]")
     nn = check_positive("n0", n0, "[cycle/m]")
     return math.pi**2 * kt * gd * nn * nn * v
+
+
+def realised_road_bound(distance, elevation, *, speed: float, tyre_stiffness: float,
+                        band: tuple[float, float] = (0.5, 25.0)) -> float:
+    """Road bound of a realised profile's spectrum, ``pi^2 k_t V <n^2 G^_d(n)>`` over a temporal band [W].
+
+    Module docstring (derivation): the band average of the profile's w = 2-normalised Welch periodogram replaces
+    ``G_d(n0) n0^2`` of :func:`road_bound`; equal to it for a profile whose spectrum is exactly the ISO 8608 w = 2
+    line.
+
+    Parameters
+    ----------
+    distance : array_like
+        Uniformly spaced stations [m].
+    elevation : array_like
+        Elevation at the stations [m].
+    speed : float
+        Vehicle speed V [m/s].
+    tyre_stiffness : float
+        Vertical tyre stiffness k_t [N/m].
+    band : (float, float), optional
+        Temporal frequency band [Hz] over which the periodogram is averaged.
+
+    Returns
+    -------
+    float
+        Mean total dissipated power the realised spectrum supports [W].
+    """
+    v = check_positive("speed", speed, "[m/s]")
+    kt = check_positive("tyre_stiffness", tyre_stiffness, "[N/m]")
+    x = np.asarray(distance, dtype=float)
+    z = np.asarray(elevation, dtype=float)
+    f1, f2 = (check_positive("band[0]", band[0], "[Hz]"), check_positive("band[1]", band[1], "[Hz]"))
+    if not f1 < f2 or x.size < 16 or x.size != z.size:
+        raise InputError(f"need an increasing band and >= 16 stations of equal length; got band {band!r}, "
+                         f"{x.size} stations and {z.size} elevations")
+    dx = float(x[1] - x[0])
+    n1, n2 = f1 / v, f2 / v
+    nper = int(min(z.size, max(256, math.ceil(4.0 / (n1 * dx)))))  # resolution n1 / 4 at the band's low end
+    n, gd = signal.welch(z, fs=1.0 / dx, nperseg=nper, detrend="linear")  # one-sided, per cycle/m [m^3]
+    sel = (n >= n1) & (n <= min(n2, 0.5 / dx))
+    if not sel.any():
+        raise InputError(f"the profile (dx {dx:g} m, {x.size} stations) resolves no spatial frequency in "
+                         f"[{n1:.3g}, {n2:.3g}] cycle/m; use a longer or finer profile")
+    return math.pi**2 * kt * v * float(np.mean(n[sel] ** 2 * gd[sel]))
 
 
 def white_noise_bound(*, mass: float, psd: float) -> float:

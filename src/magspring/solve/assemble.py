@@ -15,6 +15,7 @@ from magspring.result import SIGNALS, EnergyLedger, SimulationResult
 from magspring.solve import kernels as K
 from magspring.solve.compiled import RawRun
 from magspring.solve.packing import PackedExcitation, PackedSystem
+from magspring.solve.uncertainty import batch_means, rms_standard_error, standard_error, stochastic_input
 
 _STATUS = {K.ST_OK: "ok", K.ST_CONTACT: "contact", K.ST_RADICAND: "radicand-negative",
            K.ST_STEP: "step-too-small", K.ST_NONFINITE: "non-finite", K.ST_MAXSTEPS: "max-steps"}
@@ -42,7 +43,7 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
         info[K.I_STATUS] = code
     status = _STATUS.get(code, "non-finite")
     t_end = float(info[K.I_T])
-    summary = summarize(system, psys, raw, settle, t_end)
+    summary = summarize(system, psys, raw, settle, t_end, stochastic=stochastic_input(pexc.kind, pexc.meta))
     ledger = ledger_from(psys, pexc, raw, t_end)
     res_rel = ledger.residual_rel
     summary.update({"status": status, "duration_s": t_end,
@@ -121,9 +122,17 @@ def _window_means(raw: RawRun, psys: PackedSystem, t_end: float) -> tuple[np.nda
     return raw.s_final - raw.s_settle, max(t_end - ts, 0.0)
 
 
-def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: float) -> dict[str, Any]:
-    """Summary metrics (units in the keys) from the accumulators and the energy integrals."""
+def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: float, *,
+              stochastic: bool = False) -> dict[str, Any]:
+    """Summary metrics (units in the keys) from the accumulators and the energy integrals.
+
+    With ``stochastic`` (random input) every time average that has one gets its batch-means standard error
+    beside it, ``<key>_se`` in the key's unit (:mod:`magspring.solve.uncertainty`: NB = 20 contiguous batches
+    of the averaging window, SE = sample std of the batch means / sqrt(NB); an RMS by the delta method on its mean
+    square). Deterministic input, or a run whose batches are not all filled (it stopped early), gets none.
+    """
     acc = raw.acc
+    bm = batch_means(raw, t_end) if stochastic else None
     n = float(raw.info[K.I_NACC])
     out: dict[str, Any] = {"samples_averaged": int(n)}
     two = psys.model == K.MODEL_2DOF
@@ -134,28 +143,45 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
         iw, im, ie, ib, it = K.S1_WIN, K.S1_EM, K.S1_EE, K.S1_EB, None
     def rate(i):
         return float(ds[i] / tw) if (i is not None and tw > 0) else None
+
+    se: dict[str, float] = {}  # standard errors, added as <key>_se where the key's value is kept
+
+    def rate_se(key, idx, scale=1.0):
+        if bm is not None:
+            se[key] = abs(scale) * standard_error(bm.rates[:, list(idx)].sum(axis=1))
+
     pe = rate(ie)
     out["mean_input_power_W"] = rate(iw)
     out["mean_electrical_power_W"] = pe
     out["mean_mechanical_power_W"] = rate(im)
+    rate_se("mean_input_power_W", [iw])
+    rate_se("mean_electrical_power_W", [ie])
+    rate_se("mean_mechanical_power_W", [im])
     diss = [rate(i) for i in (im, ie, ib, it) if i is not None]
     out["mean_dissipated_power_W"] = float(sum(diss)) if None not in diss else None
     # the same total under the name the road bound is stated for: suspension (mechanical + electrical + end stops)
     # and tyre damping; on an ISO 8608 road its mean cannot exceed metrics.bound.road_bound
     out["mean_total_dissipation_W"] = out["mean_dissipated_power_W"]
+    idiss = [i for i in (im, ie, ib, it) if i is not None]
+    rate_se("mean_dissipated_power_W", idiss)
+    rate_se("mean_total_dissipation_W", idiss)
     if it is not None:
         out["mean_tyre_dissipation_W"] = rate(it)
+        rate_se("mean_tyre_dissipation_W", [it])
     p = psys.p
     load_frac = p[K.P_RLOAD] / p[K.P_RTOT] if p[K.P_RTOT] > 0 else 1.0
     out["mean_load_power_W"] = pe * load_frac if pe is not None else None
+    rate_se("mean_load_power_W", [ie], load_frac)
     eff = getattr(system, "efficiency", None)
     if eff is not None:
         if p[K.P_RTOT] > 0:
             out["mean_recoverable_power_W"] = (out["mean_load_power_W"] * eff.mppt * eff.system
                                                if pe is not None else None)
+            rate_se("mean_recoverable_power_W", [ie], load_frac * eff.mppt * eff.system)
             out["recoverable_power_definition"] = "load power x MPPT x system efficiency (coil sets the split)"
         else:
             out["mean_recoverable_power_W"] = pe * eff.total if pe is not None else None
+            rate_se("mean_recoverable_power_W", [ie], eff.total)
             out["recoverable_power_definition"] = (
                 "electrical dissipation x matching x MPPT x system (the paper's chain, 0.5 x 0.9 x 0.25)"
             )
@@ -166,12 +192,19 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
         pk = np.maximum(np.abs(acc[3]), np.abs(acc[4]))
         def put(name, key, unit, *, signed_mean=True, with_rms=True, with_abs=True, with_peak=True):
             i = _NAMES.index(name)
+            batched = bm is not None and i in K.BATCH_IDX
             if signed_mean:
                 out[f"mean_{key}_{unit}"] = float(mean[i])
+                if batched:
+                    se[f"mean_{key}_{unit}"] = standard_error(bm.mean[:, i])
             if with_abs:
                 out[f"mean_abs_{key}_{unit}"] = float(mabs[i])
+                if batched:
+                    se[f"mean_abs_{key}_{unit}"] = standard_error(bm.mean_abs[:, i])
             if with_rms:
                 out[f"rms_{key}_{unit}"] = float(rms[i])
+                if batched:
+                    se[f"rms_{key}_{unit}"] = rms_standard_error(bm.mean_square[:, i], rms[i])
             if with_peak:
                 out[f"peak_{key}_{unit}"] = float(pk[i])
         put("relative_acceleration", "relative_acceleration", "m_s2")
@@ -198,6 +231,9 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
             out["rms_dynamic_tyre_force_N"] = float(rms[ti])
             out["static_tyre_load_N"] = float(p[K.P_KTYRE] * p[K.P_XU0])
             out["tyre_load_ratio_rms"] = float(rms[ti] / (p[K.P_KTYRE] * p[K.P_XU0]))
+            if bm is not None:
+                se["rms_dynamic_tyre_force_N"] = rms_standard_error(bm.mean_square[:, ti], rms[ti])
+                se["tyre_load_ratio_rms"] = se["rms_dynamic_tyre_force_N"] / (p[K.P_KTYRE] * p[K.P_XU0])
             out["tyre_liftoff_samples"] = int(raw.info[K.I_LIFTOFF_N])
             out["tyre_liftoff_first_s"] = float(raw.info[K.I_LIFTOFF_T]) if raw.info[K.I_LIFTOFF_T] >= 0 else None
             out["tyre_liftoff_events"] = int(raw.info[K.I_LIFTOFF_EV])
@@ -205,6 +241,8 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
         if raw.filt_ok:
             dt = float(raw.dt_out)
             out["a_w_m_s2"] = float(rms[wi])
+            if bm is not None:
+                se["a_w_m_s2"] = rms_standard_error(bm.mean_square[:, wi], rms[wi])
             out["vdv_m_s175"] = float((acc[5, wi] * dt) ** 0.25)
             out["crest_factor_weighted"] = float(pk[wi] / rms[wi]) if rms[wi] > 0 else None
         else:
@@ -213,6 +251,11 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
             out["mean_eq11_recoverable_W"] = float(mean[_NAMES.index("eq11_power")] * eff.total)
             out["mean_eq13_gap_recoverable_W"] = float(mean[_NAMES.index("eq13_power_gap")] * eff.total)
             out["mean_eq13_deviation_recoverable_W"] = float(mean[_NAMES.index("eq13_power_deviation")] * eff.total)
+            if bm is not None:
+                for key, name in (("mean_eq11_recoverable_W", "eq11_power"),
+                                  ("mean_eq13_gap_recoverable_W", "eq13_power_gap"),
+                                  ("mean_eq13_deviation_recoverable_W", "eq13_power_deviation")):
+                    se[key] = standard_error(bm.mean[:, _NAMES.index(name)]) * eff.total
     ev_t = float(raw.info[K.I_EVENT_T])
     out["contact_time_s"] = ev_t if int(raw.info[K.I_STATUS]) == K.ST_CONTACT else None
     out["contact_speed_m_per_s"] = abs(float(raw.info[K.I_EVENT_V])) if out["contact_time_s"] is not None else None
@@ -237,7 +280,16 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
         v = comfort_band(out["a_w_m_s2"])
         out["iso_comfort_band"] = v.primary
         out["iso_comfort_bands"] = list(v.labels)
+    if se:  # each error right after its value; omitted where the value is (None) or the error is not finite
+        out = {k2: v2 for k, v in out.items() for k2, v2 in _with_se(k, v, se)}
     return out
+
+
+def _with_se(key: str, value: Any, se: dict[str, float]) -> list[tuple[str, Any]]:
+    err = se.get(key)
+    if err is None or value is None or not math.isfinite(err):
+        return [(key, value)]
+    return [(key, value), (f"{key}_se", float(err))]
 
 
 def ledger_from(psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, t_end: float) -> EnergyLedger:

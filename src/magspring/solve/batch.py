@@ -163,16 +163,17 @@ def _run_chunk(prep: list[_Prepared], duration: float, rtol: float, settle: floa
     INFO = np.zeros((npts, K.I_SIZE))
     SF = np.zeros((npts, n))
     SS = np.zeros((npts, n))
+    BAT = np.zeros((npts, K.NB + 1, K.NBCOL))
     if prep[0].method == "rk4":
         K.integrate_rk4(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, float(duration), H, DECIM, float(settle), False,
-                        np.zeros(1), np.zeros((1, 1)), ACC, INFO, SF, SS, FILT, np.zeros(0, dtype=np.int64),
+                        np.zeros(1), np.zeros((1, 1)), ACC, INFO, SF, SS, BAT, FILT, np.zeros(0, dtype=np.int64),
                         K.workspace(n))
     else:
         K.integrate_dp54(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, float(duration), float(rtol), ATOL, float(max_step),
-                         DT_OUT, float(settle), False, np.zeros(1), np.zeros((1, 1)), ACC, INFO, SF, SS, FILT,
+                         DT_OUT, float(settle), False, np.zeros(1), np.zeros((1, 1)), ACC, INFO, SF, SS, BAT, FILT,
                          np.zeros(0, dtype=np.int64), int(max_steps), K.workspace(n))
     return [RawRun(np.zeros(0), np.zeros((0, 0)), ACC[k], INFO[k], SF[k], SS[k], 0.0, prep[k].dt_out,
-                   prep[k].sos is not None, np.zeros(0, dtype=np.int64)) for k in range(npts)]
+                   prep[k].sos is not None, np.zeros(0, dtype=np.int64), BAT[k]) for k in range(npts)]
 
 
 def run_batch(

@@ -45,6 +45,10 @@ class RawRun:
         Whether the ISO 2631 Wk weighting filter ran in the kernel [-].
     sel : numpy.ndarray, optional
         Observable index of each stored column [-] (default: all).
+    batches : numpy.ndarray, optional
+        Batch sums of the averaging window, shape (NB + 1, NBCOL) in the kernels' ``B_*`` layout (sample count,
+        start time [s] and state of each batch, sums of the ``BATCH_IDX`` observables), for the standard errors
+        of :mod:`magspring.solve.uncertainty` [-] (None: not recorded).
     """
 
     time: np.ndarray
@@ -57,6 +61,7 @@ class RawRun:
     dt_out: float = 0.0
     filt_ok: bool = False
     sel: np.ndarray = field(default_factory=lambda: np.arange(K.NOBS))  # observable index of each stored column
+    batches: np.ndarray | None = None  # (NB + 1, NBCOL): batch sums for the standard errors
 
 
 def _buffers(store: bool, n_out: int, n_state: int, ncols: int):
@@ -178,11 +183,11 @@ def run_dp54(sys: PackedSystem, exc: PackedExcitation, duration: float, *, rtol:
     args = (one["MODEL"], one["P"], one["TAB"], one["EX"], one["EXA"], one["EXV"], one["EXD"], one["S0"],
             float(duration), float(rtol), np.ascontiguousarray(atol, dtype=float)[None, :], float(max_step),
             np.array([float(dt_out)]), float(settle), bool(store), out_t, out_obs, one["ACC"], one["INFO"],
-            one["SF"], one["SS"], one["FILT"], sel, int(max_steps), K.workspace(sys.n))
+            one["SF"], one["SS"], one["BAT"], one["FILT"], sel, int(max_steps), K.workspace(sys.n))
     wall = _run(K.integrate_dp54, args, one["INFO"][0], duration, progress)
     k = int(one["INFO"][0][K.I_NOUT]) if store else 0
     return RawRun(*_stored(out_t, out_obs, k), one["ACC"][0], one["INFO"][0], one["SF"][0], one["SS"][0],
-                  wall, dt_out, sos is not None, sel)
+                  wall, dt_out, sos is not None, sel, one["BAT"][0])
 
 
 def _one_point(sys: PackedSystem, exc: PackedExcitation, acc, info, s_final, s_settle, sos) -> dict:
@@ -200,6 +205,7 @@ def _one_point(sys: PackedSystem, exc: PackedExcitation, acc, info, s_final, s_s
         "INFO": info[None, :].copy(),
         "SF": s_final[None, :].copy(),
         "SS": s_settle[None, :].copy(),
+        "BAT": np.zeros((1, K.NB + 1, K.NBCOL)),
         "FILT": weighting_rows(sos)[None, :, :].copy(),
     }
 
@@ -244,10 +250,10 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
     one = _one_point(sys, exc, acc, info, s_final, s_settle, sos)
     args = (one["MODEL"], one["P"], one["TAB"], one["EX"], one["EXA"], one["EXV"], one["EXD"], one["S0"],
             float(duration), np.array([float(h)]), np.array([int(decim)], dtype=np.int64), float(settle),
-            bool(store), out_t, out_obs, one["ACC"], one["INFO"], one["SF"], one["SS"], one["FILT"], sel,
+            bool(store), out_t, out_obs, one["ACC"], one["INFO"], one["SF"], one["SS"], one["BAT"], one["FILT"], sel,
             K.workspace(sys.n))
     wall = _run(K.integrate_rk4, args, one["INFO"][0], duration, progress)
     info = one["INFO"][0]
     k = int(info[K.I_NOUT]) if store else 0
     return RawRun(*_stored(out_t, out_obs, k), one["ACC"][0], info, one["SF"][0], one["SS"][0], wall,
-                  h * decim, sos is not None, sel)
+                  h * decim, sos is not None, sel, one["BAT"][0])

@@ -275,6 +275,8 @@ def run_reference(sys: PackedSystem, exc: PackedExcitation, duration: float, *, 
     acc[3] = -np.inf
     acc[4] = np.inf
     s_settle = np.zeros(sys.n)
+    bat = np.zeros((K.NB + 1, K.NBCOL))  # the compiled kernels' batch sums, by the same compiled bookkeeping
+    K.init_batches(bat, float(settle), float(duration))
     for k, tk in enumerate(sol.t):
         K.observe(sys.model, float(tk), np.ascontiguousarray(sol.y[:, k]), sys.p, sys.tab, exc.ex, exc.exa,
                   exc.exv, exc.exd, work, o)
@@ -293,6 +295,7 @@ def run_reference(sys: PackedSystem, exc: PackedExcitation, duration: float, *, 
             acc[3] = np.maximum(acc[3], o)
             acc[4] = np.minimum(acc[4], o)
             acc[5] += o**4
+            K.batch_sample(o, np.ascontiguousarray(sol.y[:, k]), bat, float(tk))
             info[K.I_NACC] += 1
             if o[K.O_RADIC] < 0:
                 info[K.I_RADNEG_N] += 1
@@ -320,4 +323,4 @@ def run_reference(sys: PackedSystem, exc: PackedExcitation, duration: float, *, 
     cols = np.arange(K.NOBS) if sel is None else np.asarray(sel, dtype=np.int64)
     rows = np.ascontiguousarray(obs[:, cols].T) if store else np.zeros((cols.size, 0))  # one row per signal
     return RawRun(sol.t.copy() if store else np.zeros(0), rows, acc, info, s_final, s_settle, wall, dt_out,
-                  sos is not None, cols)
+                  sos is not None, cols, bat)

@@ -23,7 +23,62 @@ from magspring.physics.spring import MagneticSpring
 from magspring.physics.springs import PolynomialSpring
 from magspring.solve.batch import run_batch
 
-__all__ = ["BASELINES", "baseline_suspensions", "compare", "optimum_load_resistance", "road_level"]
+__all__ = ["BASELINES", "BOUND_SIGMAS", "baseline_suspensions", "bound_verdict", "compare", "optimum_load_resistance",
+           "road_level"]
+
+BOUND_SIGMAS: float = 2.0
+"""A dissipation above the road bound by less than this many standard errors is consistent with it [-]."""
+
+_SE_COLUMNS = ("mean_load_power_W", "mean_electrical_power_W", "mean_dissipated_power_W", "mean_total_dissipation_W",
+               "a_w_m_s2", "rms_dynamic_tyre_force_N", "tyre_load_ratio_rms")
+
+
+def bound_verdict(dissipated: float | None, se: float | None, bound: float, *, sigmas: float = BOUND_SIGMAS) -> str:
+    """Whether a mean dissipation [W] is below the road bound [W] within its statistical error.
+
+    Parameters
+    ----------
+    dissipated : float or None
+        Mean total dissipation [W].
+    se : float or None
+        Its batch-means standard error [W] (None: a deterministic run, judged as it stands).
+    bound : float
+        Road bound [W].
+    sigmas : float, optional
+        Allowance in standard errors [-] (two: a one-sided test at about 2 %).
+
+    Returns
+    -------
+    str
+        "below the bound", "consistent with the bound (within k SE)", "above the bound" or "-" (no value).
+
+    Examples
+    --------
+    >>> bound_verdict(186.2, 2.5, 182.5)
+    'consistent with the bound (within 2 SE)'
+    """
+    if dissipated is None or not math.isfinite(float(dissipated)):
+        return "-"
+    if dissipated <= bound:
+        return "below the bound"
+    if se is not None and math.isfinite(float(se)) and dissipated - bound < sigmas * float(se):
+        return f"consistent with the bound (within {sigmas:g} SE)"
+    return "above the bound"
+
+
+def _bound_notes(road) -> list[str]:
+    """What the bound and the standard errors mean on this road (IRI-conditioned: approximate; deterministic
+    amplitudes: conservative errors)."""
+    meta = getattr(road, "meta", {}) or {}
+    notes = []
+    if "segment_iri_m_per_km" in meta or "iri_gd_constant" in meta:
+        notes.append("IRI-conditioned road: its level varies by segment, so the bound from one Gd(n0) is "
+                     "approximate; see road_bound_realised_W (the bound of the realised spectrum)")
+    if meta.get("method") == "random_phase":
+        notes.append("road synthesised with fixed amplitudes and random phases (ISO 8608 deterministic-amplitude "
+                     "synthesis): its time averages vary far less between seeds than a Gaussian road's, so the "
+                     "batch-means standard errors are conservative")
+    return notes
 
 BASELINES: tuple[str, ...] = ("linear", "air", "duffing")
 """Conventional suspensions for comparison: linear coil spring, second-order air spring, Duffing spring."""
@@ -200,7 +255,12 @@ def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str | No
     pandas.DataFrame
         Rows: suspensions; columns: harvested (load), electrical and total dissipated power [W], the road bound [W]
         and the harvested share of it, ISO a_w [m/s^2] and band, the paper's band, max travel [m], tyre-load RMS
-        [N] and ratio to static, lift-off samples, end-stop and contact events, ledger residual.
+        [N] and ratio to static, lift-off samples, end-stop and contact events, ledger residual. Beside each
+        mean, ``<column>_se``: its batch-means standard error (:mod:`magspring.solve.uncertainty`; NaN where
+        none applies), and ``bound_verdict`` (:func:`bound_verdict`: the dissipation against the bound within
+        :data:`BOUND_SIGMAS` standard errors). ``attrs["bound_notes"]`` says when the bound is approximate or the
+        errors conservative; ``attrs["road_bound_realised_W"]`` is the bound of the realised road spectrum
+        (:func:`magspring.metrics.bound.realised_road_bound`) when the road is a profile.
     """
     if not isinstance(car, QuarterCar):
         raise InputError(f"car must be a QuarterCar, got {type(car).__name__}")
@@ -213,6 +273,7 @@ def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str | No
     for name, c, r in zip(cars, cars.values(), res, strict=True):
         s = r.summary
         load = s.get("mean_load_power_W")
+        ses = {f"{k}_se": s.get(f"{k}_se", math.nan) for k in _SE_COLUMNS}
         rows.append({
             "suspension": name,
             "spring": c.describe()["suspension"],
@@ -235,14 +296,33 @@ def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str | No
             "bump_stop_first_s": s.get("bump_stop_first_s"),
             "contact_time_s": s.get("contact_time_s"),
             "ledger_residual_rel": s.get("ledger_residual_rel"),
+            **ses,
+            "harvested_share_of_bound_se": ses["mean_load_power_W_se"] / bound,
+            "bound_verdict": bound_verdict(s.get("mean_total_dissipation_W"), s.get("mean_total_dissipation_W_se"),
+                                           bound),
         })
     df = pd.DataFrame(rows).set_index("suspension")
     df.attrs.update({"speed_m_per_s": v, "duration_s": dur, "settle_s": min(settle, 0.5 * dur), "gd0_m3": level,
                      "gd0_source": level_src,
                      "road": exc.name, "tyre_stiffness_N_per_m": car.tyre_stiffness,
                      "road_bound_W": bound,
-                     "bound": "pi^2 k_t Gd(n0) n0^2 V (Zuo & Zhang 2013; ISO 8608 one-sided convention)"})
+                     "bound": "pi^2 k_t Gd(n0) n0^2 V (Zuo & Zhang 2013; ISO 8608 one-sided convention)",
+                     "bound_sigmas": BOUND_SIGMAS, "bound_notes": _bound_notes(road),
+                     "standard_error": "batch means, 20 contiguous batches of the averaging window "
+                                       "(magspring.solve.uncertainty)"})
+    realised = _realised_bound(road, v, car)
+    if realised is not None:
+        df.attrs["road_bound_realised_W"] = realised
     return df
+
+
+def _realised_bound(road, v: float, car: QuarterCar) -> float | None:
+    from magspring.excitation.roads import RoadProfile
+    from magspring.metrics.bound import realised_road_bound
+
+    if not isinstance(road, RoadProfile):
+        return None
+    return realised_road_bound(road.distance, road.elevation, speed=v, tyre_stiffness=car.tyre_stiffness)
 
 
 def optimum_load_resistance(car: QuarterCar, road, *, speed: float | None = None, unit: str | None = None,

@@ -59,6 +59,12 @@ from magspring.solve.kernels.integrators import (
 )
 from magspring.solve.kernels.layout import (
     ACC_IDX,
+    B_N,
+    B_S,
+    B_SMAX,
+    B_SUM,
+    B_T,
+    BATCH_IDX,
     DAMP_CONSTANT,
     DAMP_EQ9,
     I_BUMP_EV,
@@ -90,6 +96,8 @@ from magspring.solve.kernels.layout import (
     MODEL_1DOF,
     MODEL_2DOF,
     NACC,
+    NB,
+    NBCOL,
     NOBS,
     O_ABASE,
     O_ABODY,
@@ -188,7 +196,7 @@ from magspring.solve.kernels.layout import (
     X_T0,
 )
 from magspring.solve.kernels.observe import observe, stored_energy, tyre_elastic_energy
-from magspring.solve.kernels.output import init_accumulators
+from magspring.solve.kernels.output import batch_sample, init_accumulators, init_batches
 from magspring.solve.kernels.rhs import rhs, rhs_hot
 
 _HERE = Path(__file__).resolve().parent

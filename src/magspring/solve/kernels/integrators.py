@@ -50,7 +50,15 @@ from magspring.solve.kernels.layout import (
     ST_RADICAND,
     ST_STEP,
 )
-from magspring.solve.kernels.output import _bump_check, _check_finite, _event_value, _record, _relvel, init_accumulators
+from magspring.solve.kernels.output import (
+    _bump_check,
+    _check_finite,
+    _event_value,
+    _record,
+    _relvel,
+    init_accumulators,
+    init_batches,
+)
 from magspring.solve.kernels.rhs import rhs, rhs_hot
 
 # Dormand-Prince 5(4) tableau, as in scipy.integrate._ivp.rk.RK45
@@ -93,7 +101,7 @@ def _rms_norm(x, n):
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_step, dt_out, settle,
-                store, out_t, out_obs, acc, info, s_final, s_settle, filt, sel, max_steps, ws):
+                store, out_t, out_obs, acc, info, s_final, s_settle, bat, filt, sel, max_steps, ws):
     """Adaptive Dormand-Prince 5(4), a step-for-step clone of scipy's RK45 (module docstring).
 
     Outputs are the observables on the grid ``k * dt_out`` (dense output), accumulated (and stored if
@@ -102,6 +110,7 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     """
     n = s0.size
     init_accumulators(acc, info)
+    init_batches(bat, settle, t_end)
     y = ws[0, :n]
     f = ws[1, :n]
     work = ws[2, :n]
@@ -151,7 +160,7 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     kout = 0
     n_out_max = out_t.size if store else 0
     _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, kout,
-            s_settle, filt, sel)
+            s_settle, bat, filt, sel)
     kout += 1
     status = ST_OK
     rule_stop = int(p[P_DLAW]) == DAMP_EQ9 and int(p[P_RULE]) == RULE_STOP
@@ -288,7 +297,7 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
                 theta = 1.0
             _dense(y, Q, h, theta, ytmp)
             _record(model, tk, ytmp, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs,
-                    info, kout, s_settle, filt, sel)
+                    info, kout, s_settle, bat, filt, sel)
             kout += 1
         if ev_kind >= 0:
             _dense(y, Q, h, ev_theta, ytmp)
@@ -353,7 +362,7 @@ def local_omega(model, s, p, tab):
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, store, out_t, out_obs, acc,
-               info, s_final, s_settle, filt, sel, ws):
+               info, s_final, s_settle, bat, filt, sel, ws):
     """Classic fixed-step RK4 with step ``h`` [s]; observables every ``decim`` steps.
 
     Contact and the Eq. 9 stop rule are checked at every step; the crossing time is located on the cubic Hermite
@@ -362,6 +371,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     """
     n = s0.size
     init_accumulators(acc, info)
+    init_batches(bat, settle, t_end)
     y = ws[0, :n]
     k1 = ws[1, :n]
     k2 = ws[2, :n]
@@ -379,7 +389,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     kout = 0
     n_out_max = out_t.size if store else 0
     _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, kout,
-            s_settle, filt, sel)
+            s_settle, bat, filt, sel)
     kout += 1
     status = ST_OK
     rule_stop = int(p[P_DLAW]) == DAMP_EQ9 and int(p[P_RULE]) == RULE_STOP
@@ -502,7 +512,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
         if step < nfull and (step + 1) % decim == 0:
             if not store or kout < n_out_max:
                 _record(model, t, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs,
-                        info, kout, s_settle, filt, sel)
+                        info, kout, s_settle, bat, filt, sel)
                 kout += 1
     info[I_STATUS] = status
     info[I_T] = t

@@ -147,3 +147,18 @@ NACC = 6  # accumulator rows: sum, sum of squares, sum of |.|, max, min, sum of 
 # observables whose statistics the kernels accumulate (the summary uses only these; the others stay at 0/+-inf)
 ACC_IDX = np.array([O_GAP, O_VREL, O_AREL, O_ABASE, O_ABODY, O_EXC, O_PELEC, O_PMECH, O_PEQ11, O_PEQ13G, O_PEQ13D,
                     O_PIN, O_PLOAD, O_TYRE, O_AW], dtype=np.int64)
+
+# batch means (the standard error of every time average; magspring.solve.uncertainty): the averaging window
+# [settle, t_end] is cut into NB contiguous batches of equal length; per batch the kernels keep the sample count,
+# the time and state at its first output sample (the energy integrals differenced between batch starts give each
+# batch's mean powers) and the sum, sum of squares and sum of |.| of the observables in BATCH_IDX.
+# Array BAT, shape (NB + 1, NBCOL): rows 0..NB-1 the batches, row NB the header [settle, NB / window, batch].
+NB = 20
+B_N = 0  # samples in the batch
+B_T = 1  # time of its first sample [s] (-1: none yet)
+B_S = 2  # state at its first sample (B_SMAX columns; the 2-DOF state has 10 components)
+B_SMAX = 10
+B_SUM = B_S + B_SMAX  # then 3 columns per BATCH_IDX entry: sum, sum of squares, sum of |.|
+BATCH_IDX = np.array([O_GAP, O_VREL, O_AREL, O_ABASE, O_ABODY, O_PEQ11, O_PEQ13G, O_PEQ13D, O_TYRE, O_AW],
+                     dtype=np.int64)
+NBCOL = B_SUM + 3 * BATCH_IDX.size

@@ -11,6 +11,12 @@ from numba import njit
 from magspring.solve.kernels.forces import spring_force
 from magspring.solve.kernels.layout import (
     ACC_IDX,
+    B_N,
+    B_S,
+    B_SMAX,
+    B_SUM,
+    B_T,
+    BATCH_IDX,
     I_BUMP_EV,
     I_BUMP_N,
     I_BUMP_T,
@@ -92,6 +98,48 @@ def _accumulate(obs, acc, t, settle):
 
 
 @njit(cache=True, nogil=True, _nrt=False)
+def batch_sample(obs, s, bat, t):
+    """Add one averaged output sample (t >= settle) to its batch (layout ``B_*``): O(1), the batch from t.
+
+    The first sample of a batch stores the time and the state (whose energy integrals, differenced between batch
+    starts, give the batch's mean powers); every sample adds to the sums of the observables in ``BATCH_IDX``.
+    """
+    nb = bat.shape[0] - 1
+    b = int((t - bat[nb, 0]) * bat[nb, 1])
+    if b >= nb:
+        b = nb - 1
+    if b < 0:
+        b = 0
+    if b != int(bat[nb, 2]):
+        bat[nb, 2] = b
+        bat[b, B_T] = t
+        for j in range(min(s.size, B_SMAX)):
+            bat[b, B_S + j] = s[j]
+    bat[b, B_N] += 1.0
+    for jj in range(BATCH_IDX.size):
+        o = obs[BATCH_IDX[jj]]
+        c = B_SUM + 3 * jj
+        bat[b, c] += o
+        bat[b, c + 1] += o * o
+        bat[b, c + 2] += abs(o)
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def init_batches(bat, settle, t_end):
+    """Clear the batch array ``bat`` (shape (NB + 1, NBCOL)) for the window [settle [s], t_end [s]]."""
+    nb = bat.shape[0] - 1
+    for b in range(bat.shape[0]):
+        for c in range(bat.shape[1]):
+            bat[b, c] = 0.0
+    for b in range(nb):
+        bat[b, B_T] = -1.0
+    w = t_end - settle
+    bat[nb, 0] = settle
+    bat[nb, 1] = nb / w if w > 0.0 else 0.0
+    bat[nb, 2] = -1.0
+
+
+@njit(cache=True, nogil=True, _nrt=False)
 def _weight(x, filt):
     """One sample through the weighting filter: rows [b0, b1, b2, a0, a1, a2, z0, z1] (DF-II transposed)."""
     for j in range(filt.shape[0]):
@@ -104,7 +152,7 @@ def _weight(x, filt):
 
 @njit(cache=True, nogil=True, _nrt=False)
 def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, k,
-            s_settle, filt, sel):
+            s_settle, bat, filt, sel):
     observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
     obs[O_AW] = _weight(obs[O_ABODY], filt) if filt.shape[0] > 0 else 0.0
     if info[I_SETTLE_T] < 0.0 and t >= settle:
@@ -130,6 +178,8 @@ def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, stor
                 info[I_BUMP_EV] += 1
         info[I_FLAGS] = flags
     info[I_NACC] += _accumulate(obs, acc, t, settle)
+    if t >= settle:
+        batch_sample(obs, s, bat, t)
     if store:
         out_t[k] = t
         for j in range(sel.size):

@@ -53,7 +53,12 @@ def _assemble(spec: SweepSpec, records: Mapping[int, Mapping[str, Any]], units: 
     data_vars: dict[str, Any] = {}
     for m in fl:
         u, ln = units[m]
-        data_vars[m] = (dims, F[m].reshape(shape), {"units": u, "long_name": ln})
+        va = {"units": u, "long_name": ln}
+        if m.endswith("_se"):
+            va["note"] = ("batch-means standard error (magspring.solve.uncertainty: 20 contiguous batches of the "
+                          "averaging window); NaN where the point has none (deterministic input such as a sine, "
+                          "or a run that stopped early)")
+        data_vars[m] = (dims, F[m].reshape(shape), va)
     for m in st:
         data_vars[m] = (dims, S[m].astype(str).reshape(shape), {"long_name": units[m][1]})
     coords: dict[str, Any] = {}

@@ -5,7 +5,8 @@ from __future__ import annotations
 from magspring.errors import ConfigError
 from magspring.io.schema import suggest
 
-__all__ = ["DEFAULT_METRICS", "DERIVED_METRICS", "METRICS", "QUARTER_CAR_METRICS", "STRING_METRICS", "SWEEP_STATUSES"]
+__all__ = ["DEFAULT_METRICS", "DERIVED_METRICS", "METRICS", "QUARTER_CAR_METRICS", "SE_METRICS", "STRING_METRICS",
+           "SWEEP_STATUSES"]
 
 SWEEP_STATUSES: dict[str, str] = {
     "invalid-input": "the point's parameters could not be built into a system/excitation (message says why)",
@@ -78,16 +79,37 @@ def _metric_catalogue() -> dict[str, tuple[str, str]]:
     return cat
 
 
+def _se_metrics(cat: dict[str, tuple[str, str]]) -> tuple[str, ...]:
+    """The time averages the engine gives a batch-means standard error (magspring.solve.assemble.summarize)."""
+    out = [f"mean_{k}_power_W" for k in ("input", "electrical", "mechanical", "dissipated", "load", "recoverable")]
+    out += ["mean_total_dissipation_W", "mean_tyre_dissipation_W", "a_w_m_s2", "rms_dynamic_tyre_force_N",
+            "tyre_load_ratio_rms", "mean_eq11_recoverable_W", "mean_eq13_gap_recoverable_W",
+            "mean_eq13_deviation_recoverable_W"]
+    for sig in ("relative_acceleration_m_s2", "body_acceleration_m_s2", "base_acceleration_m_s2", "eq11_power_W"):
+        out += [f"mean_{sig}", f"mean_abs_{sig}", f"rms_{sig}"]
+    out += ["mean_abs_relative_velocity_m_s", "rms_relative_velocity_m_s"]
+    for which in ("gap", "deviation"):
+        out += [f"mean_eq13_power_{which}_W", f"rms_eq13_power_{which}_W"]
+    return tuple(dict.fromkeys(k for k in out if k in cat))
+
+
 METRICS: dict[str, tuple[str, str]] = _metric_catalogue()
+SE_METRICS: tuple[str, ...] = _se_metrics(METRICS)
+"""Metrics with a batch-means standard error (random input): a sweep that keeps one also keeps ``<name>_se``."""
+METRICS.update({f"{m}_se": (METRICS[m][0], f"batch-means standard error of the {METRICS[m][1]} (NaN where the "
+                                           f"point has none: deterministic input or a run that stopped early)")
+                for m in SE_METRICS})
 """Summary keys a sweep can keep -> (units, description). Quarter-car-only keys are listed in
-:data:`QUARTER_CAR_METRICS`; the string-valued ones in :data:`STRING_METRICS`."""
+:data:`QUARTER_CAR_METRICS`; the string-valued ones in :data:`STRING_METRICS`; ``<name>_se`` is the standard error
+of a metric in :data:`SE_METRICS`."""
 
 STRING_METRICS: tuple[str, ...] = ("contact_side", "paper_comfort_band", "iso_comfort_band", "near_contact_side")
 """Metrics stored as strings (empty where the summary has None)."""
 
 QUARTER_CAR_METRICS: tuple[str, ...] = ("mean_tyre_dissipation_W", "rms_dynamic_tyre_force_N", "static_tyre_load_N",
                                         "tyre_load_ratio_rms", "tyre_liftoff_samples", "tyre_liftoff_first_s",
-                                        "tyre_liftoff_events")
+                                        "tyre_liftoff_events", "mean_tyre_dissipation_W_se",
+                                        "rms_dynamic_tyre_force_N_se", "tyre_load_ratio_rms_se")
 """Metrics only the quarter car has."""
 
 DERIVED_METRICS: dict[str, tuple[str, str]] = {
@@ -108,11 +130,21 @@ _ALWAYS = {"status": ("", "run status (ok, contact, radicand-negative, ..., inva
            "message": ("", "what happened at a point that is not ok (empty when ok)")}
 
 
+def _with_se(metrics: tuple[str, ...]) -> tuple[str, ...]:
+    """The metrics, each one in :data:`SE_METRICS` followed by its standard error ``<name>_se``."""
+    out: list[str] = []
+    for m in metrics:
+        out.append(m)
+        if m in SE_METRICS and f"{m}_se" not in metrics:
+            out.append(f"{m}_se")
+    return tuple(out)
+
+
 def _check_metrics(metrics: tuple[str, ...] | None, sys_kind: str) -> tuple[str, ...]:
     two = sys_kind == "quarter-car"
     if metrics is None:
         base = DEFAULT_METRICS + (("rms_dynamic_tyre_force_N", "tyre_load_ratio_rms") if two else ())
-        return tuple(base)
+        return _with_se(tuple(base))
     if not metrics:
         raise ConfigError("[study] metrics is empty; list the summary keys to keep (or remove it for the defaults)")
     valid = [m for m in METRICS if two or m not in QUARTER_CAR_METRICS] + (list(DERIVED_METRICS) if two else [])
@@ -131,4 +163,4 @@ def _check_metrics(metrics: tuple[str, ...] | None, sys_kind: str) -> tuple[str,
         if m in out:
             raise ConfigError(f"metric {m!r} is listed twice in [study] metrics")
         out.append(m)
-    return tuple(out)
+    return _with_se(tuple(out))
