@@ -86,7 +86,7 @@ def _sig_feature(table, speed: float, duration: float | None, ctx: dict, *, ampl
     return SampledSignal(dt=1.0 / fs, displacement=amp * c, velocity=-amp * w * s, acceleration=-amp * w * w * c,
                          name=f"feature sine, A = IRI x {length:.4g} m",
                          meta={"reading": "feature-sine" if amplitude == "slope" else "feature-sine-segment",
-                               "frequency_Hz": f, "amplitude_length_m": length})
+                               "frequency_Hz": f, "amplitude_length_m": length, "deterministic": True})
 
 
 def _sig_profile(table, speed: float, duration: float | None, ctx: dict):

@@ -76,6 +76,25 @@ def _var(data, dims, units: str, long_name: str):
     return (dims, np.asarray(data), {"units": units, "long_name": long_name})
 
 
+SE_ESTIMATOR = ("non-overlapping batch means (magspring.solve.uncertainty; Law & Kelton ch. 9): the averaging "
+                "window cut into 20 contiguous batches, SE = sample std of the batch means / sqrt(20); an RMS by the "
+                "delta method on its mean square; a fixed factor times a mean (the 0.1125 chain) scales its SE")
+
+
+def _se(summary: dict, key: str, scale: float = 1.0) -> float:
+    """The batch-means standard error ``summary[key + "_se"]`` times ``scale`` (NaN when the run has none)."""
+    v = summary.get(f"{key}_se")
+    return math.nan if v is None else abs(scale) * float(v)
+
+
+def _se_var(data, dims, units: str, long_name: str, missing: str):
+    """A ``<name>_se`` companion variable: the batch-means standard error of ``long_name``, NaN where
+    ``missing`` says why."""
+    return (dims, np.asarray(data, dtype=float),
+            {"units": units, "long_name": f"{long_name}: batch-means standard error", "estimator": SE_ESTIMATOR,
+             "missing": missing})
+
+
 def _paper_choices(model: PaperModel, physical: str = "1dof") -> dict[str, Any]:
     """The interpretation choices every paper study shares: the magnets and mass (the paper does not size them),
     the damping, the average and the power definitions, and the physical model beside it (``"1dof"`` or

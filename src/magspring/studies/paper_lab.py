@@ -23,10 +23,13 @@ from magspring.solve.api import simulate
 from magspring.solve.batch import run_batch
 from magspring.studies.paper_common import (
     CHAIN,
+    SE_ESTIMATOR,
     _attrs,
     _num,
     _paper_choices,
     _paper_power,
+    _se,
+    _se_var,
     _var,
     paper_model,
     physical_model,
@@ -217,7 +220,9 @@ def fig7_white_noise(*, duration: float = 500.0, seed: int = 1, zoom: tuple[floa
     xarray.Dataset
         Zoom traces over ``model`` x ``time``; envelopes over ``model`` x ``time_bin``; per-model
         ``mean_recoverable_power``, ``peak_recoverable_power``, ``mean_electrical_power``,
-        ``peak_electrical_power`` [W]; attr ``white_noise_bound_W`` (m G / 4).
+        ``peak_electrical_power`` [W]; attr ``white_noise_bound_W`` (m G / 4). The means carry batch-means
+        standard errors ``<name>_se`` [W] (the noise is Gaussian: the estimator's own case); the paper model's
+        ``mean_recoverable_power_se`` is NaN (Eq. 11 takes the base velocity, a random walk: not stationary).
     """
     dur = check_positive("duration", duration, "[s]")
     z0, z1 = float(zoom[0]), float(zoom[1])
@@ -259,6 +264,20 @@ def fig7_white_noise(*, duration: float = 500.0, seed: int = 1, zoom: tuple[floa
                                          ("model",), "W", "peak electrical dissipation")
     data["mean_dissipated_power"] = _var([_num(r.summary.get("mean_dissipated_power_W")) for r in runs.values()],
                                          ("model",), "W", "mean total dissipation")
+    # batch-means standard errors (the summaries' window is the whole record, as the means above); the paper
+    # model's 0.1125 |Eq. 11| has none: Eq. 11 takes the base velocity, the integral of the noise (a random walk),
+    # so its record mean grows with the record length (sqrt(T)) instead of settling, and batch means do not apply
+    missing = "NaN where the run has no standard error: it stopped early, or its value is NaN"
+    data["mean_recoverable_power_se"] = _se_var(
+        [math.nan, _se(runs["physical"].summary, "mean_electrical_power_W", CHAIN)], ("model",), "W",
+        "average recoverable power",
+        missing + "; the paper model has none: Eq. 11 uses the base velocity, a random walk under white noise, so "
+                  "its mean |Eq. 11| is not stationary (it grows with the record length) and batch means do not "
+                  "apply")
+    data["mean_electrical_power_se"] = _se_var([_se(r.summary, "mean_electrical_power_W") for r in runs.values()],
+                                               ("model",), "W", "mean electrical dissipation", missing)
+    data["mean_dissipated_power_se"] = _se_var([_se(r.summary, "mean_dissipated_power_W") for r in runs.values()],
+                                               ("model",), "W", "mean total dissipation", missing)
     g0 = 9.8e-4 * G * G
     tb = 0.5 * (t[edges[:-1]] + t[np.minimum(edges[1:], t.size - 1)])
     return xr.Dataset(
@@ -270,5 +289,9 @@ def fig7_white_noise(*, duration: float = 500.0, seed: int = 1, zoom: tuple[floa
                       "noise": "one-sided PSD 9.8e-4 g^2/Hz = 0.0943 (m/s^2)^2/Hz over 0-2 kHz, sampled at 5 kHz",
                       "base_velocity_for_eq11": "cumulative trapezoidal integral of the noise (a random walk)"},
                      white_noise_bound_W=white_noise_bound(mass=400.0, psd=g0), zoom_s=[z0, z1],
-                     psd_g2_per_Hz=9.8e-4, psd_m2_s4_per_Hz=g0, band_Hz=2000.0, duration_s=dur, seed=seed),
+                     psd_g2_per_Hz=9.8e-4, psd_m2_s4_per_Hz=g0, band_Hz=2000.0, duration_s=dur, seed=seed,
+                     standard_error=SE_ESTIMATOR, standard_error_conservative=0,
+                     standard_error_input="Gaussian white noise (independent normal samples, band-limited by FFT): "
+                                          "the estimator's own case, neither conservative nor optimistic; the peaks "
+                                          "have no standard error"),
     )

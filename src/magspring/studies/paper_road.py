@@ -18,10 +18,13 @@ from magspring.solve.api import simulate
 from magspring.solve.batch import run_batch
 from magspring.studies.paper_common import (
     CHAIN,
+    SE_ESTIMATOR,
     _attrs,
     _num,
     _paper_choices,
     _paper_power,
+    _se,
+    _se_var,
     _var,
     paper_model,
     quarter_car,
@@ -150,6 +153,22 @@ def _road_runs(speed_kmh: float, *, length: float | None, store: bool, masses=No
                           "physical": simulate(quarter_car(), exc, dur, **kw)}
 
 
+_SE_MISSING = ("NaN where the run has no standard error: it stopped early (see the status) or its value is NaN")
+
+
+def _road_se_attrs() -> dict[str, Any]:
+    """What the standard errors of a road-driven study mean (its road: :func:`magspring.roads.profile_from_iri`)."""
+    return {"standard_error": SE_ESTIMATOR,
+            "standard_error_conservative": 1,
+            "standard_error_road": (
+                "the road is magspring.roads.profile_from_iri: ISO 8608 random-phase synthesis (fixed amplitudes "
+                "sqrt(2 Gd dn), independent uniform phases), its slope scaled per segment so that every segment's "
+                "IRI matches the table; such a road's time averages vary far less between seeds than a Gaussian "
+                "road's, and the batch means also see the table's IRI varying along the road (the same for every "
+                "seed), so the batch-means SE is conservative here: an upper estimate of the seed-to-seed spread, "
+                "not the spread itself")}
+
+
 def fig10_road_response(*, speed: float = 50.0, length: float | None = None, zoom: float = 2.0) -> xr.Dataset:
     """Figs. 10-11: time response on the road at 50 km/h (full record and a zoom on the roughest segment).
 
@@ -166,7 +185,8 @@ def fig10_road_response(*, speed: float = 50.0, length: float | None = None, zoo
     -------
     xarray.Dataset
         Over ``model`` x ``time``: ``excitation`` (base acceleration) [m/s^2], ``relative_acceleration``,
-        ``body_acceleration`` [m/s^2], ``power`` [W] (paper: 0.1125 ``|Eq. 11|``; physical: load power); summary attrs.
+        ``body_acceleration`` [m/s^2], ``power`` [W] (paper: 0.1125 ``|Eq. 11|``; physical: load power); summary attrs,
+        each time average with its batch-means standard error ``<key>_se`` (same unit; NaN if the run has none).
     """
     rd, _exc, _dur, runs = _road_runs(speed, length=length, store=True)
     n = min(r.time.size for r in runs.values())
@@ -189,6 +209,17 @@ def fig10_road_response(*, speed: float = 50.0, length: float | None = None, zoo
              "physical_mean_dissipated_power_W": _num(qs.get("mean_dissipated_power_W")),
              "road_bound_W": road_bound(gd0=rd.gd_mean, speed=speed / 3.6, tyre_stiffness=quarter_car().tyre_stiffness),
              "propulsion_power_W": propulsion_power(speed / 3.6)}
+    # batch-means standard errors of the time averages above, "<key>_se" in the key's unit (NaN: the run has none);
+    # peaks have none
+    se = {"paper_mean_abs_relative_acceleration_m_s2": _se(ps, "mean_abs_relative_acceleration_m_s2"),
+          "paper_mean_recoverable_power_W": _se(ps, "mean_abs_eq11_power_W", CHAIN),
+          "physical_a_w_m_s2": _se(qs, "a_w_m_s2"),
+          "physical_mean_abs_relative_acceleration_m_s2": _se(qs, "mean_abs_relative_acceleration_m_s2"),
+          "physical_mean_load_power_W": _se(qs, "mean_load_power_W"),
+          "physical_mean_dissipated_power_W": _se(qs, "mean_dissipated_power_W")}
+    attrs.update({f"{k}_se": v for k, v in se.items()})
+    attrs.update(_road_se_attrs())
+    attrs["standard_error_missing"] = _SE_MISSING + "; the peaks and the bounds have none"
     return xr.Dataset(
         {"excitation": _var(np.vstack([r["excitation"][:n] for r in runs.values()]), ("model", "time"), "m/s^2",
                             "excitation: base acceleration (paper model) / road acceleration (quarter car)"),
@@ -224,7 +255,9 @@ def table3_speed_sweep(*, speeds=TABLE3_SPEEDS, length: float | None = None, wor
         the physical quarter car ``physical_a_w``, ``physical_accel`` (mean ``|y''|``) [m/s^2],
         ``physical_power`` (load) and
 
-        ``physical_dissipated`` [W]; ``road_bound`` and ``propulsion_power`` [W].
+        ``physical_dissipated`` [W]; ``road_bound`` and ``propulsion_power`` [W]. Every model mean ``x`` has a
+        companion ``x_se``, its batch-means standard error in the same unit (NaN where the run has none; attrs
+        ``standard_error*`` say what it means on this road: conservative).
     """
     from magspring.studies.forensics import PAPER_TABLE3
 
@@ -238,6 +271,7 @@ def table3_speed_sweep(*, speeds=TABLE3_SPEEDS, length: float | None = None, wor
         durs.append(exc.duration)
     # the road is driven once at every speed: durations differ, so each speed is its own batch of two
     out = {k: np.full(sp.size, np.nan) for k in ("pa", "pp", "qa", "qacc", "qp", "qd", "pl", "ql")}
+    se = {k: np.full(sp.size, np.nan) for k in ("pa", "pp", "qa", "qacc", "qp", "qd")}
     status = {"paper": [], "physical": []}
     for i, (pair, dur) in enumerate(zip(pts, durs, strict=True)):
         r_p, r_q = run_batch(list(pair), dur, settle=min(2.0, 0.1 * dur), workers=workers)
@@ -249,6 +283,12 @@ def table3_speed_sweep(*, speeds=TABLE3_SPEEDS, length: float | None = None, wor
         out["qd"][i] = _num(r_q.summary.get("mean_dissipated_power_W"))
         out["pl"][i] = _num(r_p.summary.get("ledger_residual_rel"))
         out["ql"][i] = _num(r_q.summary.get("ledger_residual_rel"))
+        se["pa"][i] = _se(r_p.summary, "mean_abs_relative_acceleration_m_s2")
+        se["pp"][i] = _se(r_p.summary, "mean_abs_eq11_power_W", CHAIN)
+        se["qa"][i] = _se(r_q.summary, "a_w_m_s2")
+        se["qacc"][i] = _se(r_q.summary, "mean_abs_relative_acceleration_m_s2")
+        se["qp"][i] = _se(r_q.summary, "mean_load_power_W")
+        se["qd"][i] = _se(r_q.summary, "mean_dissipated_power_W")
         status["paper"].append(r_p.status)
         status["physical"].append(r_q.status)
     paper_a = np.array([PAPER_TABLE3[int(v)][0] if int(v) in PAPER_TABLE3 else np.nan for v in sp])
@@ -265,6 +305,13 @@ def table3_speed_sweep(*, speeds=TABLE3_SPEEDS, length: float | None = None, wor
          "physical_accel": _var(out["qacc"], dims, "m/s^2", "quarter car: mean |y''| of the suspension"),
          "physical_power": _var(out["qp"], dims, "W", "quarter car: mean load power"),
          "physical_dissipated": _var(out["qd"], dims, "W", "quarter car: mean total dissipation"),
+         "paper_model_accel_se": _se_var(se["pa"], dims, "m/s^2", "paper model: mean |y''|", _SE_MISSING),
+         "paper_model_power_se": _se_var(se["pp"], dims, "W", "paper model: 0.1125 x mean |Eq. 11|", _SE_MISSING),
+         "physical_a_w_se": _se_var(se["qa"], dims, "m/s^2", "quarter car: ISO 2631-1 a_w of the body", _SE_MISSING),
+         "physical_accel_se": _se_var(se["qacc"], dims, "m/s^2", "quarter car: mean |y''| of the suspension",
+                                      _SE_MISSING),
+         "physical_power_se": _se_var(se["qp"], dims, "W", "quarter car: mean load power", _SE_MISSING),
+         "physical_dissipated_se": _se_var(se["qd"], dims, "W", "quarter car: mean total dissipation", _SE_MISSING),
          "paper_model_ledger_residual": _var(out["pl"], dims, "-", "paper model: relative energy-ledger residual"),
          "physical_ledger_residual": _var(out["ql"], dims, "-", "quarter car: relative energy-ledger residual"),
          "road_bound": _var(bound, dims, "W", "road bound pi^2 k_t Gd n0^2 V"),
@@ -274,8 +321,11 @@ def table3_speed_sweep(*, speeds=TABLE3_SPEEDS, length: float | None = None, wor
         coords={"speed": ("speed", sp, {"units": "km/h"})},
         attrs=_attrs("table3", "Speed sweep on the road (Table 3, Fig. 12)", "Table 3 and Fig. 12, section 3.3",
                      {**_paper_choices(paper_model(), "quarter-car"), **_road_choices(rd),
-                      "physical_power": "load power i^2 R_L of the medium-car coil"}),
+                      "physical_power": "load power i^2 R_L of the medium-car coil"}, **_road_se_attrs()),
     )
+
+
+_SE_MISSING_MASS = _SE_MISSING + ", or the magnets cannot carry the mass (no run)"
 
 
 def fig13_mass_sweep(*, masses=(100.0, 200.0, 400.0, 800.0, 1200.0, 1600.0, 2000.0), speeds=(50.0, 100.0),
@@ -297,13 +347,14 @@ def fig13_mass_sweep(*, masses=(100.0, 200.0, 400.0, 800.0, 1200.0, 1600.0, 2000
     -------
     xarray.Dataset
         Over ``speed`` x ``mass``: ``paper_model_accel``, ``paper_model_power``, ``physical_a_w``,
-        ``physical_power``, ``road_bound``.
+        ``physical_power``, each with its batch-means standard error ``<name>_se``; ``road_bound``.
     """
     rd = _road(length)
     ms_ = np.asarray(masses, dtype=float)
     sp = np.asarray(speeds, dtype=float)
     shape = (sp.size, ms_.size)
     pa, pp, qa, qp, bd = (np.full(shape, np.nan) for _ in range(5))
+    pa_se, pp_se, qa_se, qp_se = (np.full(shape, np.nan) for _ in range(4))
     for i, v in enumerate(sp):
         exc = rd.profile.at_speed(v / 3.6, unit="m/s")
         dur = exc.duration
@@ -329,18 +380,27 @@ def fig13_mass_sweep(*, masses=(100.0, 200.0, 400.0, 800.0, 1200.0, 1600.0, 2000
             if kind == "p":
                 pa[i, j] = _num(r.summary.get("mean_abs_relative_acceleration_m_s2"))
                 pp[i, j] = _paper_power(r.summary)
+                pa_se[i, j] = _se(r.summary, "mean_abs_relative_acceleration_m_s2")
+                pp_se[i, j] = _se(r.summary, "mean_abs_eq11_power_W", CHAIN)
             else:
                 qa[i, j] = _num(r.summary.get("a_w_m_s2"))
                 qp[i, j] = _num(r.summary.get("mean_load_power_W"))
+                qa_se[i, j] = _se(r.summary, "a_w_m_s2")
+                qp_se[i, j] = _se(r.summary, "mean_load_power_W")
     dims = ("speed", "mass")
     return xr.Dataset(
         {"paper_model_accel": _var(pa, dims, "m/s^2", "paper model: mean |y''|"),
          "paper_model_power": _var(pp, dims, "W", "paper model: 0.1125 mean |Eq. 11|"),
          "physical_a_w": _var(qa, dims, "m/s^2", "quarter car: a_w"),
          "physical_power": _var(qp, dims, "W", "quarter car: load power"),
+         "paper_model_accel_se": _se_var(pa_se, dims, "m/s^2", "paper model: mean |y''|", _SE_MISSING_MASS),
+         "paper_model_power_se": _se_var(pp_se, dims, "W", "paper model: 0.1125 mean |Eq. 11|", _SE_MISSING_MASS),
+         "physical_a_w_se": _se_var(qa_se, dims, "m/s^2", "quarter car: a_w", _SE_MISSING_MASS),
+         "physical_power_se": _se_var(qp_se, dims, "W", "quarter car: load power", _SE_MISSING_MASS),
          "road_bound": _var(bd, dims, "W", "road bound")},
         coords={"speed": ("speed", sp, {"units": "km/h"}), "mass": ("mass", ms_, {"units": "kg"})},
         attrs=_attrs("fig13", "Mass on one corner", "Fig. 13, section 3.3",
                      {**_paper_choices(paper_model(), "quarter-car"), **_road_choices(rd),
-                      "mass_sweep": "same magnets (paper-n52) for every mass; sprung mass of the quarter car"}),
+                      "mass_sweep": "same magnets (paper-n52) for every mass; sprung mass of the quarter car"},
+                     **_road_se_attrs()),
     )
