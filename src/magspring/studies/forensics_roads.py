@@ -93,7 +93,8 @@ def _sig_feature(table, speed: float, duration: float | None, ctx: dict, spacing
     return SampledSignal(dt=1.0 / fs, displacement=amp * c, velocity=-amp * w * s, acceleration=-amp * w * w * c,
                          name=f"feature sine every {lam:.4g} m, A = IRI x {length:.4g} m",
                          meta={"reading": "feature-sine" if amplitude == "slope" else "feature-sine-segment",
-                               "frequency_Hz": f, "spacing_m": lam, "amplitude_length_m": length})
+                               "frequency_Hz": f, "spacing_m": lam, "amplitude_length_m": length,
+                               "deterministic": True})
 
 
 def _sig_profile(table, speed: float, duration: float | None, ctx: dict, _spacing: float):
