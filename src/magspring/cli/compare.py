@@ -12,6 +12,7 @@ from magspring.cli.app import app
 from magspring.cli.common import console, omit_missing, print_json, q, resolve_road_profile
 from magspring.cli.simulate import fmt_pm
 from magspring.errors import InputError
+from magspring.report.numbers import with_class_iri
 from magspring.studies.compare import BASELINES, compare
 
 __all__ = ["compare_cmd"]
@@ -81,7 +82,8 @@ def compare_cmd(
     seed_txt = f" (synthetic, seed {seed})" if road is None else ""
     realised = df.attrs.get("road_bound_realised_W")
     realised_txt = f"; realised spectrum {realised:.4g} W" if realised is not None else ""
-    t = Table(title=(f"{prof.name}{seed_txt} at {v * 3.6:.4g} km/h, {df.attrs['duration_s']:.4g} s (averaged after "
+    road_txt = with_class_iri(prof.name)
+    t = Table(title=(f"{road_txt}{seed_txt} at {v * 3.6:.4g} km/h, {df.attrs['duration_s']:.4g} s (averaged after "
                      f"{df.attrs['settle_s']:.3g} s) - road bound "
                     f"{df.attrs['road_bound_W']:.4g} W (Gd(n0) = {df.attrs['gd0_m3']:.3g} m^3, "
                     f"{df.attrs['gd0_source']}{realised_txt}); ± batch-means standard error"))

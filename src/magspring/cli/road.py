@@ -25,6 +25,7 @@ from magspring.io.roads import (
     write_iri_table,
     write_profile,
 )
+from magspring.report.numbers import road_class_label, with_class_iri
 
 __all__ = ["iri_table_report", "road_cmd", "road_report"]
 
@@ -33,18 +34,9 @@ DEFAULT_SEED = 1
 
 
 def _class_iri(letter: str) -> str:
-    """``"IRI 8.69 m/km"``: the IRI of an ISO 8608 class's mean level, w = 2 (``iri_from_gd``, golden car) [-]."""
-    from magspring.excitation.iri_iso8608 import iri_from_gd
-    from magspring.excitation.iso8608 import iso8608_gd0
-
-    return f"IRI {iri_from_gd(iso8608_gd0(letter)):.3g} m/km"
-
-
-def _with_class_iri(text: str) -> str:
-    """``text`` with the IRI after every ISO 8608 class it names: ``class C`` -> ``class C (IRI 8.69 m/km)``."""
-    import re
-
-    return re.sub(r"\bclass ([A-H])\b(?! \(IRI)", lambda m: f"{m.group(0)} ({_class_iri(m.group(1))})", text)
+    """``"IRI 8.69 m/km"``: the IRI of an ISO 8608 class's mean level (:func:`road_class_label`) [-]."""
+    label = road_class_label(letter)
+    return label[label.index("(") + 1:-1]
 
 
 def road_report(profile: RoadProfile, *, segment_length: float, convention: str = "continuous") -> dict[str, Any]:
@@ -256,7 +248,7 @@ def road_cmd(
     dens_txt = (f"{rep['feature_density_per_m']:.3g} /m: {rep['feature_hit_frequency_Hz']['50 km/h']:.3g} Hz at "
                 f"50 km/h, {rep['feature_hit_frequency_Hz']['130 km/h']:.3g} Hz at 130 km/h")
     rows = [
-        ("road", _with_class_iri(prof.name)),
+        ("road", with_class_iri(prof.name)),
         ("source", prof.source or "-"),
     ]
     if synth:

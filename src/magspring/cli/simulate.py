@@ -337,7 +337,9 @@ def _describe_excitation(cfg: RunConfig) -> str:
         return f"sine {e.frequency:g} Hz, {amp} base motion"
     if cfg.excitation_kind == "noise":
         return f"white noise {e.psd:.4g} (m/s^2)^2/Hz over 0-{e.band:g} Hz, seed {e.seed}"
-    name = str(getattr(e, "name", "road"))
+    from magspring.report.numbers import with_class_iri
+
+    name = with_class_iri(str(getattr(e, "name", "road")))
     return name if cfg.seed is None else f"{name} (synthetic, seed {cfg.seed})"
 
 

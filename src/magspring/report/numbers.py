@@ -15,7 +15,8 @@ from typing import Any
 
 from magspring.report import paper_values as PV
 
-__all__ = ["EQUAL_TOLERANCE", "NOT_COMPUTED", "NOT_RECORDED", "VERDICTS", "fmt_num", "fmt_power", "road_class_label"]
+__all__ = ["EQUAL_TOLERANCE", "NOT_COMPUTED", "NOT_RECORDED", "VERDICTS", "fmt_num", "fmt_pm", "fmt_power",
+           "road_class_label", "with_class_iri"]
 
 NOT_COMPUTED = "not computed"
 """What the report shows for a value that was not computed (the study did not run, or its dataset lacks it)."""
@@ -77,10 +78,10 @@ def _reader_unit(x: float, units: tuple[tuple[float, str], ...]) -> tuple[float,
     return units[-1]
 
 
-def fmt_power(watts: Any, sig: int = 3) -> str:
+def fmt_power(watts: Any, sig: int = 3, *, se: float | None = None) -> str:
     """A power in the unit a person would say: ``745 W``, ``16.6 W``, ``5.60 mW``, ``24.3 kW`` [-].
 
-    kW from 1000 W, MW from 10^6 W, mW below 1 W, µW below 1 mW.
+    kW from 1000 W, MW from 10^6 W, mW below 1 W, µW below 1 mW. With ``se``: ``"7.71 ± 0.38 W"``.
 
     Parameters
     ----------
@@ -88,6 +89,8 @@ def fmt_power(watts: Any, sig: int = 3) -> str:
         The power [W]; None or NaN gives ``"not computed"``.
     sig : int, optional
         Significant digits [-].
+    se : float, optional
+        Its standard error [W], printed in the same unit (two significant digits) when finite and positive.
 
     Returns
     -------
@@ -102,8 +105,37 @@ def fmt_power(watts: Any, sig: int = 3) -> str:
     if w == 0.0:
         return "0 W"
     scale, unit = _reader_unit(w, _POWER_UNITS)
+    if se is not None and math.isfinite(float(se)) and se > 0:
+        return fmt_pm(w / scale, float(se) / scale, unit)
     return f"{fmt_num(w / scale, sig)} {unit}"
 
+
+
+def fmt_pm(value: float, se: float, unit: str = "") -> str:
+    """``value ± se unit`` with the standard error to two significant digits and the value to the same decimal place
+    (``46.6 ± 3.8 W``; the usual rounding of a measured value with its uncertainty, e.g. JCGM 100:2008 (GUM) 7.2.6)
+    [-].
+
+    Parameters
+    ----------
+    value : float
+        The value, in the unit shown [any].
+    se : float
+        Its standard error, same unit; not finite or not positive prints the value alone [any].
+    unit : str, optional
+        Unit text appended [-].
+
+    Returns
+    -------
+    str
+    """
+    v, e = float(value), float(se)
+    if not (math.isfinite(e) and e > 0) or not math.isfinite(v):
+        return f"{fmt_num(v)} {unit}".strip()
+    decimals = 1 - math.floor(math.log10(e))
+    if decimals < 0 or abs(v) >= 1e7 or decimals > 8:  # outside fixed-point reading: significant digits
+        return f"{fmt_num(v)} ± {fmt_num(e, 2)} {unit}".strip()
+    return f"{v:.{decimals}f} ± {e:.{decimals}f} {unit}".strip()
 
 def road_class_label(letter: str, *, sig: int = 3) -> str:
     """An ISO 8608 class named with its IRI: ``"class C (IRI 8.69 m/km)"`` [-].
@@ -130,6 +162,25 @@ def road_class_label(letter: str, *, sig: int = 3) -> str:
     return f"class {c} (IRI {fmt_num(iri_from_gd(iso8608_gd0(c)), sig)} m/km)"
 
 
+def with_class_iri(text: str) -> str:
+    """``text`` with the IRI after every ISO 8608 class it names: ``class C`` -> ``class C (IRI 8.69 m/km)`` [-].
+
+    The IRI is :func:`road_class_label`'s; a class already followed by ``(IRI`` is left as it is.
+
+    Parameters
+    ----------
+    text : str
+        Any text [-].
+
+    Returns
+    -------
+    str
+    """
+    import re
+
+    return re.sub(r"\bclass ([A-H])\b(?! \(IRI)", lambda m: road_class_label(m.group(1)), text)
+
+
 def _reader(x: float, si_unit: str) -> tuple[float, str]:
     """(scale, unit) for showing an SI value ``x`` of unit ``si_unit`` to a reader."""
     if si_unit == "W":
@@ -139,7 +190,7 @@ def _reader(x: float, si_unit: str) -> tuple[float, str]:
     return 1.0, si_unit
 
 
-def _fmt_value(v: Value, pv: PV.PaperValue) -> str:
+def _fmt_value(v: Value, pv: PV.PaperValue, se: float | None = None) -> str:
     unit = pv.unit if pv.unit else ("" if pv.si_unit in ("", "-") else pv.si_unit)
     scale = pv.scale if pv.unit else 1.0
     if pv.si_unit in ("W", "Hz") and isinstance(v, (int, float, tuple)):
@@ -154,6 +205,8 @@ def _fmt_value(v: Value, pv: PV.PaperValue) -> str:
         return f"{fmt_num(lo / scale, 3)}–{fmt_num(hi / scale, 3)} {unit}".strip()
     if pv.si_unit == "share":
         return f"{fmt_num(100 * v, 3)} %"
+    if se is not None and math.isfinite(float(se)) and se > 0:  # a time average from random input: value ± SE
+        return fmt_pm(v / scale, se / scale, unit)
     return f"{fmt_num(v / scale)} {unit}".strip()
 
 

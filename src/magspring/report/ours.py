@@ -51,12 +51,17 @@ class Ours:
         The physical bound and the scale that apply, as text [-].
     note : str, optional
         How the value was read [-].
+    paper_se, physical_se : float, optional
+        Batch-means standard error of ``paper`` / ``physical`` where it is a time average from random input
+        (:mod:`magspring.solve.uncertainty`), in the value's unit [SI]; None where none applies.
     """
 
     paper: Value = None
     physical: Value = None
     bound: str = ""
     note: str = ""
+    paper_se: float | None = None
+    physical_se: float | None = None
 
 
 def _speed_bound(d: Mapping[str, Any], speed_kmh: float) -> str:
@@ -177,9 +182,12 @@ def ours_for(pv: PV.PaperValue, datasets: Mapping[str, Any]) -> Ours:
         what, _, s = rest.partition(".")
         sp = float(s)
         if what == "accel":
-            return Ours(_scalar(t3, "paper_model_accel", speed=sp), _scalar(t3, "physical_a_w", speed=sp))
+            return Ours(_scalar(t3, "paper_model_accel", speed=sp), _scalar(t3, "physical_a_w", speed=sp),
+                        paper_se=_scalar(t3, "paper_model_accel_se", speed=sp),
+                        physical_se=_scalar(t3, "physical_a_w_se", speed=sp))
         return Ours(_scalar(t3, "paper_model_power", speed=sp), _scalar(t3, "physical_power", speed=sp),
-                    bound=_speed_bound(d, sp))
+                    bound=_speed_bound(d, sp), paper_se=_scalar(t3, "paper_model_power_se", speed=sp),
+                    physical_se=_scalar(t3, "physical_power_se", speed=sp))
     if key in ("abstract.comfort", "table3.comfort"):
         return Ours(_stat(t3, "paper_model_accel", np.max), _stat(t3, "physical_a_w", np.max),
                     note="largest value over the speeds of Table 3")
@@ -236,7 +244,9 @@ def ours_for(pv: PV.PaperValue, datasets: Mapping[str, Any]) -> Ours:
         bound = (f"input power m G/4 = {fmt_num(b, 3)} W for any spring and damper" if b is not None
                  else f"m G/4 {NOT_COMPUTED}")
         return Ours(_scalar(f7, var, model="paper"), _scalar(f7, var, model="physical"), bound=bound,
-                    note="physical: electrical power x the efficiency chain")
+                    note="physical: electrical power x the efficiency chain",
+                    paper_se=_scalar(f7, f"{var}_se", model="paper"),
+                    physical_se=_scalar(f7, f"{var}_se", model="physical"))
     if key == "fig8.mean_iri":
         v = _attr(f8, "mean_iri_m_per_km")
         if v is None:
@@ -265,7 +275,9 @@ def ours_for(pv: PV.PaperValue, datasets: Mapping[str, Any]) -> Ours:
         if p is None:
             p = _fig10_accel(f10, "paper", "relative_acceleration", np.mean)
         return Ours(p, _attr(f10, "physical_a_w_m_s2"),
-                    note="paper: mean |ÿ| (relative); physical: ISO 2631-1 a_w of the body")
+                    note="paper: mean |ÿ| (relative); physical: ISO 2631-1 a_w of the body",
+                    paper_se=_attr(f10, "paper_mean_abs_relative_acceleration_m_s2_se"),
+                    physical_se=_attr(f10, "physical_a_w_m_s2_se"))
     if key == "fig10.peaks":
         q = lambda v: np.percentile(v, 99)  # noqa: E731
         return Ours(_fig10_accel(f10, "paper", "relative_acceleration", q),
@@ -286,8 +298,10 @@ def ours_for(pv: PV.PaperValue, datasets: Mapping[str, Any]) -> Ours:
             ph = _stat(f10, "power", np.mean, model="physical")
         k = 4.0 if key == "fig10.car_power" else 1.0
         bound = _speed_bound(d, 50.0) + (" (one suspension; x 4 for the car)" if k == 4.0 else "")
+        pse, phse = _attr(f10, "paper_mean_recoverable_power_W_se"), _attr(f10, "physical_mean_load_power_W_se")
         return Ours(None if p is None else k * p, None if ph is None else k * ph, bound=bound,
-                    note="x 4 suspensions" if k == 4.0 else "physical: load power")
+                    note="x 4 suspensions" if k == 4.0 else "physical: load power",
+                    paper_se=None if pse is None else k * pse, physical_se=None if phse is None else k * phse)
     if key == "fig10.power_peaks":
         p = _stat(f10, "power", np.max, model="paper")
         ph = _stat(f10, "power", np.max, model="physical")

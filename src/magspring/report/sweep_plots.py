@@ -90,7 +90,8 @@ def plot_sweep(source: Any, out_dir: str | os.PathLike | None = None, *, metrics
     out_dir : str or os.PathLike, optional
         Folder for the PNG files (default: ``plots/`` in the sweep folder) [-].
     metrics : sequence of str, optional
-        Metrics to draw (default: every numeric one) [-].
+        Metrics to draw (default: every numeric one except the ``<metric>_se`` standard errors, which are drawn
+        only when named here) [-].
     dpi : int, optional
         Resolution [dots per inch].
     skipped : list of str, optional
@@ -133,7 +134,8 @@ def plot_sweep(source: Any, out_dir: str | os.PathLike | None = None, *, metrics
     od.mkdir(parents=True, exist_ok=True)
     dims = list(ds["status"].dims)
     ok = np.asarray(ds["status"].values).astype(str) == "ok"
-    names = [m for m in (metrics or list(ds.data_vars)) if m in ds.data_vars and ds[m].dtype.kind == "f"]
+    default = [m for m in ds.data_vars if not (str(m).endswith("_se") and str(m)[:-3] in ds.data_vars)]
+    names = [m for m in (metrics or default) if m in ds.data_vars and ds[m].dtype.kind == "f"]
     if metrics:
         bad = [m for m in metrics if m not in names]
         if bad:

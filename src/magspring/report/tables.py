@@ -14,7 +14,7 @@ import numpy as np
 from magspring.report import paper_values as PV
 from magspring.report.blocks import _P, _Details, _Pre, _Table
 from magspring.report.lookup import _scalar
-from magspring.report.numbers import _DASH, NOT_COMPUTED, _fmt_value, _ratio, _verdict, fmt_num, fmt_power
+from magspring.report.numbers import _DASH, NOT_COMPUTED, _fmt_value, _ratio, _verdict, fmt_num, fmt_pm, fmt_power
 from magspring.report.ours import Ours
 
 _SUMMARY_HEADER = ("Where", "Quantity", "Published (as printed)", "Paper model (this run)", "Ratio", "Verdict",
@@ -29,8 +29,8 @@ VERDICT_COLUMNS = (5, 8)
 
 def _row(pv: PV.PaperValue, o: Ours, *, section: bool = False) -> tuple[str, ...]:
     note = "; ".join(x for x in (o.note, pv.note) if x)
-    ours = (_fmt_value(o.paper, pv), _ratio(o.paper, pv), _verdict(o.paper, pv),
-            _fmt_value(o.physical, pv), _ratio(o.physical, pv), _verdict(o.physical, pv))
+    ours = (_fmt_value(o.paper, pv, o.paper_se), _ratio(o.paper, pv), _verdict(o.paper, pv),
+            _fmt_value(o.physical, pv, o.physical_se), _ratio(o.physical, pv), _verdict(o.physical, pv))
     if section:
         return (pv.quantity, pv.display, pv.ref, pv.equation, *ours, o.bound or _DASH)
     return (pv.ref, pv.quantity, pv.display, *ours, o.bound or _DASH, note or _DASH)
@@ -121,12 +121,16 @@ def _table3_blocks(ds, d) -> list[Any]:
         sp = float(s)
 
         def g(name: str, _sp: float = sp) -> str:
-            v = _scalar(ds, name, speed=_sp)
-            return NOT_COMPUTED if v is None else fmt_num(v)
+            v, se = _scalar(ds, name, speed=_sp), _scalar(ds, f"{name}_se", speed=_sp)
+            if v is None:
+                return NOT_COMPUTED
+            return fmt_pm(v, se) if se is not None else fmt_num(v)
 
         def w(name: str, _sp: float = sp) -> str:
-            v = _scalar(ds, name, speed=_sp)
-            return NOT_COMPUTED if v is None else fmt_power(v)
+            v, se = _scalar(ds, name, speed=_sp), _scalar(ds, f"{name}_se", speed=_sp)
+            if v is None:
+                return NOT_COMPUTED
+            return fmt_power(v, se=se)
 
         prop = _scalar(ds, "propulsion_power", speed=sp)
         prop = propulsion_power(sp / 3.6) if prop is None else prop
@@ -135,7 +139,8 @@ def _table3_blocks(ds, d) -> list[Any]:
     return [_Table(("Speed [km/h]", "Published accel. [m/s^2]", "Paper model accel. [m/s^2]",
                     "Physical a_w [m/s^2]", "Published power [kW]", "Paper model power", "Physical load power",
                     "Physical dissipated", "Road bound", "Propulsion, 1600 kg car"), tuple(rows),
-                   caption="Table 3 row by row (one suspension, 400 kg; the published columns as printed)")]
+                   caption="Table 3 row by row (one suspension, 400 kg; the published columns as printed; ± the "
+                           "batch-means standard error of a time average, conservative on this road)")]
 
 
 def _forensics_blocks(ds) -> list[Any]:
