@@ -158,3 +158,64 @@ def test_findings_are_the_first_block_after_the_header_in_chromium(report, tmp_p
     n = int(attrs["data-findings"])
     # this report has five of the studies: the findings of those that ran, each linking to its section
     assert n >= 4 and attrs["data-linked"] == str(n), attrs
+
+
+# after load, with every <details> opened (a closed one's content is not laid out, and Chromium still reports boxes
+# for it): every figure image, figure caption, table, heading and paragraph as laid out by the browser; pairs whose
+# boxes intersect (more than one pixel each way) and boxes that run past the page's right edge
+LAYOUT_CHECKER = """<script>
+window.addEventListener("load", function () {
+  var det = document.querySelectorAll("details");
+  for (var k = 0; k < det.length; k++) { det[k].open = true; }
+  var els = document.querySelectorAll("img, figcaption, table, h1, h2, h3, p"), boxes = [], overlaps = 0,
+      wide = 0, width = document.documentElement.clientWidth;
+  for (var i = 0; i < els.length; i++) {
+    var r = els[i].getBoundingClientRect();
+    if (r.width > 0 && r.height > 0) { boxes.push([els[i], r]); }
+  }
+  for (var i = 0; i < boxes.length; i++) {
+    var a = boxes[i][1];
+    if (boxes[i][0].tagName !== "TABLE" && a.right > width + 1) { wide++; }
+    for (var j = i + 1; j < boxes.length; j++) {
+      var b = boxes[j][1];
+      if (boxes[i][0].contains(boxes[j][0]) || boxes[j][0].contains(boxes[i][0])) { continue; }
+      if (Math.min(a.right, b.right) - Math.max(a.left, b.left) > 1 &&
+          Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top) > 1) { overlaps++; }
+    }
+  }
+  var root = document.documentElement;
+  root.setAttribute("data-boxes", String(boxes.length));
+  root.setAttribute("data-overlaps", String(overlaps));
+  root.setAttribute("data-wide", String(wide));
+  root.setAttribute("data-done", "1");
+});
+</script>"""
+
+
+def _layout(browser: str, html: str, where: Path, tmp: Path) -> dict[str, str]:
+    check = where / "report_layout_check.html"
+    check.write_text(html.replace("</body>", LAYOUT_CHECKER + "\n</body>"), encoding="utf-8")
+    try:
+        res = _run(browser, tmp, "--virtual-time-budget=15000", "--window-size=1280,900", "--dump-dom",
+                   check.as_uri())
+    finally:
+        check.unlink()
+    assert res.returncode == 0, res.stderr[-2000:]
+    head = re.search(r"<html[^>]*>", res.stdout)
+    assert head, res.stdout[:500]
+    attrs = dict(re.findall(r'(data-[a-z-]+)="([^"]*)"', head.group(0)))
+    assert attrs.get("data-done") == "1", head.group(0)
+    return attrs
+
+
+def test_no_figure_caption_or_table_overlaps_another_in_chromium(report, tmp_path):
+    """The page's layout: figures (their text is checked inside each PNG by tests/test_figure_layout.py), captions,
+    tables, headings and paragraphs do not overlap, and no figure runs past the window at 1280 px."""
+    browser = _chromium()
+    page = report.html.read_text(encoding="utf-8")
+    attrs = _layout(browser, page, report.html.parent, tmp_path)
+    assert int(attrs["data-boxes"]) > 50, attrs
+    assert attrs["data-overlaps"] == "0" and attrs["data-wide"] == "0", attrs
+    # the check can fail: a figure pulled up over the paragraph before it is found
+    bad = page.replace("</head>", "<style>img{margin-top:-120px;position:relative}</style></head>", 1)
+    assert int(_layout(browser, bad, report.html.parent, tmp_path)["data-overlaps"]) > 0

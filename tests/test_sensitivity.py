@@ -128,3 +128,44 @@ def test_every_road_dataset_names_its_band():
 
     ch = json.loads(fig8_road_iri(length=300.0).attrs["choices"])
     assert ch["profile_band_cycles_per_m"] == "0.011-2.83"
+
+
+def test_every_paper_model_road_row_of_the_summary_names_the_band_of_its_dataset():
+    import json
+
+    from magspring.report import paper_values as PV
+    from magspring.report.ours import ours_for
+    from test_report import synthetic_datasets
+
+    d = synthetic_datasets()
+    for name in ("table3", "fig10", "fig13"):
+        ch = json.loads(d[name].attrs.get("choices", "{}"))
+        d[name].attrs["choices"] = json.dumps({**ch, "profile_band_cycles_per_m": "0.011-4.2"})
+    rows = [pv for s in ("table3", "fig10", "fig13") for pv in PV.values_for(s) if pv.kind != "cited"]
+    with_paper = [(pv, ours_for(pv, d)) for pv in rows]
+    with_paper = [(pv, o) for pv, o in with_paper if o.paper is not None]
+    assert len(with_paper) >= 10
+    for pv, o in with_paper:
+        assert "profile band 0.011-4.2 cycles/m" in o.note, pv.key
+    # no band recorded: no band claimed
+    plain = synthetic_datasets()
+    for name in ("table3", "fig10", "fig13"):
+        ch = json.loads(plain[name].attrs.get("choices", "{}"))
+        ch.pop("profile_band_cycles_per_m", None)
+        plain[name].attrs["choices"] = json.dumps(ch)
+    assert not any("profile band" in ours_for(pv, plain).note for pv in rows)
+
+
+def test_table3_gives_the_bound_of_the_realised_spectrum_beside_the_nominal_one():
+    from magspring.report.tables import _table3_blocks
+    from magspring.studies.paper_road import table3_speed_sweep
+
+    t3 = table3_speed_sweep(length=500.0, speeds=(50.0,))
+    nominal, realised = float(t3["road_bound"][0]), float(t3["road_bound_realised"][0])
+    assert 0 < realised and 0.5 < realised / nominal < 2.0  # the same road, two estimates of its level
+    table = _table3_blocks(t3, {"table3": t3})[0]
+    assert "Road bound (realised spectrum)" in table.header
+    from magspring.report.numbers import fmt_power
+
+    row = next(r for r in table.rows if r[0] == "50")
+    assert row[table.header.index("Road bound (realised spectrum)")] == fmt_power(realised)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -161,6 +161,33 @@ def _efficiency() -> float:
 
 
 def ours_for(pv: PV.PaperValue, datasets: Mapping[str, Any]) -> Ours:
+    """This run's values for the published number ``pv``; a paper-model value on the road names the road band.
+
+    The paper states no band for its road profile, and the paper model's road numbers depend on it (the
+    ``sensitivity`` study), so every Table 3, Figs. 10-11 and Fig. 13 row's note names the band of the dataset.
+
+    Parameters
+    ----------
+    pv : PaperValue
+        The published number [-].
+    datasets : mapping of str to xarray.Dataset
+        The studies' datasets by name (missing studies simply give "not computed") [-].
+
+    Returns
+    -------
+    Ours
+    """
+    o = _ours_for(pv, datasets)
+    study = pv.study or pv.key.partition(".")[0]
+    ds = datasets.get(study) if study in ("table3", "fig10", "fig13") else None
+    band = _choice(ds, "profile_band_cycles_per_m") if ds is not None else None
+    if band and o.paper is not None:
+        note = f"paper model on magspring's road input, profile band {band} cycles/m"
+        o = replace(o, note="; ".join(x for x in (o.note, note) if x))
+    return o
+
+
+def _ours_for(pv: PV.PaperValue, datasets: Mapping[str, Any]) -> Ours:
     """This run's values for the published number ``pv``.
 
     Parameters

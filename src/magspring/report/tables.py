@@ -135,12 +135,17 @@ def _table3_blocks(ds, d) -> list[Any]:
         prop = _scalar(ds, "propulsion_power", speed=sp)
         prop = propulsion_power(sp / 3.6) if prop is None else prop
         rows.append((f"{s}", pa, g("paper_model_accel"), g("physical_a_w"), pp, w("paper_model_power"),
-                     w("physical_power"), w("physical_dissipated"), w("road_bound"), fmt_power(prop)))
+                     w("physical_power"), w("physical_dissipated"), w("road_bound"), w("road_bound_realised"),
+                     fmt_power(prop)))
     return [_Table(("Speed [km/h]", "Published accel. [m/s^2]", "Paper model accel. [m/s^2]",
                     "Physical a_w [m/s^2]", "Published power [kW]", "Paper model power", "Physical load power",
-                    "Physical dissipated", "Road bound", "Propulsion, 1600 kg car"), tuple(rows),
+                    "Physical dissipated", "Road bound (nominal level)", "Road bound (realised spectrum)",
+                    "Propulsion, 1600 kg car"), tuple(rows),
                    caption="Table 3 row by row (one suspension, 400 kg; the published columns as printed; ± the "
-                           "batch-means standard error of a time average, conservative on this road)")]
+                           "batch-means standard error of a time average, conservative on this road). The nominal "
+                           "road bound takes the length-weighted mean level of the IRI table's segments; on this "
+                           "IRI-conditioned road it is approximate, and the bound of the realised spectrum is "
+                           "given beside it")]
 
 
 def _forensics_blocks(ds) -> list[Any]:

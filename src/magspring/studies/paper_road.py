@@ -13,7 +13,7 @@ import numpy as np
 import xarray as xr
 
 from magspring.errors import InputError
-from magspring.metrics.bound import propulsion_power, road_bound
+from magspring.metrics.bound import propulsion_power, realised_road_bound, road_bound
 from magspring.solve.api import simulate
 from magspring.solve.batch import run_batch
 from magspring.studies.paper_common import (
@@ -303,6 +303,9 @@ def table3_speed_sweep(*, speeds=TABLE3_SPEEDS, length: float | None = None, wor
     paper_a = np.array([PAPER_TABLE3[int(v)][0] if int(v) in PAPER_TABLE3 else np.nan for v in sp])
     paper_p = np.array([PAPER_TABLE3[int(v)][1] * 1e3 if int(v) in PAPER_TABLE3 else np.nan for v in sp])
     bound = np.array([road_bound(gd0=rd.gd_mean, speed=v / 3.6, tyre_stiffness=qc.tyre_stiffness) for v in sp])
+    # the IRI-conditioned road is not one ISO 8608 level: its realised spectrum gives the bound too
+    realised = np.array([realised_road_bound(rd.profile.distance, rd.profile.elevation, speed=v / 3.6,
+                                             tyre_stiffness=qc.tyre_stiffness) for v in sp])
     prop = np.array([propulsion_power(v / 3.6) for v in sp])
     dims = ("speed",)
     return xr.Dataset(
@@ -324,6 +327,9 @@ def table3_speed_sweep(*, speeds=TABLE3_SPEEDS, length: float | None = None, wor
          "paper_model_ledger_residual": _var(out["pl"], dims, "-", "paper model: relative energy-ledger residual"),
          "physical_ledger_residual": _var(out["ql"], dims, "-", "quarter car: relative energy-ledger residual"),
          "road_bound": _var(bound, dims, "W", "road bound pi^2 k_t Gd n0^2 V"),
+         "road_bound_realised": _var(realised, dims, "W", "road bound of the realised profile spectrum "
+                                     "(metrics.bound.realised_road_bound, 0.5-25 Hz); the IRI-conditioned road is "
+                                     "not one ISO 8608 level, so the nominal bound is approximate"),
          "propulsion_power": _var(prop, dims, "W", "propulsion power of a 1600 kg car"),
          "paper_model_status": (dims, np.array(status["paper"], dtype=str)),
          "physical_status": (dims, np.array(status["physical"], dtype=str))},
