@@ -176,14 +176,14 @@ STUDIES: dict[str, StudySpec] = {
         StudySpec("table3", "Speed sweep on the road", "Table 3 and Fig. 12, section 3.3", table3_speed_sweep, {},
                   {"length": 500.0, "speeds": (30.0, 80.0, 130.0)}),
         StudySpec("sensitivity", "Road-input sensitivity of the road studies", "Table 3, Figs. 10-13, section 3.3",
-                  band_sensitivity, {},
+                  band_sensitivity, {"length": 3000.0},  # 3 km: the full run stays within its 90 s budget
                   {"length": 500.0, "band_edges": (1.0, 2.83, 5.66), "law_speeds": (10.0, 50.0, 130.0)}),
         StudySpec("fig13", "Mass on one corner", "Fig. 13, section 3.3", fig13_mass_sweep, {},
                   {"length": 500.0, "masses": (200.0, 400.0, 1600.0)}),
         StudySpec("forensics", "Table 3 forensics", "Table 3, section 3.3", forensics_study,
-                  {"speeds": (10, 40, 70, 100, 130),
-                   "natural_frequencies": (None, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0),
-                   "damping_rules": ("eq9", 0.1, 0.3, 0.7), "feature_spacings": (1.0, None, 10.0)},
+                  # the grid of the full reproduction (its 90 s budget); table3_forensics takes any wider one
+                  {"speeds": (20, 50, 80, 110, 130), "natural_frequencies": (None, 1.0, 5.0, 20.0),
+                   "damping_rules": ("eq9", 0.3, 0.7), "feature_spacings": (1.0, None, 10.0)},
                   {"quick": True, "natural_frequencies": (None, 1.0, 10.0), "damping_rules": ("eq9", 0.3),
                    "feature_spacings": (None, 1.0)}),
     )
