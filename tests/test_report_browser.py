@@ -59,6 +59,21 @@ def _run(browser: str, tmp: Path, *args: str) -> subprocess.CompletedProcess:
                           env={**os.environ, "HOME": str(tmp)})
 
 
+
+def _checked_dom(browser: str, page: str, checker: str, where: Path, tmp: Path, *args: str) -> tuple[dict, str]:
+    """Open a copy of ``page`` with ``checker`` (a script that sets ``data-*`` on <html>) appended, and return those
+    attributes and the dumped DOM; the copy is removed afterwards."""
+    check = where / "report_check.html"
+    check.write_text(page.replace("</body>", checker + "\n</body>"), encoding="utf-8")
+    try:
+        res = _run(browser, tmp, "--virtual-time-budget=15000", *args, "--dump-dom", check.as_uri())
+    finally:
+        check.unlink()
+    assert res.returncode == 0, res.stderr[-2000:]
+    head = re.search(r"<html[^>]*>", res.stdout)
+    assert head, res.stdout[:500]
+    return dict(re.findall(r'(data-[a-z-]+)="([^"]*)"', head.group(0))), res.stdout
+
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     out = tmp_path_factory.mktemp("browser-report")
@@ -85,20 +100,9 @@ def test_report_images_are_valid_png(report):
 
 
 def test_report_loads_in_chromium_and_no_image_is_broken(report, tmp_path):
-    browser = _chromium()
     page = report.html.read_text(encoding="utf-8")
-    check = report.html.with_name("report_check.html")
-    check.write_text(page.replace("</body>", CHECKER + "\n</body>"), encoding="utf-8")
-    try:
-        res = _run(browser, tmp_path, "--virtual-time-budget=15000", "--dump-dom", check.as_uri())
-    finally:
-        check.unlink()
-    dom = res.stdout
-    assert res.returncode == 0, res.stderr[-2000:]
-    head = re.search(r"<html[^>]*>", dom)
-    assert head, dom[:500]
-    attrs = dict(re.findall(r'(data-[a-z]+)="([^"]*)"', head.group(0)))
-    assert attrs.get("data-loaded") == "1", head.group(0)
+    attrs, dom = _checked_dom(_chromium(), page, CHECKER, report.html.parent, tmp_path)
+    assert attrs.get("data-loaded") == "1", attrs
     assert attrs["data-images"] == str(page.count("<img")) == "7"
     assert attrs["data-broken"] == "0"
     # the browser parsed the tables: printed numbers are in the DOM as cells
@@ -141,19 +145,9 @@ window.addEventListener("load", function () {
 
 
 def test_findings_are_the_first_block_after_the_header_in_chromium(report, tmp_path):
-    browser = _chromium()
     page = report.html.read_text(encoding="utf-8")
-    check = report.html.with_name("report_findings_check.html")
-    check.write_text(page.replace("</body>", FINDINGS_CHECKER + "\n</body>"), encoding="utf-8")
-    try:
-        res = _run(browser, tmp_path, "--virtual-time-budget=15000", "--dump-dom", check.as_uri())
-    finally:
-        check.unlink()
-    assert res.returncode == 0, res.stderr[-2000:]
-    head = re.search(r"<html[^>]*>", res.stdout)
-    assert head, res.stdout[:500]
-    attrs = dict(re.findall(r'(data-[a-z-]+)="([^"]*)"', head.group(0)))
-    assert attrs.get("data-done") == "1", head.group(0)
+    attrs, _dom = _checked_dom(_chromium(), page, FINDINGS_CHECKER, report.html.parent, tmp_path)
+    assert attrs.get("data-done") == "1", attrs
     assert attrs["data-first"] == "header" and attrs["data-after-header"] == "findings", attrs
     n = int(attrs["data-findings"])
     # this report has five of the studies: the findings of those that ran, each linking to its section
@@ -193,18 +187,8 @@ window.addEventListener("load", function () {
 
 
 def _layout(browser: str, html: str, where: Path, tmp: Path) -> dict[str, str]:
-    check = where / "report_layout_check.html"
-    check.write_text(html.replace("</body>", LAYOUT_CHECKER + "\n</body>"), encoding="utf-8")
-    try:
-        res = _run(browser, tmp, "--virtual-time-budget=15000", "--window-size=1280,900", "--dump-dom",
-                   check.as_uri())
-    finally:
-        check.unlink()
-    assert res.returncode == 0, res.stderr[-2000:]
-    head = re.search(r"<html[^>]*>", res.stdout)
-    assert head, res.stdout[:500]
-    attrs = dict(re.findall(r'(data-[a-z-]+)="([^"]*)"', head.group(0)))
-    assert attrs.get("data-done") == "1", head.group(0)
+    attrs, _dom = _checked_dom(browser, html, LAYOUT_CHECKER, where, tmp, "--window-size=1280,900")
+    assert attrs.get("data-done") == "1", attrs
     return attrs
 
 
