@@ -188,19 +188,7 @@ def ours_for(pv: PV.PaperValue, datasets: Mapping[str, Any]) -> Ours:
 
 
 def _ours_for(pv: PV.PaperValue, datasets: Mapping[str, Any]) -> Ours:
-    """This run's values for the published number ``pv``.
-
-    Parameters
-    ----------
-    pv : PaperValue
-        The published number [-].
-    datasets : mapping of str to xarray.Dataset
-        The studies' datasets by name (missing studies simply give "not computed") [-].
-
-    Returns
-    -------
-    Ours
-    """
+    """:func:`ours_for` before the road band is named: the values read out of the datasets, key by key."""
     d = datasets
     key = pv.key
     group, _, rest = key.partition(".")
