@@ -32,6 +32,7 @@ from magspring._validate import as_finite_array, check_choice, check_positive, w
 from magspring.constants import MU_0, NDFEB_DENSITY, G
 from magspring.errors import InputError, PhysicsError, PhysicsWarning
 from magspring.physics.magnets import FORCE_MODELS, ForceTable, magnet_force, magnet_force_gradient
+from magspring.physics.materials import Grade, get_grade, temperature_factor
 
 __all__ = ["MagneticSpring"]
 
@@ -50,15 +51,24 @@ class MagneticSpring:
         Free travel L between the two fixed magnets' faces minus the moving magnet's thickness, i.e. the range
         of the gap ``y`` [m]: contact with the bottom magnet at ``y = 0`` and with the top one at ``y = L``.
     remanence : float, optional
-        Remanence B_r of all three magnets [T] (default 1.45 T, N52).
+        Remanence B_r of all three magnets at 20 C [T] (default 1.45 T, nominal N52). The force laws use the
+        effective remanence at ``temperature``, ``B_r(T) = remanence [1 + alpha_br (T - 20 C)]``
+        (:attr:`effective_remanence`), with ``alpha_br`` of the ``grade``.
     model : {"exact", "dipole", "paper"}, optional
         Pair force law (:func:`magspring.physics.magnets.magnet_force`) [-]. Default ``"exact"``.
     fixed_radius, fixed_thickness : float, optional
         Radius [m] and thickness [m] of the two fixed magnets (default: same as the moving magnet).
     fixed_remanence : float, optional
-        Remanence of the fixed magnets [T] (default ``remanence``).
+        Remanence of the fixed magnets at 20 C [T] (default ``remanence``), scaled with temperature like it.
     mu0 : float, optional
         Permeability of free space [H/m].
+    grade : str, optional
+        Sintered NdFeB grade of the three magnets [-] (:data:`magspring.physics.materials.GRADES`, default ``"N52"``):
+        its temperature coefficient of B_r enters the force laws, its intrinsic coercivity H_cj(T) the
+        demagnetisation check (:meth:`demagnetisation`). ``remanence`` stays the B_r used at 20 C (the grade's
+        table value is the datasheet minimum, e.g. 1.42 T for N52).
+    temperature : float, optional
+        Magnet temperature [C] (default 20 C, where every force equals the temperature-free model's).
 
     Examples
     --------
@@ -77,6 +87,8 @@ class MagneticSpring:
     fixed_thickness: float | None = None
     fixed_remanence: float | None = None
     mu0: float = MU_0
+    grade: str = "N52"
+    temperature: float = 20.0
 
     def __post_init__(self) -> None:
         check_positive("radius", self.radius, "[m]")
@@ -89,6 +101,7 @@ class MagneticSpring:
             if v is not None:
                 check_positive(name, v, "[T]" if name == "fixed_remanence" else "[m]")
         check_positive("mu0", self.mu0, "[H/m]")
+        temperature_factor(self.material.alpha_br, self.temperature)  # unknown grade / bad temperature: InputError
         for name in ("radius", "thickness", "travel", "fixed_radius", "fixed_thickness"):
             warn_if_implausible(name, getattr(self, name), "length")  # 120 for 120 mm: warn, still accept
         # validate the combination once (e.g. the paper law refuses unequal magnets)
@@ -99,13 +112,30 @@ class MagneticSpring:
         return dict(
             radius=float(self.radius),
             thickness=float(self.thickness),
-            remanence=float(self.remanence),
+            remanence=self.effective_remanence,
             model=self.model,
             fixed_radius=self.fixed_radius,
             fixed_thickness=self.fixed_thickness,
-            fixed_remanence=self.fixed_remanence,
+            fixed_remanence=None if self.fixed_remanence is None else self.effective_fixed_remanence,
             mu0=float(self.mu0),
         )
+
+    # -- material -----------------------------------------------------------------------------------------
+    @property
+    def material(self) -> Grade:
+        """The magnets' :class:`~magspring.physics.materials.Grade` (datasheet minima and coefficients)."""
+        return get_grade(self.grade)
+
+    @property
+    def effective_remanence(self) -> float:
+        """Moving magnet's remanence at :attr:`temperature`, ``remanence [1 + alpha_br (T - 20 C)]`` [T]."""
+        return float(self.remanence) * temperature_factor(self.material.alpha_br, self.temperature)
+
+    @property
+    def effective_fixed_remanence(self) -> float:
+        """Fixed magnets' remanence at :attr:`temperature` [T] (``fixed_remanence`` or ``remanence``, scaled)."""
+        br = self.remanence if self.fixed_remanence is None else self.fixed_remanence
+        return float(br) * temperature_factor(self.material.alpha_br, self.temperature)
 
     # -- pair forces --------------------------------------------------------------------------------------
     def _check_y(self, y, *, open_ends: bool) -> np.ndarray:
@@ -234,8 +264,7 @@ class MagneticSpring:
         b = float(self.fixed_radius) if self.fixed_radius is not None else a
         h1 = float(self.thickness)
         h2 = float(self.fixed_thickness) if self.fixed_thickness is not None else h1
-        br2 = float(self.fixed_remanence) if self.fixed_remanence is not None else float(self.remanence)
-        pref = float(self.remanence) * br2 / float(self.mu0)  # mu0 M1 M2
+        pref = self.effective_remanence * self.effective_fixed_remanence / float(self.mu0)  # mu0 M1 M2
         if self.model == "dipole":
             c = 0.25 * np.pi * pref * a * a * b * b
             return c * (1.0 / g - 1.0 / (g + h1) - 1.0 / (g + h2) + 1.0 / (g + h1 + h2))
@@ -453,4 +482,40 @@ class MagneticSpring:
         from dataclasses import replace
 
         return replace(self, model=model)
+
+    # -- demagnetisation (physics/demag.py) ---------------------------------------------------------------
+    def demagnetisation(self, y, *, temperature: float | None = None):
+        """Worst reverse field and margin against H_cj(T) in the three magnets at gap(s) ``y``.
+
+        The static gap depends on the load, which the spring does not know: pass it (``equilibrium(mass)``), or
+        use :meth:`demagnetisation_at_stops`. See :func:`magspring.physics.demag.demagnetisation`.
+
+        Parameters
+        ----------
+        y : float or array_like
+            Gap(s) to the bottom magnet [m], in ``[0, L]``.
+        temperature : float, optional
+            Magnet temperature [C] (default: the spring's :attr:`temperature`).
+
+        Returns
+        -------
+        magspring.physics.demag.DemagReport
+        """
+        from magspring.physics.demag import demagnetisation
+
+        return demagnetisation(self, y, temperature=temperature)
+
+    def demagnetisation_at_stops(self, *, temperature: float | None = None):
+        """:meth:`demagnetisation` at the two ends of travel, ``y = 0`` and ``y = L`` (contact) [-].
+
+        Parameters
+        ----------
+        temperature : float, optional
+            Magnet temperature [C] (default: the spring's :attr:`temperature`).
+
+        Returns
+        -------
+        magspring.physics.demag.DemagReport
+        """
+        return self.demagnetisation([0.0, float(self.travel)], temperature=temperature)
 
