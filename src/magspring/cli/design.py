@@ -7,6 +7,7 @@ Examples::
         --max-aw 1.4 --out design/
     magspring design --mass 400 --frequency 1.5 --max-radius 0.15 --feasibility      # sizing only
     magspring design --mass 400 --road profile.csv --speeds 50km/h,80km/h --json
+    magspring design --mass 400 --grade N42SH,N38UH,N35EH --max-temperature 100C   # grade searched, no demagnetisation
 
 Speeds carry their unit (a bare number is m/s, as everywhere in the CLI; a bare speed above 70 m/s is refused):
 ``30km/h:130km/h`` is a range sampled at its ends and evenly in between, no more than 50 km/h apart (30, 80, 130);
@@ -140,7 +141,9 @@ def design_cmd(
     weights: Annotated[Optional[str], typer.Option(help="time share of each --speeds group, e.g. 0.7,0.3 (default equal per speed)")] = None,  # noqa: UP045, E501
     max_aw: Annotated[Optional[str], typer.Option(help="comfort limit on ISO 2631-1 a_w, e.g. 0.315 (default 1.6 m/s^2)")] = None,  # noqa: UP045, E501
     aw_measure: Annotated[str, typer.Option(help="a_w over the speeds: exposure (time-weighted r.m.s.) or worst")] = "exposure",  # noqa: E501
-    grade: Annotated[str, typer.Option(help="NdFeB grade, e.g. N52")] = "N52",
+    grade: Annotated[Optional[str], typer.Option(help="NdFeB grade(s), e.g. N52 or N42SH,N38UH,N35EH (searched): the grades' minimum B_r and H_cj, demagnetisation imposed; default N52 at its nominal 1.45 T without the demagnetisation constraint (the margin is still printed)")] = None,  # noqa: UP045, E501
+    temperature: Annotated[Optional[str], typer.Option(help="operating magnet temperature where the ride height is set, e.g. 20C (default 20C)")] = None,  # noqa: UP045, E501
+    max_temperature: Annotated[Optional[str], typer.Option(help="highest magnet temperature the design must survive (load margin, demagnetisation), e.g. 100C (default: --temperature)")] = None,  # noqa: UP045, E501
     max_radius: Annotated[str, typer.Option(help="magnet radius limit, e.g. 0.15 or 150mm")] = "0.15",
     max_thickness: Annotated[str, typer.Option(help="magnet thickness limit")] = "0.15",
     max_travel: Annotated[str, typer.Option(help="travel limit between the fixed magnets")] = "0.6",
@@ -189,8 +192,13 @@ def design_cmd(
     aw_limit = q(max_aw, "acceleration") if max_aw is not None else 1.6
     if aw_limit is None or not aw_limit > 0:
         raise InputError(f"--max-aw must be > 0 [m/s^2], got {max_aw!r}; e.g. 0.315 or 1.6")
+    grades = None if grade is None else [g.strip() for g in grade.split(",") if g.strip()]
+    t_op, t_max = q(temperature, "temperature"), q(max_temperature, "temperature")
     if feasibility_only:
-        rep = feasibility(m, frequency=band if band is not None else (1.0, 2.0), grade=grade,
+        if grades is not None and len(grades) > 1:
+            raise InputError(f"--feasibility sizes one grade at a time, got --grade {grade!r}; give one grade")
+        rep = feasibility(m, frequency=band if band is not None else (1.0, 2.0),
+                          grade=None if grades is None else grades[0],
                           load_margin=load_margin, min_stroke=0.05, max_radius=rmax, max_thickness=hmax,
                           max_travel=lmax, max_magnet_mass=mmax)
         if out is not None:
@@ -209,7 +217,8 @@ def design_cmd(
                           thickness=(min(defaults.thickness[0], 0.5 * hmax), hmax),
                           travel=(min(defaults.travel[0], 0.5 * lmax), lmax))
     res = optimise_design(
-        m, road, sp, wts, grade=grade, max_aw=aw_limit,
+        m, road, sp, wts, grade=None if grades is None else (grades[0] if len(grades) == 1 else grades),
+        temperature=t_op, max_temperature=t_max, max_aw=aw_limit,
         aw_measure=aw_measure, max_tyre_ratio=max_tyre_ratio, travel_margin=q(travel_margin, "length"),
         load_margin=load_margin, max_magnet_mass=mmax, frequency=band, bounds=bounds,
         base=_base_car(unsprung_mass, tyre_stiffness), duration=q(duration, "time"), seed=seed, popsize=popsize,
@@ -249,13 +258,30 @@ def _road_iri(road: str) -> str:
     return f"{_class_iri(m.group(1))}; " if m else ""
 
 
+def _demag_text(d: dict) -> str:
+    """``"0.192 at 100 C (moving magnet at the bottom stop ...); axis screen 0.192"`` from ``DesignResult.demag``."""
+    if not d.get("where"):
+        return "-"
+    txt = (f"{d['margin']:.3f} at {d['max_temperature_C']:g} C, H_cj {d['hcj_A_per_m'] / 1e3:.0f} kA/m "
+           f"({d['where']}); axis screen {d['axis_margin']:.3f}")
+    if not d.get("constraint", True):
+        txt += " [not imposed]"
+    if d.get("rejected"):
+        txt += f"; {len(d['rejected'])} better design(s) failed the full-face check"
+    return txt
+
+
 def _print_design(res, written: dict[str, str], wall: float) -> None:
     from rich.table import Table
 
     p, s = res.params, res.statics
     rows = [
         ("corner mass, magnets", f"{res.limits['mass_kg']:g} kg, {res.limits['grade'] or '-'} "
-                                 f"(B_r = {res.limits['remanence_T']:g} T)"),
+                                 f"(B_r = {res.limits['remanence_T']:.4g} T at {res.limits['temperature_C']:g} C"
+                                 + (f"; offered {', '.join(res.limits['grades_offered'])}"
+                                    if len(res.limits["grades_offered"]) > 1 else "") + ")"),
+        ("temperature: ride height set, max", f"{res.limits['temperature_C']:g} C, "
+                                              f"{res.limits['max_temperature_C']:g} C"),
         ("road", f"{res.road['road']} ({_road_iri(res.road['road'])}Gd(n0) = {res.road['gd0_m3']:.4g} m^3, "
                  f"{res.road['gd0_source']}), "
                  f"seed {res.road['seed']}, {res.road['duration_s']:g} s per speed"),
@@ -274,6 +300,7 @@ def _print_design(res, written: dict[str, str], wall: float) -> None:
         ("road bound (Zuo & Zhang)", f"{fmt(res.road_bound_W, 'W')} ({res.mean_load_power_W / res.road_bound_W:.0%} "
                                      f"harvested)"),
         (f"a_w ({res.limits['aw_measure']})", fmt(res.a_w_m_s2, "m/s^2", 4)),
+        ("demagnetisation margin (worst)", _demag_text(res.demag)),
         ("optimiser", f"{res.optimiser['evaluations']} designs, {res.optimiser['runs']} runs, seed "
                       f"{res.optimiser['seed']}, {wall:.1f} s"),
     ]

@@ -3,7 +3,11 @@
 The evaluator behind :func:`magspring.studies.design.optimise_design`: each population of designs gets its statics
 at once (:func:`magspring.physics.statics.spring_statics`), only the designs that pass the static constraints are
 simulated, all of them (every speed) in one :func:`magspring.solve.batch.run_batch` call, and every design is cached
-by its key (geometry in whole millimetres, log10 of the coil, load and damping) and archived.
+by its key (geometry in whole millimetres, log10 of the coil, load and damping, the grade's index) and archived.
+
+Temperatures: the statics and the runs use each candidate's grade at the operating temperature (the ride height is
+set there); the load margin and the demagnetisation screen (:func:`magspring.physics.demag_screen.
+axis_reverse_field`, at the hot static gap and the bump-stop engagement gaps) use it at the maximum temperature.
 """
 
 from __future__ import annotations
@@ -18,7 +22,24 @@ from typing import Any
 import numpy as np
 
 from magspring.errors import InputError, PhysicsError
+from magspring.physics.demag_screen import axis_reverse_field
+from magspring.physics.materials import get_grade, temperature_factor
 from magspring.physics.statics import spring_statics
+
+
+@dataclass(frozen=True)
+class _GradeChoice:
+    """One magnet grade of a search (internal): name, B_r at 20 C [T] and whether it is the grade's minimum."""
+
+    name: str
+    br20: float
+    source: str  # "minimum" (the grade's datasheet minimum) or "nominal" / "given" (legacy remanence)
+
+    def remanence(self, temperature: float) -> float:
+        return self.br20 * temperature_factor(get_grade(self.name).alpha_br, temperature)
+
+    def coercivity(self, temperature: float) -> float:
+        return get_grade(self.name).coercivity(temperature)
 
 
 @dataclass
@@ -34,6 +55,7 @@ class _Eval:
     c_mech: float
     r_coil: float
     statics: dict[str, float]
+    grade: str = ""
     simulated: bool = False
     per_speed: list[dict[str, Any]] = field(default_factory=list)
     power: float = 0.0
@@ -51,7 +73,7 @@ class _Eval:
         return bool(self.simulated and np.all(self.g <= 0.0))
 
     def row(self) -> dict[str, Any]:
-        out = {"radius_m": self.radius, "thickness_m": self.thickness, "travel_m": self.travel,
+        out = {"grade": self.grade, "radius_m": self.radius, "thickness_m": self.thickness, "travel_m": self.travel,
                "k_t_N_per_A": self.k_t, "r_coil_ohm": self.r_coil, "r_load_ohm": self.r_load,
                "c_mech_N_s_per_m": self.c_mech, "c_elec_N_s_per_m": self.k_t**2 / (self.r_coil + self.r_load),
                **self.statics, "simulated": self.simulated, "mean_load_power_W": self.power if self.simulated
@@ -67,11 +89,13 @@ class _Eval:
 class _Evaluator:
     """Evaluates populations of designs: vectorised statics, cached springs, one batch of runs per population."""
 
-    def __init__(self, *, mass, base, remanence, coil_model, motor_constant, r_coil, excitations, speeds, weights,
-                 duration, settle, limits, workers):
+    def __init__(self, *, mass, base, grades, temperature, max_temperature, coil_model, motor_constant, r_coil,
+                 excitations, speeds, weights, duration, settle, limits, workers):
         self.mass = mass
         self.base = base
-        self.br = remanence
+        self.grades: list[_GradeChoice] = list(grades)
+        self.temperature = float(temperature)
+        self.max_temperature = float(max_temperature)
         self.motor_constant = motor_constant
         self.r_coil = r_coil
         self.coil_model = coil_model
@@ -90,6 +114,8 @@ class _Evaluator:
 
     def _names(self) -> list[str]:
         names = ["load_margin"]
+        if self.lim.get("demag", True):
+            names.append("demag_margin")
         if self.lim["max_magnet_mass"] is not None:
             names.append("magnet_mass")
         if self.lim["band"][0] > 0:
@@ -100,8 +126,15 @@ class _Evaluator:
 
     @staticmethod
     def key_of(x: np.ndarray) -> tuple:
+        gi = int(round(x[6])) if len(x) > 6 else 0
         return (int(round(x[0])), int(round(x[1])), int(round(x[2])), round(float(x[3]), 9), round(float(x[4]), 9),
-                round(float(x[5]), 9))
+                round(float(x[5]), 9), gi)
+
+    def stop_gaps(self, travel: float) -> tuple[float, float]:
+        """Gaps [m] where the bump stops engage (the nearest approach the stops allow): clearance and L - clearance;
+        with no bump stop, the nearest approach the travel constraint allows (travel_margin)."""
+        c = self.lim["clearance"] if self.lim["clearance"] > 0 else self.lim["travel_margin"]
+        return c, travel - c
 
     def coil_resistance(self, k_t: float) -> float:
         return k_t**2 / self.motor_constant if self.motor_constant is not None else self.r_coil
@@ -109,10 +142,12 @@ class _Evaluator:
     def spring(self, key: tuple):
         from magspring.physics.spring import MagneticSpring
 
-        gk = key[:3]
+        gk = (*key[:3], key[6])
         sp = self.springs.get(gk)
         if sp is None:
-            sp = MagneticSpring(radius=gk[0] * 1e-3, thickness=gk[1] * 1e-3, travel=gk[2] * 1e-3, remanence=self.br)
+            gr = self.grades[key[6]]
+            sp = MagneticSpring(radius=gk[0] * 1e-3, thickness=gk[1] * 1e-3, travel=gk[2] * 1e-3, remanence=gr.br20,
+                                grade=gr.name, temperature=self.temperature)
             self.springs[gk] = sp
         return sp
 
@@ -137,7 +172,7 @@ class _Evaluator:
         R = np.array([k[0] for k in keys]) * 1e-3
         h = np.array([k[1] for k in keys]) * 1e-3
         L = np.array([k[2] for k in keys]) * 1e-3
-        st = spring_statics(self.mass, R, h, L, remanence=self.br, g=float(self.base.g))
+        st, hot, margin = self.statics(keys, R, h, L)
         weight = self.mass * float(self.base.g)
         todo: list[_Eval] = []
         lim = self.lim
@@ -145,11 +180,18 @@ class _Evaluator:
             kt, rl, cm = 10.0 ** k[3], 10.0 ** k[4], 10.0 ** k[5]
             stat = {"static_gap_m": float(st["static_gap_m"][i]),
                     "natural_frequency_Hz": float(st["natural_frequency_Hz"][i]),
-                    "max_load_N": float(st["max_load_N"][i]), "load_margin": float(st["max_load_N"][i] / weight),
+                    "max_load_N": float(st["max_load_N"][i]), "load_margin": float(hot["max_load_N"][i] / weight),
                     "magnet_mass_kg": float(st["magnet_mass_kg"][i]),
                     "magnet_volume_m3": float(st["magnet_volume_m3"][i])}
-            e = _Eval(k, float(R[i]), float(h[i]), float(L[i]), kt, rl, cm, self.coil_resistance(kt), stat)
+            if self.max_temperature != self.temperature:
+                stat["static_gap_hot_m"] = float(hot["static_gap_m"][i])
+                stat["max_load_hot_N"] = float(hot["max_load_N"][i])
+            stat["demag_margin"] = float(margin[i])
+            e = _Eval(k, float(R[i]), float(h[i]), float(L[i]), kt, rl, cm, self.coil_resistance(kt), stat,
+                      grade=self.grades[k[6]].name)
             g = {"load_margin": lim["load_margin"] / max(stat["load_margin"], 1e-12) - 1.0}
+            if "demag_margin" in self.names:
+                g["demag_margin"] = -stat["demag_margin"] if math.isfinite(stat["demag_margin"]) else 1.0
             if lim["max_magnet_mass"] is not None:
                 g["magnet_mass"] = stat["magnet_mass_kg"] / lim["max_magnet_mass"] - 1.0
             fn = stat["natural_frequency_Hz"]
@@ -183,6 +225,29 @@ class _Evaluator:
         ns = len(self.exc)
         for j, e in enumerate(owners):
             self._score(e, res[j * ns:(j + 1) * ns])
+
+    def statics(self, keys, R, h, L):
+        """Statics at the operating and the maximum temperature, and the axis demagnetisation margin at the latter
+        (at the hot static gap and the bump-stop engagement gaps), for each key's grade."""
+        gi = np.array([k[6] for k in keys])
+        gv = float(self.base.g)
+        st: dict[str, np.ndarray] = {}
+        hot: dict[str, np.ndarray] = {}
+        margin = np.full(R.size, np.nan)
+        for j in np.unique(gi):
+            sel = gi == j
+            gr = self.grades[int(j)]
+            s1 = spring_statics(self.mass, R[sel], h[sel], L[sel], remanence=gr.remanence(self.temperature), g=gv)
+            s2 = s1 if self.max_temperature == self.temperature else spring_statics(
+                self.mass, R[sel], h[sel], L[sel], remanence=gr.remanence(self.max_temperature), g=gv)
+            for dst, src in ((st, s1), (hot, s2)):
+                for name, v in src.items():
+                    dst.setdefault(name, np.full(R.size, np.nan))[sel] = v
+            lo, hi = self.stop_gaps(L[sel])
+            gaps = np.column_stack((s2["static_gap_m"], np.full(L[sel].shape, lo), hi))
+            h_rev = axis_reverse_field(R[sel], h[sel], L[sel], gaps, remanence=gr.remanence(self.max_temperature))
+            margin[sel] = 1.0 - np.nanmax(h_rev, axis=(1, 2)) / gr.coercivity(self.max_temperature)
+        return st, hot, margin
 
     def _score(self, e: _Eval, results) -> None:
         lim = self.lim

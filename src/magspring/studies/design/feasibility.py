@@ -24,14 +24,24 @@ from magspring.physics.statics import spring_statics
 __all__ = ["FeasibilityReport", "feasibility"]
 
 
+def _grade_remanence(grade: str) -> float:
+    """Nominal B_r [T] of :data:`magspring.constants.GRADES`, else the datasheet minimum of
+    :data:`magspring.physics.materials.GRADES` (the high-coercivity grades SH, UH, EH)."""
+    from magspring.constants import GRADES as NOMINAL
+    from magspring.physics.materials import get_grade
+
+    key = str(grade).strip().upper()
+    return remanence_of(key) if key in NOMINAL else get_grade(key).br
+
+
 def _resolve_remanence(grade: str | None, remanence: float | None) -> tuple[float, str | None]:
     if remanence is not None:
-        if grade is not None and not math.isclose(remanence_of(grade), float(remanence)):
-            raise InputError(f"give either grade ({grade!r}, B_r = {remanence_of(grade)} T) or remanence "
+        if grade is not None and not math.isclose(_grade_remanence(grade), float(remanence)):
+            raise InputError(f"give either grade ({grade!r}, B_r = {_grade_remanence(grade)} T) or remanence "
                              f"({remanence!r} T), not both")
         return check_positive("remanence", remanence, "[T]"), grade
     gname = "N52" if grade is None else str(grade).strip().upper()
-    return remanence_of(gname), gname
+    return _grade_remanence(gname), gname
 
 
 def _band(frequency) -> tuple[float, float]:

@@ -27,7 +27,9 @@ if TYPE_CHECKING:
 __all__ = ["CONSTRAINTS", "DesignResult", "pareto_front"]
 
 CONSTRAINTS: dict[str, str] = {
-    "load_margin": "largest static load of the spring / corner weight >= load_margin [-]",
+    "load_margin": "largest static load of the spring / corner weight >= load_margin, at max_temperature [-]",
+    "demag_margin": "demagnetisation margin 1 - H_rev / H_cj(T_max) >= 0 in all three magnets at max_temperature, "
+                    "at the static gap and where the bump stops engage [-]",
     "magnet_mass": "NdFeB mass of the three magnets <= max_magnet_mass [kg]",
     "frequency_min": "spring natural frequency >= frequency band minimum [Hz]",
     "frequency_max": "spring natural frequency <= frequency band maximum [Hz]",
@@ -85,7 +87,14 @@ class DesignResult:
     optimiser : dict
         Optimiser settings and statistics [-] (method, seed, popsize, maxiter, generations, evaluations, runs, time).
     limits : dict
-        The constraint limits used [SI units in the keys].
+        The constraint limits used [SI units in the keys], with the grade(s), ``temperature_C`` and
+        ``max_temperature_C`` [C].
+    demag : dict
+        Demagnetisation of the design at ``max_temperature`` [-] (SI units in the keys): ``grade``, ``hcj_A_per_m``,
+        ``gaps_m`` checked (hot static gap, bottom and top stop engagement), ``axis_margin`` (the search's screen),
+        ``margin`` (full-face :func:`~magspring.physics.demag.demagnetisation`), where it is worst
+        (``worst_magnet``, ``worst_gap``, ``worst_y_m``, ``worst_r_m``, ``worst_z_m``, ``where``),
+        ``face_worse_than_axis`` and the designs ``rejected`` by the full-face check.
     """
 
     feasible: bool
@@ -106,6 +115,7 @@ class DesignResult:
     road: dict[str, Any]
     optimiser: dict[str, Any]
     limits: dict[str, Any]
+    demag: dict[str, Any] = field(default_factory=dict)
     _excitations: tuple = field(default=(), init=False, repr=False, compare=False)
 
     def require_feasible(self) -> DesignResult:
@@ -136,6 +146,7 @@ class DesignResult:
             "road": dict(self.road),
             "optimiser": dict(self.optimiser),
             "limits": dict(self.limits),
+            "demagnetisation": dict(self.demag),
         }
 
     def verify(self, *, road=None, seed: int | None = None) -> dict[str, Any]:
@@ -153,7 +164,8 @@ class DesignResult:
         dict
             ``per_speed`` (DataFrame), ``mean_load_power_W`` [W], ``a_w_m_s2`` [m/s^2], ``road_bound_W`` [W] and
             ``constraints`` (value, limit, margin, satisfied) recomputed from these runs and, for the statics,
-            from :class:`~magspring.physics.spring.MagneticSpring` itself.
+            from :class:`~magspring.physics.spring.MagneticSpring` itself (load margin at ``max_temperature``), and
+            ``demagnetisation`` (the full-face check at ``max_temperature`` at the gaps of :attr:`demag`, a dict).
         """
         from magspring.solve.api import simulate
 
@@ -191,10 +203,21 @@ class DesignResult:
         if not all(df["status"] == "ok"):
             cons["travel"]["satisfied"] = False
         # statics from the spring model itself (not the vectorised solver used in the search)
+        from dataclasses import replace
+
         spring = self.car.suspension_spring
         mass = float(self.car.sprung_mass)
-        cons["load_margin"] = _cons(spring.max_load / (mass * float(self.car.g)), lim["load_margin"], "-",
+        hot = replace(spring, temperature=float(lim.get("max_temperature_C", spring.temperature)))
+        cons["load_margin"] = _cons(hot.max_load / (mass * float(self.car.g)), lim["load_margin"], "-",
                                     upper=False, definition=CONSTRAINTS["load_margin"])
+        demag = None
+        if self.demag.get("gaps_m"):
+            from magspring.physics.demag import demagnetisation
+
+            demag = demagnetisation(hot, self.demag["gaps_m"])
+            if lim.get("demag_constraint"):
+                cons["demag_margin"] = _cons(demag.worst_margin, 0.0, "-", upper=False,
+                                             definition=CONSTRAINTS["demag_margin"])
         if lim.get("max_magnet_mass_kg") is not None:
             cons["magnet_mass"] = _cons(spring.magnet_mass, lim["max_magnet_mass_kg"], "kg", upper=True,
                                         definition=CONSTRAINTS["magnet_mass"])
@@ -206,7 +229,8 @@ class DesignResult:
             cons["frequency_max"] = _cons(fn, hi, "Hz", upper=True, definition=CONSTRAINTS["frequency_max"])
         return {"per_speed": df, "mean_load_power_W": float(np.dot(w, df["mean_load_power_W"])),
                 "mean_electrical_power_W": float(np.dot(w, df["mean_electrical_power_W"])), "a_w_m_s2": aw_m,
-                "road_bound_W": self.road_bound_W if road is None else None, "constraints": cons}
+                "road_bound_W": self.road_bound_W if road is None else None, "constraints": cons,
+                "demagnetisation": None if demag is None else demag.as_dict()}
 
     def to_dataset(self):
         """The trade-off as an :class:`xarray.Dataset`: dims ``evaluation``, ``run``, ``pareto``, ``speed``,
@@ -237,7 +261,8 @@ class DesignResult:
                  "mean_electrical_power_W": self.mean_electrical_power_W, "road_bound_W": self.road_bound_W,
                  "a_w_m_s2": self.a_w_m_s2, "params_json": _json(self.params), "statics_json": _json(self.statics),
                  "constraints_json": _json(self.constraints), "road_json": _json(self.road),
-                 "optimiser_json": _json(self.optimiser), "limits_json": _json(self.limits)}
+                 "optimiser_json": _json(self.optimiser), "limits_json": _json(self.limits),
+                 "demag_json": _json(self.demag)}
         from magspring import __version__
 
         attrs["magspring_version"] = __version__
@@ -310,6 +335,9 @@ def _constraint_table(e: _Eval, ev: _Evaluator, lim: dict) -> dict[str, dict[str
         "load_margin": _cons(e.statics["load_margin"], lim["load_margin"], "-", upper=False,
                              definition=CONSTRAINTS["load_margin"]),
     }
+    if "demag_margin" in ev.names:
+        out["demag_margin"] = _cons(e.statics["demag_margin"], 0.0, "-", upper=False,
+                                    definition=CONSTRAINTS["demag_margin"])
     if lim["max_magnet_mass"] is not None:
         out["magnet_mass"] = _cons(e.statics["magnet_mass_kg"], lim["max_magnet_mass"], "kg", upper=True,
                                    definition=CONSTRAINTS["magnet_mass"])
@@ -325,6 +353,7 @@ def _constraint_table(e: _Eval, ev: _Evaluator, lim: dict) -> dict[str, dict[str
 
 _UNITS_OF = {"comfort": ("a_w", "m/s^2"), "travel": ("the smallest distance to a magnet face", "m"),
              "road_holding": ("the worst RMS dynamic tyre load ratio", ""), "load_margin": ("the load margin", ""),
+             "demag_margin": ("the demagnetisation margin", ""),
              "magnet_mass": ("the magnet mass", "kg"), "frequency_min": ("f_n", "Hz"), "frequency_max": ("f_n", "Hz")}
 
 
@@ -333,7 +362,9 @@ def _limit_text(name: str, lim: dict) -> str:
         "comfort": f"a_w <= {lim['max_aw']:g} m/s^2 ({lim['aw_measure']})",
         "travel": f"{lim['travel_margin']:g} m clear of the bump stops (clearance {lim['clearance']:g} m)",
         "road_holding": f"RMS dynamic tyre load <= {lim['max_tyre_ratio']:.3g} x static",
-        "load_margin": f"load margin >= {lim['load_margin']:g}",
+        "load_margin": f"load margin >= {lim['load_margin']:g} at {lim.get('max_temperature', 20.0):g} C",
+        "demag_margin": (f"demagnetisation margin >= 0 at {lim.get('max_temperature', 20.0):g} C (reverse field "
+                         f"below the grade's H_cj at the static gap and the bump stops)"),
         "magnet_mass": f"magnet mass <= {lim['max_magnet_mass']} kg",
         "frequency_min": f"f_n >= {lim['band'][0]:g} Hz",
         "frequency_max": f"f_n <= {lim['band'][1]:g} Hz",
@@ -352,6 +383,8 @@ def _best_value(name: str, e: _Eval, lim: dict) -> str:
         return f"load margin {e.statics['load_margin']:.2f}"
     if name == "magnet_mass":
         return f"{e.statics['magnet_mass_kg']:.1f} kg of magnets"
+    if name == "demag_margin":
+        return f"demagnetisation margin {e.statics['demag_margin']:.3f} ({e.grade})"
     return f"f_n = {e.statics['natural_frequency_Hz']:.2f} Hz"
 
 
@@ -361,7 +394,17 @@ def _infeasible_message(ev: _Evaluator, lim: dict) -> str:
     sims = [e for e in ev.archive if e.simulated]
     head = (f"no design among the {len(ev.archive)} evaluated ({len(sims)} simulated) meets every constraint")
     if not sims:
-        return head + ": none passed the static constraints (load margin, budget, frequency band)"
+        static = [j for j, n in enumerate(names) if n not in ("comfort", "travel", "road_holding")]
+        binding = []
+        for j in static:
+            others = [e for e in ev.archive if all(e.g[i] <= 0.0 for i in static if i != j)]
+            if others:
+                best = min(others, key=lambda e: e.g[j])
+                binding.append(f"{_limit_text(names[j], lim)}: the best design meeting the other static constraints "
+                               f"has {_best_value(names[j], best, lim)} (R = {best.radius:.3f} m, h = "
+                               f"{best.thickness:.3f} m, L = {best.travel:.3f} m)")
+        return (head + ": none passed the static constraints (load margin, demagnetisation, budget, frequency band)"
+                + ("; binding: " + "; ".join(binding) if binding else ""))
     binding = []
     for j, name in enumerate(names):
         others = [e for e in sims if np.all(np.delete(e.g, j) <= 0.0)]

@@ -2,10 +2,11 @@
 
 :func:`optimise_design` maximises the speed-weighted mean harvested (load) power on one seeded road record under
 ride comfort (ISO 2631-1 a_w), travel (no bump-stop contact, with margin), road holding (dynamic tyre load RMS over
-static) and the magnet budget. Variables: R, h, L, the coil constant K_t, the load resistance R_L and the
-mechanical damping c_m (:class:`DesignBounds`). The optimiser is :func:`scipy.optimize.differential_evolution`
-(seeded, constraints by :class:`scipy.optimize.NonlinearConstraint`, whole generations through the evaluator of
-:mod:`magspring.studies.design.evaluate`).
+static), the magnet budget and demagnetisation (every magnet's reverse field below its grade's H_cj at the maximum
+temperature). Variables: R, h, L, the coil constant K_t, the load resistance R_L and the mechanical damping c_m
+(:class:`DesignBounds`), and the magnet grade when several are offered. The optimiser is
+:func:`scipy.optimize.differential_evolution` (seeded, constraints by :class:`scipy.optimize.NonlinearConstraint`,
+whole generations through the evaluator of :mod:`magspring.studies.design.evaluate`).
 """
 
 from __future__ import annotations
@@ -21,11 +22,20 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from magspring._validate import check_choice, check_nonnegative, check_positive
+from magspring._validate import check_choice, check_nonnegative, check_positive, check_real
 from magspring.errors import InputError, PhysicsError, PhysicsWarning
-from magspring.studies.design.evaluate import _PPW, _Evaluator, _excitations, _num, _road_profile
+from magspring.physics.demag import MAGNET_NAMES, demagnetisation
+from magspring.physics.materials import get_grade, temperature_factor
+from magspring.studies.design.evaluate import _PPW, _Evaluator, _excitations, _GradeChoice, _num, _road_profile
 from magspring.studies.design.feasibility import _band, _resolve_remanence, feasibility
-from magspring.studies.design.results import DesignResult, _constraint_table, _infeasible_message, pareto_front
+from magspring.studies.design.results import (
+    CONSTRAINTS,
+    DesignResult,
+    _cons,
+    _constraint_table,
+    _infeasible_message,
+    pareto_front,
+)
 
 __all__ = ["DesignBounds", "optimise_design"]
 
@@ -98,8 +108,11 @@ def optimise_design(
     speeds: Sequence[float] = (30 / 3.6, 80 / 3.6, 130 / 3.6),
     weights: Sequence[float] | None = None,
     *,
-    grade: str | None = None,
+    grade: str | Sequence[str] | None = None,
     remanence: float | None = None,
+    temperature: float | None = None,
+    max_temperature: float | None = None,
+    demag: bool | None = None,
     max_aw: float = 1.6,
     aw_measure: str = "exposure",
     max_tyre_ratio: float = 1.0 / 3.0,
@@ -134,8 +147,32 @@ def optimise_design(
     * travel: the moving magnet stays ``travel_margin`` clear of the bump stops at every speed (no stop contact,
       no magnet contact);
     * road holding: RMS dynamic tyre load <= ``max_tyre_ratio`` x static at every speed;
-    * statics and budget: largest load >= ``load_margin`` x weight, magnet mass <= ``max_magnet_mass``, and the
-      natural frequency in ``frequency`` if given.
+    * statics and budget: largest load >= ``load_margin`` x weight at ``max_temperature``, magnet mass <=
+      ``max_magnet_mass``, and the natural frequency in ``frequency`` if given;
+    * demagnetisation (``demag_margin``): margin ``1 - H_rev / H_cj(T_max) >= 0`` in all three magnets at
+      ``max_temperature``, at the static gap there and at the gaps where the bump stops engage (``y = c`` and
+      ``L - c``, c the bump-stop clearance: the nearest approach the stops allow; the travel constraint keeps the
+      design road another ``travel_margin`` away). Each generation is screened on the axis, at the face centres,
+      where the reverse field of these stacks peaks (:func:`magspring.physics.demag_screen.axis_reverse_field`,
+      the closed-form field of :mod:`magspring.physics.cylinder_field`); the chosen design is confirmed with the
+      full-face :func:`magspring.physics.demag.demagnetisation`, and if that finds a point worse than the axis
+      and a negative margin, the next-best feasible design is taken (``DesignResult.demag`` lists the rejected
+      ones).
+
+    Temperature: the ride height is set (levelled) at the operating ``temperature``, so the statics and every
+    simulated run use each grade's B_r at ``temperature`` (stiffness, static gap, power, comfort, travel, road
+    holding); heat only weakens the magnets (B_r falls ~0.12 %/K) and H_cj falls faster (~0.6-0.76 %/K), so the
+    checks that heat makes worse are made at ``max_temperature``: the spring must still carry the corner with
+    ``load_margin`` there and no magnet may demagnetise there. Running the whole search hot instead would rate
+    comfort on the softer hot spring (optimistic) and the power at a ride height the car is not levelled to. Not
+    re-run hot: the travel on the road with the body sunk to the hot static gap (it is reported,
+    ``statics['static_gap_hot_m']``).
+
+    Grades: one grade is searched as today (six variables). Several grades add the grade as a seventh, integer
+    variable (scipy's ``integrality``) whose values index the grades sorted by rising H_cj (so that neighbouring
+    values are similar materials: B_r falls roughly as H_cj rises); one search shares its generations, its batch
+    runs and its budget among the grades, where one search per grade would cost the budget times the number of
+    grades and let no grade borrow another's progress in R, h, L and the coil.
 
     Candidates that fail the static constraints are not simulated. Infeasible candidates are ranked by their total
     normalised violation (Lampinen's rule, as scipy implements it), so the search moves towards feasibility.
@@ -150,10 +187,23 @@ def optimise_design(
         Vehicle speeds [m/s] (default 30, 80, 130 km/h).
     weights : sequence of float, optional
         Share of driving time at each speed [-] (normalised; default equal).
-    grade : str, optional
-        Magnet grade (default N52) [-].
+    grade : str or sequence of str, optional
+        Magnet grade(s) [-] (:data:`magspring.physics.materials.GRADES`): each grade's datasheet *minimum* B_r and
+        H_cj, with its temperature coefficients. Default None: N52 at the nominal B_r = 1.45 T of
+        :func:`magspring.constants.remanence_of` (today's search; its H_cj and coefficients are N52's minimum).
     remanence : float, optional
-        Remanence B_r [T] (instead of ``grade``).
+        Remanence B_r at 20 C [T] (instead of ``grade``; coefficients and H_cj of ``grade`` or N52).
+    temperature : float, optional
+        Operating magnet temperature [C] at which the ride height is set and the runs are made (default 20 C).
+    max_temperature : float, optional
+        Highest magnet temperature [C] the design must survive (load margin and demagnetisation; default
+        ``temperature``); must be >= ``temperature``.
+    demag : bool, optional
+        Impose the demagnetisation constraint [-]. Default None: imposed when ``grade``, ``remanence``,
+        ``temperature`` or ``max_temperature`` is given; not imposed for the bare call, which is then today's
+        search to the last digit (and whose designs, nominal N52 magnets on the medium car, demagnetise at the
+        bump stops already at 20 C: the chosen design's full-face margin is still reported, in the message, which
+        then says that irreversible loss is expected, and in :attr:`DesignResult.demag`).
     max_aw : float, optional
         Comfort limit on a_w [m/s^2]. Default 1.6, the upper end of ISO 2631-1 Annex C's "uncomfortable" band:
         on an ISO class C road at 30-130 km/h no magnetic spring within the default bounds gets below ~1.25
@@ -222,7 +272,18 @@ def optimise_design(
 
     t0 = time.perf_counter()
     m = check_positive("mass", mass, "[kg]")
-    br, gname = _resolve_remanence(grade, remanence)
+    if demag is None:
+        demag = any(v is not None for v in (grade, remanence, temperature, max_temperature))
+    t_op = 20.0 if temperature is None else check_real("temperature", temperature, "[C]")
+    t_max = t_op if max_temperature is None else check_real("max_temperature", max_temperature, "[C]")
+    if t_max < t_op:
+        raise InputError(f"max_temperature ({t_max:g} C) must be >= the operating temperature ({t_op:g} C)")
+    grades = _grade_choices(grade, remanence)
+    for gr in grades:
+        for t in (t_op, t_max):
+            temperature_factor(get_grade(gr.name).beta_hcj, t)  # a temperature the datasheets cover
+    br = max(gr.remanence(t_max) for gr in grades)  # the strongest grade, hot: can anything carry the corner?
+    gname = ", ".join(gr.name for gr in grades)
     sp = np.asarray(speeds, dtype=float).ravel()
     if sp.size == 0 or not np.all(np.isfinite(sp)) or np.any(sp <= 0):
         raise InputError(f"speeds must be one or more positive speeds [m/s], got {speeds!r}")
@@ -286,8 +347,10 @@ def optimise_design(
     bounds_w = np.array([road_bound(gd0=level, speed=float(v), tyre_stiffness=float(base.tyre_stiffness))
                          for v in sp])
     limits = {"max_aw": aw_lim, "aw_measure": aw_measure, "max_tyre_ratio": tyre_lim, "travel_margin": tm,
-              "clearance": clearance, "load_margin": lm, "max_magnet_mass": mmax, "band": band}
-    ev = _Evaluator(mass=m, base=base, remanence=br, coil_model="motor-constant" if mc else "fixed-resistance",
+              "clearance": clearance, "load_margin": lm, "max_magnet_mass": mmax, "band": band,
+              "demag": bool(demag), "max_temperature": t_max, "temperature": t_op}
+    ev = _Evaluator(mass=m, base=base, grades=grades, temperature=t_op, max_temperature=t_max,
+                    coil_model="motor-constant" if mc else "fixed-resistance",
                     motor_constant=mc, r_coil=rc, excitations=excs, speeds=sp, weights=wts, duration=dur,
                     settle=st_, limits=limits, workers=workers)
 
@@ -295,6 +358,10 @@ def optimise_design(
                    math.log10(bnd.k_t[0]), math.log10(bnd.r_load[0]), math.log10(bnd.c_mech[0])], dtype=float)
     hi = np.array([round(bnd.radius[1] * 1e3), round(bnd.thickness[1] * 1e3), round(bnd.travel[1] * 1e3),
                    math.log10(bnd.k_t[1]), math.log10(bnd.r_load[1]), math.log10(bnd.c_mech[1])], dtype=float)
+    integrality = [True, True, True, False, False, False]
+    if len(grades) > 1:  # the grade's index (grades sorted by rising H_cj) as a seventh, integer variable
+        lo, hi = np.append(lo, 0.0), np.append(hi, float(len(grades) - 1))
+        integrality.append(True)
 
     def _cols(x: np.ndarray) -> np.ndarray:
         x = np.asarray(x, dtype=float)
@@ -312,7 +379,7 @@ def optimise_design(
     sol = differential_evolution(
         objective, list(zip(lo, hi, strict=True)), constraints=(nlc,), vectorized=True, updating="deferred",
         popsize=int(popsize), maxiter=int(maxiter), tol=float(tol), polish=False, init="latinhypercube",
-        integrality=[True, True, True, False, False, False], **_de_kwargs(int(seed)),
+        integrality=integrality, **_de_kwargs(int(seed)),
     )
 
     # ---- the best design ---------------------------------------------------------------------------------------
@@ -324,9 +391,20 @@ def optimise_design(
                  "weights": [float(v) for v in wts], "tyre_stiffness_N_per_m": float(base.tyre_stiffness),
                  "road_bound_per_speed_W": [float(b) for b in bounds_w],
                  "sampling": f"RoadProfile.at_speed(points_per_wavelength={_PPW}), shortest wavelength 0.25 m"}
+    demag_info: dict[str, Any] = {}
     if feasible:
-        best = max(feasible, key=lambda e: (e.power, -e.aw))
+        best, demag_info = _confirm_demag(ev, feasible)
         msg_fail = ""
+        if best is None:  # every feasible design of the screen fails the full-face check
+            msg_fail = (f"no design meets every constraint: the {demag_info['checked']} best designs that pass the "
+                        f"axis screen all demagnetise somewhere on the face at {t_max:g} C (full-face check, "
+                        f"binding: demagnetisation; best margin "
+                        f"{max(r['margin'] for r in demag_info['rejected']):.3f}); choose a grade with a higher "
+                        f"H_cj or a lower max_temperature")
+            best = max(feasible, key=lambda e: (e.power, -e.aw))
+            demag_info = {**_demag_info(ev, best, _full_demag(ev, best), demag_info["rejected"],
+                                        demag_info["checked"])}
+            feasible = []
     else:
         simulated = [e for e in evals if e.simulated]
         best = min(simulated, key=lambda e: float(np.maximum(e.g, 0).sum())) if simulated else None
@@ -338,12 +416,18 @@ def optimise_design(
            "simulated_designs": sum(e.simulated for e in evals), "runs": ev.runs,
            "spring_tables_built": len(ev.springs), "scipy_message": str(getattr(sol, "message", "")),
            "wall_time_s": wall, "coil_model": ev.coil_model,
-           "motor_constant_N_s_per_m": mc, "variables": _VARIABLES, "bounds": bnd.as_dict(),
+           "motor_constant_N_s_per_m": mc,
+           "variables": {**_VARIABLES, **({"grade": "integer index into " + gname} if len(grades) > 1 else {})},
+           "bounds": bnd.as_dict(), "grades": [{"name": g_.name, "br20_T": g_.br20, "br_source": g_.source}
+                                              for g_ in grades],
            "constraint_handling": "scipy NonlinearConstraint (Lampinen: feasible beats infeasible, then violation)"}
     lim_out = {"max_aw_m_s2": aw_lim, "aw_measure": aw_measure, "max_tyre_ratio": tyre_lim,
                "travel_margin_m": tm, "bump_stop_clearance_m": clearance, "load_margin": lm,
                "max_magnet_mass_kg": mmax, "frequency_band_Hz": [band[0], band[1] if math.isfinite(band[1]) else None],
-               "mass_kg": m, "remanence_T": br, "grade": gname}
+               "mass_kg": m, "remanence_T": (ev.grades[best.key[6]].remanence(t_op) if best is not None
+                                             else grades[0].remanence(t_op)),
+               "grade": best.grade if best is not None else gname, "grades_offered": [g_.name for g_ in grades],
+               "temperature_C": t_op, "max_temperature_C": t_max, "demag_constraint": bool(demag)}
     evals_df = pd.DataFrame([e.row() for e in evals])
     if not evals_df.empty:
         ci = ev.names.index("comfort")
@@ -366,7 +450,7 @@ def optimise_design(
     if best is None:
         result = DesignResult(False, msg_fail, {}, {}, pd.DataFrame(), math.nan, math.nan,
                               float(np.dot(wts, bounds_w)), math.nan, {}, evals_df, runs, pareto, pd.DataFrame(),
-                              None, road_info, opt, lim_out)
+                              None, road_info, opt, lim_out, demag_info)
         object.__setattr__(result, "_excitations", tuple(excs))
         if not allow_infeasible:
             raise PhysicsError(msg_fail)
@@ -388,6 +472,12 @@ def optimise_design(
               if k in ("radius_m", "thickness_m", "travel_m", "k_t_N_per_A", "r_coil_ohm", "r_load_ohm",
                        "c_mech_N_s_per_m", "c_elec_N_s_per_m")}
     cons = _constraint_table(best, ev, limits)
+    if not demag_info:
+        demag_info = _demag_info(ev, best, _full_demag(ev, best), [], 1)
+    if "demag_margin" in cons:
+        cons["demag_margin"] = _cons(demag_info["margin"], 0.0, "-", upper=False,
+                                     definition=CONSTRAINTS["demag_margin"] + " (full-face check of this design; the "
+                                     f"search screened the axis: {demag_info['axis_margin']:.4f})")
     bl = _baselines(car, excs, sp, wts, dur, st_, workers) if baselines else pd.DataFrame()
     wb = float(np.dot(wts, bounds_w))
     if feasible:
@@ -395,15 +485,86 @@ def optimise_design(
                f"h = {best.thickness:.3f} m, L = {best.travel:.3f} m, K_t = {best.k_t:.1f} N/A, R_L = "
                f"{best.r_load:.2f} ohm, c_m = {best.c_mech:.0f} N s/m: {best.power:.1f} W harvested "
                f"({best.power / wb:.0%} of the {wb:.1f} W road bound), a_w = {best.aw:.3f} m/s^2, "
-               f"{best.statics['magnet_mass_kg']:.0f} kg of NdFeB")
+               f"{best.statics['magnet_mass_kg']:.0f} kg of {best.grade}, demagnetisation margin "
+               f"{demag_info['margin']:.3f} at {t_max:g} C ({demag_info['where']})"
+               + ("" if demag or demag_info["margin"] >= 0.0 else
+                  "; the demagnetisation constraint was not imposed and the margin is negative: irreversible loss "
+                  "expected (give grade= and max_temperature=, or demag=True, to impose it)"))
     else:
         msg = msg_fail
     result = DesignResult(bool(feasible), msg, params, statics, per, best.power, best.electrical, wb, best.aw, cons,
-                          evals_df, runs, pareto, bl, car, road_info, opt, lim_out)
+                          evals_df, runs, pareto, bl, car, road_info, opt, lim_out, demag_info)
     object.__setattr__(result, "_excitations", tuple(excs))
     if not feasible and not allow_infeasible:
         raise PhysicsError(msg_fail)
     return result
+
+
+def _grade_choices(grade, remanence) -> list[_GradeChoice]:
+    """The grades of a search: the legacy nominal N52, a given remanence, or each named grade's minimum B_r."""
+    if remanence is not None or grade is None or isinstance(grade, str):
+        if remanence is None and grade is not None:
+            g = get_grade(grade)
+            return [_GradeChoice(g.name, g.br, "minimum")]
+        br, gname = _resolve_remanence(grade, remanence)
+        name = get_grade(gname or "N52").name
+        return [_GradeChoice(name, br, "given" if remanence is not None else "nominal")]
+    try:
+        names = [str(v) for v in grade]
+    except TypeError:
+        raise InputError(f"grade must be a grade name or a sequence of names, got {grade!r}") from None
+    if not names:
+        raise InputError("grade must name at least one grade (e.g. 'N52' or ['N42SH', 'N38UH'])")
+    gs = {get_grade(n).name: get_grade(n) for n in names}
+    return [_GradeChoice(g.name, g.br, "minimum") for g in sorted(gs.values(), key=lambda g: (g.hcj, -g.br))]
+
+
+_FULL_CHECKS = 20
+"""Most feasible designs given the full-face demagnetisation check before the search gives up [-]."""
+
+
+def _full_demag(ev: _Evaluator, e):
+    """Full-face :func:`demagnetisation` of design ``e`` at the maximum temperature, at the hot static gap and the
+    bump-stop engagement gaps."""
+    sp = ev.spring(e.key)
+    y0 = e.statics.get("static_gap_hot_m", e.statics["static_gap_m"])
+    lo, hi = ev.stop_gaps(e.travel)
+    gaps = [y for y in (y0, lo, hi) if math.isfinite(y)]
+    return demagnetisation(sp, gaps, temperature=ev.max_temperature)
+
+
+def _demag_info(ev: _Evaluator, e, rep, rejected: list, checked: int) -> dict[str, Any]:
+    w = rep.worst
+    y0 = e.statics.get("static_gap_hot_m", e.statics["static_gap_m"])
+    lo, hi = ev.stop_gaps(e.travel)
+    label = min(((abs(w["y"] - y0), "static gap"), (abs(w["y"] - lo), "bottom stop"), (abs(w["y"] - hi), "top stop")))
+    axis = e.statics["demag_margin"]
+    where = (f"{w['magnet']} magnet at the {label[1]} (y = {w['y'] * 1e3:.1f} mm), r = {w['r'] * 1e3:.1f} mm, "
+             f"z = {w['z'] * 1e3:.1f} mm")
+    return {"grade": e.grade, "temperature_C": ev.temperature, "max_temperature_C": ev.max_temperature,
+            "hcj_A_per_m": rep.hcj, "gaps_m": rep.y.tolist(), "axis_margin": axis, "margin": w["margin"],
+            "worst_h_rev_A_per_m": w["h_rev"], "worst_magnet": w["magnet"], "worst_gap": label[1],
+            "worst_y_m": w["y"], "worst_r_m": w["r"], "worst_z_m": w["z"], "where": where,
+            "face_worse_than_axis": bool(w["margin"] < axis - 1e-9),
+            "margin_per_magnet": dict(zip(MAGNET_NAMES, rep.margin.min(axis=0).tolist(), strict=True)),
+            "constraint": bool(ev.lim.get("demag", True)), "checked": checked, "rejected": rejected}
+
+
+def _confirm_demag(ev: _Evaluator, feasible: list):
+    """The best feasible design that also passes the full-face demagnetisation check, and its check.
+
+    Designs are taken in order of power; one whose full-face margin is negative (the face holds a point worse
+    than the axis screen saw) is rejected and listed, up to :data:`_FULL_CHECKS` designs."""
+    ranked = sorted(feasible, key=lambda e: (e.power, -e.aw), reverse=True)
+    rejected: list[dict[str, Any]] = []
+    for i, e in enumerate(ranked[:_FULL_CHECKS]):
+        rep = _full_demag(ev, e)
+        if not ev.lim.get("demag", True) or rep.worst_margin >= 0.0:
+            return e, _demag_info(ev, e, rep, rejected, i + 1)
+        rejected.append({"radius_m": e.radius, "thickness_m": e.thickness, "travel_m": e.travel, "grade": e.grade,
+                         "axis_margin": e.statics["demag_margin"], "margin": rep.worst_margin,
+                         "where": rep.worst})
+    return None, {"checked": min(len(ranked), _FULL_CHECKS), "rejected": rejected}
 
 
 _VARIABLES = {"radius_m": "whole mm", "thickness_m": "whole mm", "travel_m": "whole mm",
