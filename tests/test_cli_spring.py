@@ -21,7 +21,17 @@ SPRING_KEYS = {
     "paper_eq9_radicand_1_per_s2", "paper_eq9_imaginary",
     "magnet_mass_kg", "moving_magnet_mass_kg", "contact_force_bottom_N", "contact_force_top_N",
     "preset", "preset_kind", "magnets_preset",
+    # the device as built (issue 17): material, demagnetisation, ride height, stray field, coil, stability
+    "grade", "temperature_C", "remanence_origin", "effective_remanence_T", "hcj_A_per_m", "demagnetisation_static",
+    "demagnetisation_stops", "irreversible_loss_expected", "ride_height", "stray_field", "coil",
+    "lateral_stiffness_N_per_m", "tilt_stiffness_N_m_per_rad",
 }
+HINT = "demagnetisation_hint_grades"  # present exactly when an irreversible loss is expected
+
+
+def check_keys(rep):
+    assert set(rep) - EQ9_KEYS - {HINT} == SPRING_KEYS and None not in rep.values()
+    assert (HINT in rep) == rep["irreversible_loss_expected"]
 
 
 def run(capsys, *argv):
@@ -54,7 +64,7 @@ def assert_one_line_error(code, out, err, *fragments, exit_code=None):
 
 def test_spring_preset_json_equals_python_api(capsys):
     rep = run_json(capsys, "spring", "--preset", "paper-n52")
-    assert set(rep) - EQ9_KEYS == SPRING_KEYS and None not in rep.values()
+    check_keys(rep)
     assert (set(rep) >= EQ9_KEYS) == (not rep["paper_eq9_imaginary"])
     p = ms.get_preset("paper-n52")
     s, m = p.spring, p.mass
@@ -91,7 +101,7 @@ def test_spring_accepts_a_quarter_car_preset_and_says_whose_magnets(capsys):
     # issue 14: `spring --preset medium-car` said the preset has no magnetic spring
     car = ms.QuarterCar.from_preset("medium-car")
     rep = run_json(capsys, "spring", "--preset", "medium-car")
-    assert set(rep) - EQ9_KEYS == SPRING_KEYS and None not in rep.values()
+    check_keys(rep)
     assert (set(rep) >= EQ9_KEYS) == (not rep["paper_eq9_imaginary"])
     s = car.suspension_spring
     assert s == ms.get_preset("paper-n52").spring

@@ -13,6 +13,7 @@ car) is made of dynamics classes, which import this module for their ``from_pres
 from __future__ import annotations
 
 import difflib
+import functools
 import importlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -22,6 +23,7 @@ from magspring.constants import GRADES
 from magspring.errors import InputError
 from magspring.physics.spring import MagneticSpring
 from magspring.physics.transducer import Coil, DampingSplit, Efficiency
+from magspring.physics.winding import Winding
 
 __all__ = [
     "PRESET_CLASSES",
@@ -31,6 +33,7 @@ __all__ = [
     "preset_kind",
     "preset_names",
     "preset_source",
+    "preset_winding",
     "presets_of_kind",
     "register",
 ]
@@ -116,6 +119,52 @@ def _system_class(name: str) -> type:
     return getattr(importlib.import_module(_SYSTEMS[name]), name)
 
 
+MEDIUM_CAR_WINDING = Winding(
+    inner_radius=0.125,
+    outer_radius=0.13128848,
+    length=0.36,
+    centre=0.16562934,
+    sections=2,
+    wire_diameter=1.9736186e-3,
+    fill_factor=0.6,
+)
+"""The medium-car's declared coil [m]: two counter-wound sections of 0.18 m joined at the moving magnet's centre at
+the static gap (y0 + h1/2 = 0.10562934 + 0.06 m), 6.29 mm radial build from r = 0.125 m (magnet radius + 5 mm for
+the guide tube), 1.974 mm bare copper at fill 0.6: 444 turns, 2.015 ohm, 15.7 mH, 9.8 kg Cu, K_t(y0) 75.28 N/A.
+Frozen from ``design_winding_for(spring, y0, 75.0, r_coil_target=2.0, length=0.36)`` (issue 17) so the preset
+does not move when the design helper changes; the wire is the helper's continuous diameter, not a catalogue size."""
+
+_WINDINGS: dict[str, Winding] = {"medium-car": MEDIUM_CAR_WINDING}
+
+
+def preset_winding(name: str) -> Winding | None:
+    """The declared winding of preset ``name`` (its transducer's coil is derived from it), or None [-].
+
+    Parameters
+    ----------
+    name : str
+        Preset name (:func:`preset_names`) [-]; an unknown name is refused.
+
+    Returns
+    -------
+    Winding or None
+        The winding [m]; None when the preset declares none (its coil, if any, is chosen).
+    """
+    if not isinstance(name, str) or name not in _REGISTRY:
+        raise InputError(f"unknown preset {name!r}{_did_you_mean(name, _REGISTRY)}; valid presets: "
+                         f"{', '.join(_REGISTRY)}")
+    return _WINDINGS.get(name)
+
+
+@functools.cache
+def _medium_car_coil() -> Coil:
+    # K_t and R_coil from the declared winding at the static gap; inductance kept 0 for now (an inductance adds a
+    # current state and changes every medium-car result; the position-dependent K_t kernel lands separately)
+    spring = get_preset("paper-n52").spring
+    c = MEDIUM_CAR_WINDING.to_coil(spring, spring.equilibrium(400.0), r_load=2.0)
+    return Coil(k_t=c.k_t, r_coil=c.r_coil, r_load=c.r_load, inductance=0.0)
+
+
 def _medium_car() -> Any:
     quarter_car, bump_stop = _system_class("QuarterCar"), _system_class("BumpStop")
     return quarter_car(
@@ -125,7 +174,7 @@ def _medium_car() -> Any:
         tyre_stiffness=200e3,
         tyre_damping=0.0,
         c_mech=230.0,
-        coil=Coil(k_t=75.0, r_coil=2.0, r_load=2.0),
+        coil=_medium_car_coil(),
         bump_stop=bump_stop(stiffness=5e5, clearance=0.02, damping=1000.0),
     )
 
@@ -133,8 +182,12 @@ def _medium_car() -> Any:
 MEDIUM_CAR_SOURCE = (
     "paper: 400 kg on one corner, N52 magnets. chosen: the paper-n52 magnet geometry (R = h = 0.12 m, L = 0.5 m); "
     "unsprung mass 40 kg and tyre stiffness 200 kN/m (typical passenger-car corner, e.g. Gillespie, Fundamentals "
-    "of Vehicle Dynamics, ch. 5: wheel-hop near 11-12 Hz); coil K_t = 75 N/A, R_coil = R_load = 2 ohm "
-    "(c_e = 1406 N s/m, zeta_e ~ 0.15, the paper's ratio); c_m = 230 N s/m (zeta_m ~ 0.025, seal friction); "
+    "of Vehicle Dynamics, ch. 5: wheel-hop near 11-12 Hz); transducer derived from a declared coil: two counter-wound "
+    "sections, 0.36 m long, joined at the moving magnet's centre at the static gap, r = 0.125-0.1313 m, 1.974 mm "
+    "copper at fill 0.6 (444 turns; presets.MEDIUM_CAR_WINDING, sized by design_winding_for for K_t = 75 N/A at "
+    "R_coil = 2 ohm and frozen), giving K_t(y0) = 75.28 N/A, R_coil = 2.015 ohm at 20 C (its 15.7 mH inductance "
+    "is not yet in the coil: inductance 0, the current follows the EMF); chosen: R_load = 2 ohm "
+    "(c_e = 1411 N s/m, zeta_e ~ 0.15, the paper's ratio); c_m = 230 N s/m (zeta_m ~ 0.025, seal friction); "
     "elastomer bump stops 500 kN/m engaging 20 mm from each magnet face."
 )
 """Where the values of the ``medium-car`` quarter car come from [-]."""

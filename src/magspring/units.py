@@ -3,6 +3,10 @@
 ``parse_quantity("25mm", "length")`` returns 0.025 [m]. A bare number is taken in the SI unit of the kind. Unit
 names are case-insensitive, except the resistance prefix ``M`` (mega-) versus ``m`` (milli-); the ohm sign may be
 written ``ohm`` or ``\u03a9``.
+
+Temperature is the one affine quantity: :func:`parse_temperature` (also ``parse_quantity(text, "temperature")``)
+returns degrees Celsius, the unit every temperature of the API takes (``MagneticSpring(temperature=20.0)``), from
+``80``, ``80C``, ``80degC``, ``80\u00b0C`` or ``353.15K``; a bare number is Celsius there, not kelvin.
 """
 
 from __future__ import annotations
@@ -12,7 +16,8 @@ import re
 
 from magspring.errors import InputError
 
-__all__ = ["MAX_BARE_SPEED", "UNITS", "parse_quantity", "parse_speed_list"]
+__all__ = ["ABSOLUTE_ZERO", "MAX_BARE_SPEED", "TEMPERATURE_UNITS", "UNITS", "parse_quantity", "parse_speed_list",
+           "parse_temperature"]
 
 _G0 = 9.80665
 
@@ -31,6 +36,16 @@ UNITS: dict[str, dict[str, float]] = {
     "power": {"w": 1.0, "kw": 1e3},
 }
 
+ABSOLUTE_ZERO = -273.15
+"""Absolute zero [C]: a temperature at or below it is refused."""
+
+TEMPERATURE_UNITS: dict[str, tuple[float, float]] = {
+    "c": (1.0, 0.0), "degc": (1.0, 0.0), "\u00b0c": (1.0, 0.0), "celsius": (1.0, 0.0),
+    "k": (1.0, ABSOLUTE_ZERO), "kelvin": (1.0, ABSOLUTE_ZERO),
+}
+"""Temperature units (lower case) -> ``(scale, offset)`` with ``T [C] = scale * value + offset`` [-]; a bare
+number is Celsius."""
+
 MAX_BARE_SPEED = 70.0
 """Largest bare (unit-less, hence SI) speed accepted [m/s]: 70 m/s = 252 km/h. A bare ``100`` is refused with
 "did you mean 100km/h?": road vehicles in this toolkit's scope do not drive at 100 m/s, and the CLI's rule is that a
@@ -47,15 +62,18 @@ def parse_quantity(text: str | float | int, kind: str) -> float:
     text : str or float
         A number with an optional unit suffix; a bare number is already SI [-].
     kind : str
-        Quantity kind [-]: one of the keys of :data:`UNITS`.
+        Quantity kind [-]: one of the keys of :data:`UNITS`, or ``"temperature"`` (:func:`parse_temperature`).
 
     Returns
     -------
     float
-        Value in SI units (m, kg, s, Hz, m/s, m/s^2, (m/s^2)^2/Hz, ohm, T, N, N/m, W).
+        Value in SI units (m, kg, s, Hz, m/s, m/s^2, (m/s^2)^2/Hz, ohm, T, N, N/m, W); a temperature in degrees
+        Celsius (the API's unit for temperatures).
     """
+    if kind == "temperature":
+        return parse_temperature(text)
     if kind not in UNITS:
-        raise InputError(f"unknown quantity kind {kind!r}; valid: {', '.join(UNITS)}")
+        raise InputError(f"unknown quantity kind {kind!r}; valid: {', '.join(UNITS)}, temperature")
     if isinstance(text, bool):
         raise InputError(f"expected a {kind}, got {text!r}")
     if isinstance(text, (int, float)):
@@ -86,6 +104,48 @@ def parse_quantity(text: str | float | int, kind: str) -> float:
     if unit not in table:
         raise InputError(f"unknown {kind} unit {unit!r} in {text!r}; valid units: {', '.join(table)}")
     return value * table[unit]
+
+
+def parse_temperature(text: str | float | int, *, what: str = "temperature") -> float:
+    """Parse a temperature (``"80"``, ``"80C"``, ``"80degC"``, ``"80\u00b0C"``, ``"353.15K"``) to degrees Celsius.
+
+    Parameters
+    ----------
+    text : str or float
+        A number with an optional unit: ``C`` / ``degC`` / ``\u00b0C`` / ``celsius``, or ``K`` / ``kelvin``
+        (case-insensitive); a bare number is degrees Celsius [-].
+    what : str, optional
+        Name of the option or field, for the error message [-].
+
+    Returns
+    -------
+    float
+        Temperature [C], above absolute zero.
+
+    Examples
+    --------
+    >>> parse_temperature("80C"), parse_temperature("353.15K"), parse_temperature(-30)
+    (80.0, 80.0, -30.0)
+    """
+    if isinstance(text, bool):
+        raise InputError(f"expected a {what}, got {text!r}")
+    if isinstance(text, (int, float)):
+        value, unit = float(text), ""
+    else:
+        m = _NUM.match(str(text))
+        if not m:
+            raise InputError(f"cannot read {text!r} as a {what}; write e.g. 80, 80C, 80degC or 353.15K")
+        value, unit = float(m.group(1)), m.group(2).replace(" ", "").lower()
+    if not math.isfinite(value):
+        raise InputError(f"{what} must be finite, got {text!r}")
+    if unit not in ("", *TEMPERATURE_UNITS):
+        raise InputError(f"unknown temperature unit {unit!r} in {text!r}; valid units: C, degC, K (a bare number "
+                         f"is degrees Celsius), e.g. 80C or 353.15K")
+    scale, offset = TEMPERATURE_UNITS.get(unit, (1.0, 0.0))
+    celsius = scale * value + offset
+    if celsius <= ABSOLUTE_ZERO:
+        raise InputError(f"{what} {text!r} is at or below absolute zero ({celsius:g} C); give e.g. 80C or 353.15K")
+    return celsius
 
 
 def _example(kind: str) -> str:

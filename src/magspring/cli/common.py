@@ -80,7 +80,8 @@ def resolve_road_profile(arg: str, option: str = "--road") -> str:
 
 
 def q(text: str | None, kind: str) -> float | None:
-    """Parse an optional CLI quantity (``"25mm"``) to SI."""
+    """Parse an optional CLI quantity (``"25mm"``) to SI; kind ``"temperature"`` (``"80C"``, ``"353.15K"``) gives
+    degrees Celsius, the API's temperature unit (:func:`magspring.units.parse_temperature`)."""
     return None if text is None else parse_quantity(text, kind)
 
 

@@ -11,6 +11,7 @@ import typer
 
 from magspring.cli.app import app
 from magspring.cli.common import console, fmt, print_json, print_table, q
+from magspring.cli.spring_device import apply_material, device_report, device_rows, print_device
 from magspring.constants import PAPER_MU_0, G
 from magspring.errors import InputError, PhysicsError
 from magspring.physics.magnets import FORCE_MODELS, magnet_force
@@ -76,7 +77,16 @@ def _magnets_preset(spring: MagneticSpring, own: str | None) -> str | None:
     return None
 
 
-def _spring_from_options(preset, radius, thickness, travel, remanence, model) -> tuple[MagneticSpring, object]:
+def _spring_from_options(preset, radius, thickness, travel, remanence, model, grade=None,
+                         temperature=None) -> tuple[MagneticSpring, object, str]:
+    sp, p = _geometry_from_options(preset, radius, thickness, travel, remanence, model)
+    default = "preset value" if p is not None else "default 1.45 T"
+    sp, origin = apply_material(sp, grade=grade, temperature=q(temperature, "temperature"),
+                                remanence_given=remanence is not None, default_origin=default)
+    return sp, p, origin
+
+
+def _geometry_from_options(preset, radius, thickness, travel, remanence, model) -> tuple[MagneticSpring, object]:
     if preset is not None:
         p = _PresetLoad(preset)
         sp = p.spring
@@ -155,14 +165,21 @@ def spring_cmd(
     mass: Annotated[Optional[str], typer.Option(help="supported mass, e.g. 400kg (default: preset)")] = None,  # noqa: UP045
     force_model: Annotated[Optional[str], typer.Option("--force-model", help=_MODEL_HELP)] = None,  # noqa: UP045
     zeta: Annotated[Optional[float], typer.Option(help="damping ratio for the damping columns [-]")] = None,  # noqa: UP045
+    grade: Annotated[Optional[str], typer.Option(  # noqa: UP045
+        help="magnet grade, e.g. N52, N42SH, N38UH (B_r becomes its minimum unless --remanence is given)")] = None,
+    temperature: Annotated[Optional[str], typer.Option(  # noqa: UP045
+        help="magnet temperature, e.g. 80C, 80degC, 353.15K (a bare number is C; default 20C)")] = None,
     json_out: Annotated[bool, typer.Option("--json", help="print one JSON object (SI units in the keys)")] = False,
 ) -> None:
     """Static equilibrium, tangent stiffness, natural frequency and contact forces of a three-magnet spring.
 
     ``--preset`` takes any preset with a magnetic spring: a quarter-car preset gives its suspension spring at its
-    sprung mass (and its suspension damping ratio), and the output says whose magnets those are.
+    sprung mass (and its suspension damping ratio), and the output says whose magnets those are. Beside the statics:
+    grade, magnet temperature and effective B_r, the demagnetisation margin at the static gap and at the stops, the
+    lateral and tilt stiffness, ride height against temperature and payload, the stray field and the declared coil.
     """
-    sp, p = _spring_from_options(preset, radius, thickness, travel, remanence, force_model)
+    sp, p, origin = _spring_from_options(preset, radius, thickness, travel, remanence, force_model, grade,
+                                         temperature)
     if mass is not None:
         m = q(mass, "mass")
     elif p is not None and p.mass is not None:
@@ -179,6 +196,12 @@ def spring_cmd(
     rep["preset"] = p.name if p is not None else None
     rep["preset_kind"] = p.kind if p is not None else None
     rep["magnets_preset"] = magnets
+    from magspring.presets import preset_winding
+
+    winding = preset_winding(p.name) if p is not None else None
+    rep.update(device_report(sp, m, rep["equilibrium_gap_m"], remanence_origin=origin, winding=winding,
+                             winding_owner=p.name if p is not None else None,
+                             remanence_from_grade=grade is not None and remanence is None))
     if json_out:
         # a quantity that does not exist (Eq. 9 with a negative radicand) is omitted, never null
         print_json({k: v for k, v in rep.items() if v is not None})  # an infinite max_load stays (as null)
@@ -216,8 +239,10 @@ def spring_cmd(
         ),
         ("max static load", f"{fmt(rep['max_load_N'], 'N')} ({fmt(rep['max_load_kg'], 'kg')})"),
         ("magnet mass (3 magnets)", fmt(rep["magnet_mass_kg"], "kg")),
+        *device_rows(rep),
     ]
     print_table("magspring spring", rows)
+    print_device(rep)
 
 
 @app.command("force")
