@@ -284,9 +284,9 @@ def device_rows(rep: dict) -> list[tuple[str, str]]:
     sf = rep["stray_field"]
     lim = _mt(sf["limit_T"])
     for key, where in (("axial_T", "on the axis"), ("radial_T", "radially")):
-        vals = " / ".join(f"{_mt(b)} at {d:g} m" for d, b in zip(sf["distances_m"], sf[key], strict=True))
-        over = "above" if max(sf[key]) > sf["limit_T"] else "below"
-        rows.append((f"stray field {where}", f"{vals} ({over} the {lim} implant guidance)"))
+        vals = " / ".join(f"{_mt(b)} at {d:g} m ({'above' if b > sf['limit_T'] else 'below'})"
+                          for d, b in zip(sf["distances_m"], sf[key], strict=True))
+        rows.append((f"stray field {where}", f"{vals} the {lim} implant guidance"))
     c = rep["coil"]
     if not c["declared"] or "turns" not in c:
         rows.append(("coil", c.get("note", "no coil declared")))
