@@ -1,6 +1,6 @@
 """Sweep benchmarks: the batched sweep against scipy RK45, threads against Dask, and the sweep's accuracy.
 
-Run:  python benchmarks/bench_sweep.py [--quick] [--only grid,road,dask,accuracy]
+Run:  python benchmarks/bench_sweep.py [--quick] [--only grid,road,road-device,dask,accuracy]
 
 1. grid: the paper's Fig. 5 grid (examples/fig5-grid.toml: 50 x 50 sinusoids, 0.1-10 Hz x 0.1-100 m/s^2, 20 s
    each, paper model) with 1 and 2 worker threads, for the example's radicand rule "abs" and for the preset's
@@ -8,6 +8,9 @@ Run:  python benchmarks/bench_sweep.py [--quick] [--only grid,road,dask,accuracy
    random subset of the grid, extrapolated to the whole grid, for the ratio.
 2. road: 13 speeds (10-130 km/h) x one 10 km ISO 8608 class C road, medium-car quarter car, with 1 and 2 threads;
    the time to build the 13 road records (resampling at each speed) separately.
+2b. road-device: the same 13 road points with device tables (issue 17: a position-dependent K_t(y) and guide
+   friction with stiction, and optionally eddy damping) against the plain car, one batch per point as the sweep
+   runs them, in the same process, best of three each; prints the time ratio (issue 17 asks <= 1.3x).
 3. dask: the grid on a Dask LocalCluster (2 worker processes, 127.0.0.1) against local threads in the same run.
 4. accuracy: the grid's mean electrical power (and mean |Eq. 11|) against tight-tolerance references
    (rtol 1e-9 and 1e-10, the same compiled DP5(4), which is a step-for-step clone of scipy's RK45): the largest
@@ -175,6 +178,72 @@ def road(quick: bool) -> None:
     print(f"    electrical power / road bound: {float(share.min()):.2f}-{float(share.max()):.2f}")
 
 
+def bench_device_tables(spring) -> dict:
+    """Device tables for the road benchmark: K_t falling 40 % from mid-travel to the ends, guide friction 40 N
+    rising to 80 N at the ends with stiction ratio 1.3, and an eddy table 100-250 N s/m."""
+    from magspring.physics.device import DeviceTables
+
+    L = float(spring.travel)
+    y = np.linspace(0.0, L, 41)
+    x = (y - L / 2) / (L / 2)
+    kt = 75.0 * (1.0 - 0.4 * x**2)
+    fric = 40.0 + 40.0 * x**4
+    return {"K_t(y) + friction": DeviceTables(gap=y, k_t=kt, friction=fric, stiction_ratio=1.3, v_reg=1e-3,
+                                              v_stribeck=0.01),
+            "K_t(y) + friction + eddy": DeviceTables(gap=y, k_t=kt, friction=fric, c_eddy=100.0 + 150.0 * x**2,
+                                                     stiction_ratio=1.3, v_reg=1e-3, v_stribeck=0.01)}
+
+
+def road_device(quick: bool) -> None:
+    from magspring.solve.batch import run_batch
+
+    length = 3000.0 if quick else 10_000.0
+    speeds = [f"{v}km/h" for v in range(10, 140, 10)]
+    spec = SweepSpec(name="bench-road", system={"kind": "quarter-car", "preset": "medium-car"},
+                     excitation={"kind": "road", "iso": "C", "seed": 1, "length": length, "dx": 0.05},
+                     run={"method": "rk4", "output_rate": 100.0},
+                     parameters=[Parameter(path="road.speed", values=speeds)],
+                     metrics=["mean_electrical_power_W"])
+    _fresh()
+    b = S._builder(spec)
+    pts = [b.build(b.r.values_of(i)) for i in range(spec.n_points)]  # the road records, built once for all runs
+
+    def run(points):
+        out = []
+        for pt in points:  # one batch per point, as the sweep runs points of different durations
+            o = pt.options
+            out.extend(run_batch([(pt.system, pt.excitation)], o.duration, method=o.method,
+                                 output_rate=o.output_rate, workers=1))
+        return out
+
+    variants = {"plain": pts}
+    for name, dev in bench_device_tables(pts[0].system.suspension_spring).items():
+        variants[name] = [replace(pt, system=replace(pt.system, device=dev)) for pt in pts]
+    for v in variants.values():
+        run([replace(p, options=replace(p.options, duration=1.0)) for p in v[:1]])  # warm
+    best = dict.fromkeys(variants, np.inf)
+    res = {}
+    for _ in range(3):  # alternate the variants, best of three each: the machine is shared
+        for name, v in variants.items():
+            t = time.perf_counter()
+            res[name] = run(v)
+            best[name] = min(best[name], time.perf_counter() - t)
+    sim = sum(p.options.duration for p in pts)
+    print(f"  13 speeds x {length / 1000:g} km road ({sim:.0f} s simulated), 1 worker, kernels + summaries (road "
+          f"records prebuilt): plain {best['plain']:.2f} s")
+    for name in variants:
+        if name == "plain":
+            continue
+        r = res[name]
+        fr = [x.summary["mean_friction_power_W"] for x in r]
+        pe = [x.summary["mean_electrical_power_W"] / y.summary["mean_electrical_power_W"]
+              for x, y in zip(r, res["plain"], strict=True)]
+        worst = max(x.ledger.residual_rel for x in r)
+        print(f"  {name}: {best[name]:.2f} s -> ratio {best[name] / best['plain']:.2f} to the plain run; statuses "
+              f"{sorted({x.status for x in r})}; friction power {min(fr):.3g}-{max(fr):.3g} W, electrical power "
+              f"{min(pe):.2f}-{max(pe):.2f} x the plain car's; worst ledger residual {worst:.1e}")
+
+
 def dask_bench(quick: bool) -> None:
     import logging
 
@@ -246,7 +315,7 @@ def accuracy(quick: bool) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="smaller grid and road")
-    ap.add_argument("--only", default="grid,road,dask,accuracy", help="comma-separated sections")
+    ap.add_argument("--only", default="grid,road,road-device,dask,accuracy", help="comma-separated sections")
     args = ap.parse_args()
     only = set(args.only.split(","))
     print(f"magspring {ms.__version__}, {os.cpu_count()} CPUs, {_load()}")
@@ -256,6 +325,9 @@ def main() -> None:
     if "road" in only:
         print("2. speed sweep on a road (quarter car)")
         road(args.quick)
+    if "road-device" in only:
+        print("2b. the same speed sweep with device tables (position-dependent K_t, friction)")
+        road_device(args.quick)
     if "dask" in only:
         print("3. Dask LocalCluster vs local threads")
         dask_bench(args.quick)

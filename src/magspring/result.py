@@ -108,6 +108,10 @@ class EnergyLedger:
         Change of kinetic + magnetic + gravitational (+ inductive, tyre, stop) energy [J].
     duration : float
         Window length [s].
+    eddy : float or None
+        Eddy-current loss in the device's conductive parts [J] (None: a system without device tables).
+    friction : float or None
+        Guide friction loss [J] (None: a system without device tables).
     """
 
     input_work: float
@@ -117,11 +121,18 @@ class EnergyLedger:
     tyre: float
     stored_change: float
     duration: float
+    eddy: float | None = None
+    friction: float | None = None
 
     @property
     def dissipated(self) -> float:
         """Total dissipated energy [J]."""
-        return self.mechanical + self.electrical + self.bump_stops + self.tyre
+        d = self.mechanical + self.electrical + self.bump_stops + self.tyre
+        if self.eddy is not None:
+            d += self.eddy
+        if self.friction is not None:
+            d += self.friction
+        return d
 
     @property
     def residual(self) -> float:
@@ -138,17 +149,24 @@ class EnergyLedger:
         return abs(self.residual) / ref
 
     def as_dict(self) -> dict[str, float]:
-        """Ledger terms with units in the keys."""
-        return {
+        """Ledger terms with units in the keys (the eddy and friction terms only for a system with device tables)."""
+        out = {
             "input_work_J": self.input_work,
             "mechanical_dissipation_J": self.mechanical,
             "electrical_dissipation_J": self.electrical,
             "bump_stop_dissipation_J": self.bump_stops,
             "tyre_dissipation_J": self.tyre,
+        }
+        if self.eddy is not None:
+            out["eddy_dissipation_J"] = self.eddy
+        if self.friction is not None:
+            out["friction_dissipation_J"] = self.friction
+        out.update({
             "stored_energy_change_J": self.stored_change,
             "ledger_residual_J": self.residual,
             "ledger_residual_rel": self.residual_rel,
-        }
+        })
+        return out
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""Pieces shared by the equations of motion: end stops."""
+"""Pieces shared by the equations of motion: end stops and the checks of transducer, stops and device tables."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from magspring._validate import check_nonnegative, check_positive, warn_if_implausible
 from magspring.errors import InputError
 
-__all__ = ["BumpStop", "check_bump_stop", "check_transducer"]
+__all__ = ["BumpStop", "check_bump_stop", "check_device", "check_transducer"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -78,3 +78,27 @@ def check_bump_stop(stop, travel: float) -> None:
         raise InputError(
             f"bump_stop clearance {stop.clearance} m must be less than half the travel ({travel / 2} m)"
         )
+
+
+def check_device(device, coil, travel: float) -> None:
+    """Validate a system's device tables: a :class:`~magspring.physics.device.DeviceTables` whose gap grid covers
+    the travel, with a coil when it tabulates K_t.
+
+    Parameters
+    ----------
+    device : DeviceTables or None
+        Device tables [-].
+    coil : Coil or None
+        The system's coil [-].
+    travel : float
+        Suspension travel L [m].
+    """
+    if device is None:
+        return
+    from magspring.physics.device import DeviceTables
+
+    if not isinstance(device, DeviceTables):
+        raise InputError(f"device must be a magspring.physics.device.DeviceTables(gap=..., k_t=..., friction=...), "
+                         f"got {type(device).__name__}")
+    device.check_travel(travel)
+    device.check_coil(coil)

@@ -10,6 +10,9 @@ and the absolute body acceleration is ``y'' + u''``. With a coil the electrical 
 inductance, ``L_c i' = K_t y' - (R_c + R_L) i``. Energy (relative frame):
 ``d/dt(m y'^2/2 + U(y) + m g y [+ L_c i^2/2]) = -c_m y'^2 - P_elec - m u'' y'``: the input work is
 ``-Int m u'' y' dt`` (the second term of the paper's Eq. 11).
+
+With ``device=`` (:class:`~magspring.physics.device.DeviceTables`) the coupling is ``K_t(y)``, the eddy force
+``-c_eddy(y) y'`` and the guide friction ``F_f(y, y')`` join the equation, and their losses join the ledger.
 """
 
 from __future__ import annotations
@@ -19,8 +22,9 @@ from dataclasses import dataclass, fields, replace
 
 from magspring._validate import check_keywords, check_nonnegative, check_positive, warn_if_implausible
 from magspring.constants import G
-from magspring.dynamics.common import BumpStop, check_bump_stop, check_transducer
+from magspring.dynamics.common import BumpStop, check_bump_stop, check_device, check_transducer
 from magspring.errors import InputError
+from magspring.physics.device import DeviceTables
 from magspring.physics.spring import MagneticSpring
 from magspring.physics.springs import PolynomialSpring
 from magspring.physics.transducer import Coil, Efficiency
@@ -55,6 +59,10 @@ class PhysicalModel:
         Static gap y0 [m] within the travel, for a PolynomialSpring.
     g : float, optional
         Gravity [m/s^2].
+    device : DeviceTables, optional
+        Position-dependent coil coupling K_t(y) [N/A], eddy damping c_eddy(y) [N s/m] and guide friction F_c(y)
+        [N] on a gap grid covering the travel (default None: the constant coil, no eddy damping, no friction;
+        results as without the field) [-].
     """
 
     spring: MagneticSpring | PolynomialSpring
@@ -67,6 +75,7 @@ class PhysicalModel:
     travel: float | None = None
     static_gap: float | None = None
     g: float = G
+    device: DeviceTables | None = None
 
     def __post_init__(self) -> None:
         if isinstance(self.spring, PolynomialSpring):
@@ -88,6 +97,7 @@ class PhysicalModel:
         check_positive("g", self.g, "[m/s^2]")
         check_transducer(self.coil, self.c_elec)
         check_bump_stop(self.bump_stop, self.suspension_travel)
+        check_device(self.device, self.coil, self.suspension_travel)
 
     @property
     def electrical_damping(self) -> float:
@@ -187,8 +197,9 @@ class PhysicalModel:
         **changes
             ``spring``, ``mass`` [kg], ``efficiency`` and ``damping`` (a :class:`~magspring.DampingSplit` whose
             ratios set ``c_mech`` and ``c_elec``) replace the preset's; ``c_mech`` [N s/m], ``c_elec`` [N s/m] or
-            ``coil`` replace the damping the ratios give; the rest are passed on to :meth:`from_damping_ratio`
-            (other fields of :class:`PhysicalModel`, each in its own unit) [-].
+            ``coil`` replace the damping the ratios give (``device`` tables are applied with them); the rest are
+            passed on to :meth:`from_damping_ratio` (other fields of :class:`PhysicalModel`, each in its own unit)
+            [-].
 
         Returns
         -------
@@ -212,7 +223,8 @@ class PhysicalModel:
         if not isinstance(damping, DampingSplit):
             raise InputError(f"damping must be a DampingSplit(zeta_m=..., zeta_e=..., zeta_p=...), got "
                              f"{type(damping).__name__}")
-        explicit = {k: changes.pop(k) for k in ("c_mech", "c_elec", "coil") if k in changes}
+        # the coil (and the device tables, which may need it) replace the ratios' damping after it is built
+        explicit = {k: changes.pop(k) for k in ("c_mech", "c_elec", "coil", "device") if k in changes}
         if "coil" in explicit and "c_elec" not in explicit:
             explicit["c_elec"] = None  # the coil defines the electrical damping
         model = cls.from_damping_ratio(

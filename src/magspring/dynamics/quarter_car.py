@@ -13,6 +13,10 @@ set to zero when the tyre leaves the road (``d <= 0``) and never pulling (lift-o
 ``F_e = c_e y'`` or ``K_t i`` with a coil. Energy: the road does work ``Int F_tyre z_r' dt``; it goes into
 mechanical, electrical, end-stop and tyre dissipation and the change of kinetic, magnetic, gravitational, tyre,
 end-stop and inductive energy. ``magspring.simulate`` reports that ledger and its residual.
+
+With ``device=`` (:class:`~magspring.physics.device.DeviceTables`) ``F_e`` uses ``K_t(y)``, and the eddy force
+``c_eddy(y) y'`` and the guide friction ``-F_f(y, y')`` join ``c_m y'`` between the masses (their losses join the
+ledger).
 """
 
 from __future__ import annotations
@@ -22,8 +26,9 @@ from dataclasses import dataclass, fields, replace
 
 from magspring._validate import check_keywords, check_nonnegative, check_positive, warn_if_implausible
 from magspring.constants import G
-from magspring.dynamics.common import BumpStop, check_bump_stop, check_transducer
+from magspring.dynamics.common import BumpStop, check_bump_stop, check_device, check_transducer
 from magspring.errors import InputError
+from magspring.physics.device import DeviceTables
 from magspring.physics.spring import MagneticSpring
 from magspring.physics.springs import PolynomialSpring
 from magspring.physics.transducer import Coil, Efficiency
@@ -66,6 +71,10 @@ class QuarterCar:
         Electronics chain [-].
     g : float, optional
         Gravity [m/s^2].
+    device : DeviceTables, optional
+        Position-dependent coil coupling K_t(y) [N/A], eddy damping c_eddy(y) [N s/m] and guide friction F_c(y)
+        [N] on a gap grid covering the travel (default None: the constant coil, no eddy damping, no friction;
+        results as without the field) [-].
     """
 
     suspension_spring: MagneticSpring | PolynomialSpring
@@ -82,6 +91,7 @@ class QuarterCar:
     static_gap: float | None = None
     efficiency: Efficiency = Efficiency()
     g: float = G
+    device: DeviceTables | None = None
 
     def __post_init__(self) -> None:
         sp = self.suspension_spring
@@ -111,6 +121,7 @@ class QuarterCar:
         elif self.travel is not None or self.static_gap is not None:
             raise InputError("travel and static_gap are set by the MagneticSpring; do not pass them")
         check_bump_stop(self.bump_stop, self.suspension_travel)
+        check_device(self.device, self.coil, self.suspension_travel)
 
     # -- derived quantities --------------------------------------------------------------------------------
     @property
@@ -215,7 +226,7 @@ class QuarterCar:
 
     def with_suspension(self, spring: PolynomialSpring, *, c_mech: float | None = None,
                         c_elec: float | None = None) -> QuarterCar:
-        """A conventional baseline on the same travel and static gap (coil replaced by ``c_elec``).
+        """A conventional baseline on the same travel and static gap (coil replaced by ``c_elec``, no device tables).
 
         Parameters
         ----------
@@ -236,6 +247,7 @@ class QuarterCar:
             travel=self.suspension_travel,
             static_gap=self.equilibrium_gap,
             coil=None,
+            device=None,
             c_mech=self.total_damping if c_mech is None else c_mech,
             c_elec=c_elec,
         )

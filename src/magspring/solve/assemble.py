@@ -157,12 +157,19 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
     rate_se("mean_input_power_W", [iw])
     rate_se("mean_electrical_power_W", [ie])
     rate_se("mean_mechanical_power_W", [im])
-    diss = [rate(i) for i in (im, ie, ib, it) if i is not None]
+    ied, ifr = _device_states(psys)
+    if ied is not None:
+        out["mean_eddy_power_W"] = rate(ied)
+        out["mean_friction_power_W"] = rate(ifr)
+        rate_se("mean_eddy_power_W", [ied])
+        rate_se("mean_friction_power_W", [ifr])
+    diss = [rate(i) for i in (im, ie, ib, it, ied, ifr) if i is not None]
     out["mean_dissipated_power_W"] = float(sum(diss)) if None not in diss else None
-    # the same total under the name the road bound is stated for: suspension (mechanical + electrical + end stops)
-    # and tyre damping; on an ISO 8608 road its mean cannot exceed metrics.bound.road_bound
+    # the same total under the name the road bound is stated for: suspension (mechanical + electrical + end stops,
+    # and with device tables eddy and friction losses) and tyre damping; on an ISO 8608 road its mean cannot
+    # exceed metrics.bound.road_bound
     out["mean_total_dissipation_W"] = out["mean_dissipated_power_W"]
-    idiss = [i for i in (im, ie, ib, it) if i is not None]
+    idiss = [i for i in (im, ie, ib, it, ied, ifr) if i is not None]
     rate_se("mean_dissipated_power_W", idiss)
     rate_se("mean_total_dissipation_W", idiss)
     if it is not None:
@@ -285,6 +292,13 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
     return out
 
 
+def _device_states(psys: PackedSystem) -> tuple[int | None, int | None]:
+    """State indices of the eddy and friction losses (None, None without device tables)."""
+    if psys.p[K.P_DEV] > 0:
+        return int(psys.p[K.P_SED]), int(psys.p[K.P_SFR])
+    return None, None
+
+
 def _with_se(key: str, value: Any, se: dict[str, float]) -> list[tuple[str, Any]]:
     err = se.get(key)
     if err is None or value is None or not math.isfinite(err):
@@ -312,8 +326,10 @@ def ledger_from(psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, t_end: 
         return e
 
     change = stored(raw.s_final, t_end) - stored(raw.s_settle, ts)
+    ied, ifr = _device_states(psys)
+    dev = {} if ied is None else {"eddy": float(ds[ied]), "friction": float(ds[ifr])}
     if psys.model == K.MODEL_2DOF:
         return EnergyLedger(float(ds[K.S2_WIN]), float(ds[K.S2_EM]), float(ds[K.S2_EE]), float(ds[K.S2_EB]),
-                            float(ds[K.S2_ET]), change, tw)
+                            float(ds[K.S2_ET]), change, tw, **dev)
     return EnergyLedger(float(ds[K.S1_WIN]), float(ds[K.S1_EM]), float(ds[K.S1_EE]), float(ds[K.S1_EB]), 0.0,
-                        change, tw)
+                        change, tw, **dev)

@@ -33,7 +33,8 @@ class PackedSystem:
         Flat parameter vector in the kernels' ``P_*`` layout, SI units per entry [-].
     tab : numpy.ndarray
         Tabulated exact pair force, shape (3, n): force [N], dF/du [N/m^0.5] and cumulative integral [J] at the
-        nodes of ``u = sqrt(gap)``; a dummy (3, 2) array for the dipole laws [-].
+        nodes of ``u = sqrt(gap)``; a dummy (3, 2) array for the dipole laws; with device tables 6 more rows
+        (``kernels.TAB_*``: K_t [N/A], c_eddy [N s/m], friction [N] and their node slopes times the spacing) [-].
     s0 : numpy.ndarray
         Initial state (deviation from the static equilibrium, energy integrals at zero), in the SI unit of each
         component of ``state_names`` [-].
@@ -259,8 +260,9 @@ def _pack_physical(m) -> PackedSystem:
     # the global RK4 step resolves the modes about the static point; the end stops (engaged only near the ends of
     # the travel) and the stiffening near the magnets are resolved by the kernel's local step control
     meta["fastest_frequency_Hz"] = math.sqrt(k_tan / mass) / (2 * math.pi)
-    return _finish_1dof(p, tab, y0, m.suspension_travel, wn, mass, meta,
-                        inductance=m.coil is not None and m.coil.inductance > 0)
+    packed = _finish_1dof(p, tab, y0, m.suspension_travel, wn, mass, meta,
+                          inductance=m.coil is not None and m.coil.inductance > 0)
+    return _with_device(packed, m.device, mass * float(m.g) * m.suspension_travel)
 
 
 def _pack_transducer(p: np.ndarray, coil, c_elec) -> None:
@@ -359,7 +361,7 @@ def _pack_quarter_car(qc) -> PackedSystem:
     meta["fastest_frequency_Hz"] = max(
         math.sqrt((k_tan + float(qc.tyre_stiffness)) / mu), math.sqrt(k_tan / ms)
     ) / (2 * math.pi)
-    return PackedSystem(
+    packed = PackedSystem(
         model=K.MODEL_2DOF,
         p=p,
         tab=tab,
@@ -369,6 +371,49 @@ def _pack_quarter_car(qc) -> PackedSystem:
         y0=float(y0),
         meta=meta,
     )
+    return _with_device(packed, qc.device, e_ref)
+
+
+def _with_device(packed: PackedSystem, device, e_ref: float) -> PackedSystem:
+    """Add device tables (:class:`~magspring.physics.device.DeviceTables`) to a packed system: their rows in
+    ``tab`` (layout ``TAB_*``: values and node slopes times the spacing), their header in ``p`` and the eddy and
+    friction loss states [J] at the end of the state. Without tables the system is returned as it is."""
+    if device is None:
+        return packed
+    p = packed.p.copy()
+    tab0 = packed.tab
+    n = int(device.gap.size)
+    dy = device.step
+    width = max(tab0.shape[1], n)
+    tab = np.zeros((K.TAB_ROWS_DEVICE, width))
+    tab[: tab0.shape[0], : tab0.shape[1]] = tab0
+    if int(p[K.P_LAW]) == K.LAW_TABLE:
+        p[K.P_NTAB] = tab0.shape[1]  # the force table keeps its own node count in the wider array
+    for row, flag, values in ((K.TAB_KT, K.P_KTT, device.k_t), (K.TAB_CE, K.P_CET, device.c_eddy),
+                              (K.TAB_FR, K.P_FRT, device.friction)):
+        if values is not None:
+            tab[row, :n] = values
+            tab[row + 1, :n] = device.slopes(values) * dy
+            p[flag] = 1.0
+    p[K.P_DEV] = 1.0
+    p[K.P_DG0] = float(device.gap[0])
+    p[K.P_DDY] = dy
+    p[K.P_DN] = n
+    p[K.P_STICK] = device.stiction_ratio
+    p[K.P_VREG] = device.v_reg
+    p[K.P_VSTR] = device.v_stribeck
+    ns = packed.n
+    p[K.P_SED] = ns
+    p[K.P_SFR] = ns + 1
+    meta = {**packed.meta, "device": device.describe()}
+    if device.friction is not None:
+        # the friction's viscous rate while it sticks, s F_c / (v_reg m): the RK4 step control resolves it locally
+        meta["friction_rate_at_rest_per_s"] = float(device.stiction_ratio * np.max(device.friction) / device.v_reg
+                                                    / p[K.P_MASS])
+    return PackedSystem(model=packed.model, p=p, tab=np.ascontiguousarray(tab),
+                        s0=np.concatenate([packed.s0, [0.0, 0.0]]),
+                        scales=np.concatenate([packed.scales, [e_ref, e_ref]]),
+                        state_names=(*packed.state_names, "eddy_energy", "friction_energy"), y0=packed.y0, meta=meta)
 
 
 def initial_state(sys: PackedSystem, exc: PackedExcitation) -> np.ndarray:

@@ -43,6 +43,18 @@ class _Model:
             # independent realisation of the kernels' displacement interpolant: a cubic Hermite spline
             self._dspline = CubicHermiteSpline(self._tt, exc.exd, exc.exv)
             self._vspline = self._dspline.derivative()
+        self.dev = p[K.P_DEV] > 0
+        if self.dev:
+            # device tables: an independent realisation of the kernels' Hermite panels (scipy's spline through
+            # the packed node values and slopes), clamped to the grid as the kernels clamp
+            n = int(p[K.P_DN])
+            dy = float(p[K.P_DDY])
+            self._grid = float(p[K.P_DG0]) + dy * np.arange(n)
+            self._dspl = {}
+            for row, flag in ((K.TAB_KT, K.P_KTT), (K.TAB_CE, K.P_CET), (K.TAB_FR, K.P_FRT)):
+                if p[flag] > 0:
+                    self._dspl[row] = CubicHermiteSpline(self._grid, self.tab[row, :n], self.tab[row + 1, :n] / dy)
+            self.i_ed, self.i_fr = int(p[K.P_SED]), int(p[K.P_SFR])
 
     # -- forces
     def pair(self, g: float) -> float:
@@ -108,6 +120,38 @@ class _Model:
             return 0.0, 0.0, 0.0
         return sign * max(0.0, p[K.P_KB] * pen + p[K.P_CB] * rate), pen, rate
 
+    def device(self, y: float, v: float) -> tuple[float, float, float]:
+        """K_t(y) [N/A], c_eddy(y) [N s/m] and the smoothed friction force F_f(y, v) [N] (device tables)."""
+        p = self.p
+        yc = min(max(y, self._grid[0]), self._grid[-1])
+
+        def at(row, default):
+            spl = self._dspl.get(row)
+            return float(spl(yc)) if spl is not None else default
+
+        kt = at(K.TAB_KT, float(p[K.P_KT]))
+        ce = at(K.TAB_CE, 0.0)
+        fc = at(K.TAB_FR, 0.0)
+        strib = 1.0 + (p[K.P_STICK] - 1.0) * math.exp(-((v / p[K.P_VSTR]) ** 2))
+        return kt, ce, -fc * strib * math.tanh(v / p[K.P_VREG])
+
+    def _electrical(self, s, y, v, d, i_state) -> tuple[float, float, float, float]:
+        """Electrical force on the moving part [N], its power [W], eddy force [N] and friction force [N]; sets the
+        current's derivative in d."""
+        p = self.p
+        kt, ce, ff = self.device(y, v) if self.dev else (float(p[K.P_KT]), 0.0, 0.0)
+        if p[K.P_IND] > 0:
+            i = s[i_state]
+            d[i_state] = (kt * v - p[K.P_RTOT] * i) / p[K.P_IND]
+            return kt * i, i * i * p[K.P_RTOT], ce * v, ff
+        c = kt * kt / p[K.P_RTOT] if self.dev and p[K.P_KTT] > 0 else p[K.P_CE]
+        return c * v, c * v * v, ce * v, ff
+
+    def _device_rates(self, d, v, fe, ff) -> None:
+        if self.dev:
+            d[self.i_ed] = fe * v
+            d[self.i_fr] = -ff * v
+
     # -- right-hand side
     def rhs(self, t: float, s: np.ndarray) -> np.ndarray:
         return self._rhs1(t, s) if self.s.model == K.MODEL_1DOF else self._rhs2(t, s)
@@ -124,14 +168,10 @@ class _Model:
         d = np.zeros_like(s)
         const = int(p[K.P_DLAW]) == K.DAMP_CONSTANT
         f = fmag + m * p[K.P_GY] + fbump - (p[K.P_CM] if const else c) * v
-        if p[K.P_IND] > 0:
-            i = s[K.S1_I]
-            f -= p[K.P_KT] * i
-            d[K.S1_I] = (p[K.P_KT] * v - p[K.P_RTOT] * i) / p[K.P_IND]
-            pe = i * i * p[K.P_RTOT]
-        elif const:
-            f -= p[K.P_CE] * v
-            pe = p[K.P_CE] * v * v
+        if const or p[K.P_IND] > 0:
+            fel, pe, fe, ff = self._electrical(s, y, v, d, K.S1_I)
+            f += ff - fel - fe
+            self._device_rates(d, v, fe, ff)
         else:
             pe = share * c * v * v
         d[0] = v
@@ -163,14 +203,9 @@ class _Model:
         ft, dfl, _ = self.tyre(zr, vr, xu, vu)
         fs = fmag + fbump - p[K.P_CM] * v
         d = np.zeros_like(s)
-        if p[K.P_IND] > 0:
-            i = s[K.S2_I]
-            fs -= p[K.P_KT] * i
-            d[K.S2_I] = (p[K.P_KT] * v - p[K.P_RTOT] * i) / p[K.P_IND]
-            pe = i * i * p[K.P_RTOT]
-        else:
-            fs -= p[K.P_CE] * v
-            pe = p[K.P_CE] * v * v
+        fel, pe, fe, ff = self._electrical(s, y, v, d, K.S2_I)
+        fs += ff - fel - fe
+        self._device_rates(d, v, fe, ff)
         d[0] = vs
         d[1] = (fs + ms * gy) / ms
         d[2] = vu

@@ -1,5 +1,5 @@
 """Compiled force laws: the magnet pair (exact table or closed form), the spring about its static point, the end
-stops, the damping law and the tyre."""
+stops, the damping law, the tyre and the device tables (K_t(y), eddy damping, smoothed guide friction)."""
 
 from __future__ import annotations
 
@@ -14,12 +14,17 @@ from magspring.solve.kernels.layout import (
     LAW_TABLE,
     P_CB,
     P_CE,
+    P_CET,
     P_CLR,
     P_CM,
     P_CTYRE,
+    P_DDY,
+    P_DG0,
     P_DLAW,
+    P_DN,
     P_DU,
     P_EFRAC,
+    P_FRT,
     P_GY,
     P_H1,
     P_H2,
@@ -28,17 +33,26 @@ from magspring.solve.kernels.layout import (
     P_K2,
     P_K3,
     P_KB,
+    P_KT,
+    P_KTT,
     P_KTYRE,
     P_L,
     P_LAW,
     P_LIFTOFF,
     P_MASS,
     P_NOTOP,
+    P_NTAB,
     P_RULE,
+    P_STICK,
+    P_VREG,
+    P_VSTR,
     P_XU0,
     P_Y0,
     P_ZETA,
     RULE_ABS,
+    TAB_CE,
+    TAB_FR,
+    TAB_KT,
 )
 
 
@@ -57,12 +71,18 @@ def _panel(g, du, n):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _ntab(p, tab):
+    """Nodes of the force table: ``tab``'s width, unless device rows widened it (then P_NTAB)."""
+    return int(p[P_NTAB]) if p[P_NTAB] > 0.0 else tab.shape[1]
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def pair_force(g, p, tab):
     """Repulsive pair force [N] at gap g [m] for the law in p."""
     law = int(p[P_LAW])
     if law == LAW_TABLE:
         du = p[P_DU]
-        _u, i, t = _panel(g, du, tab.shape[1])
+        _u, i, t = _panel(g, du, _ntab(p, tab))
         t2 = t * t
         t3 = t2 * t
         return ((2 * t3 - 3 * t2 + 1) * tab[0, i] + (t3 - 2 * t2 + t) * du * tab[1, i]
@@ -84,7 +104,7 @@ def pair_force_gradient(g, p, tab):
     law = int(p[P_LAW])
     if law == LAW_TABLE:
         du = p[P_DU]
-        u, i, t = _panel(g, du, tab.shape[1])
+        u, i, t = _panel(g, du, _ntab(p, tab))
         if u < 1e-3 * du:
             u = 1e-3 * du  # dF/dg diverges like log(g) at contact: evaluate just off it
             t = 1e-3
@@ -125,7 +145,7 @@ def pair_integral(g, p, tab):
     law = int(p[P_LAW])
     if law == LAW_TABLE:
         du = p[P_DU]
-        _u, i, t = _panel(g, du, tab.shape[1])
+        _u, i, t = _panel(g, du, _ntab(p, tab))
         ui = i * du
         t2 = t * t
         t3 = t2 * t
@@ -233,3 +253,67 @@ def tyre_force(z_road, v_road, xu, vu, p):
             f = 0.0
         return f, defl, 1.0
     return p[P_KTYRE] * defl + p[P_CTYRE] * rate, defl, 1.0
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _device_panel(y, p):
+    """Panel index i and local coordinate t in [0, 1] of gap y [m] on the device grid (clamped to its ends)."""
+    x = (y - p[P_DG0]) / p[P_DDY]
+    n = int(p[P_DN])
+    if not x > 0.0:  # also a NaN gap: the integrator's finiteness check then stops the run
+        return 0, 0.0
+    if x >= n - 1:
+        return n - 2, 1.0
+    i = int(x)
+    return i, x - i
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _device_value(tab, row, i, t):
+    """Cubic Hermite interpolant of device row ``row`` (values; row + 1: slopes times the spacing) on panel i at t.
+
+    Written as ``f0 + (f1 - f0) (3t^2 - 2t^3) + t (t - 1) (d0 (t - 1) + d1 t)`` (the Hermite basis regrouped): a
+    constant table gives its value exactly.
+    """
+    f0 = tab[row, i]
+    d0 = tab[row + 1, i]
+    d1 = tab[row + 1, i + 1]
+    return f0 + (tab[row, i + 1] - f0) * t * t * (3.0 - 2.0 * t) + t * (t - 1.0) * (d0 * (t - 1.0) + d1 * t)
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def friction_force(fc, v, p):
+    """Smoothed Coulomb-Stribeck friction on the moving part [N] for Coulomb amplitude fc [N] at relative speed v
+    [m/s]: ``-fc [1 + (s - 1) exp(-(v/v_s)^2)] tanh(v/v_reg)`` (magspring.physics.device)."""
+    if fc == 0.0:
+        return 0.0
+    f = fc * math.tanh(v / p[P_VREG])
+    sr = p[P_STICK]
+    if sr > 1.0:
+        q = v / p[P_VSTR]
+        f *= 1.0 + (sr - 1.0) * math.exp(-q * q)
+    return -f
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def device_terms(y, v, p, tab):
+    """Device terms at gap y [m] and relative speed v [m/s]: coil coupling K_t(y) [N/A] (the constant P_KT without a
+    table), eddy damping c_eddy(y) [N s/m] and friction force F_f(y, v) [N] (opposing v)."""
+    i, t = _device_panel(y, p)
+    kt = _device_value(tab, TAB_KT, i, t) if p[P_KTT] > 0.0 else p[P_KT]
+    ce = _device_value(tab, TAB_CE, i, t) if p[P_CET] > 0.0 else 0.0
+    ff = friction_force(_device_value(tab, TAB_FR, i, t), v, p) if p[P_FRT] > 0.0 else 0.0
+    return kt, ce, ff
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def friction_slope(y, v, p, tab):
+    """An upper bound of |dF_f/dv| [N s/m] at (y [m], v [m/s]): the friction's viscous rate, for the RK4 step
+    control (it is ``s F_c / v_reg`` at v = 0 and vanishes once the contact slides)."""
+    if p[P_FRT] <= 0.0:
+        return 0.0
+    i, t = _device_panel(y, p)
+    fc = abs(_device_value(tab, TAB_FR, i, t))
+    g = math.tanh(v / p[P_VREG])
+    sr = p[P_STICK]
+    return fc * (sr * (1.0 - g * g) / p[P_VREG] + (sr - 1.0) / p[P_VSTR])

@@ -18,7 +18,7 @@ import math
 import numpy as np
 from numba import njit
 
-from magspring.solve.kernels.forces import spring_stiffness
+from magspring.solve.kernels.forces import friction_slope, spring_stiffness
 from magspring.solve.kernels.layout import (
     DAMP_EQ9,
     I_EVENT_SIDE,
@@ -34,13 +34,17 @@ from magspring.solve.kernels.layout import (
     MODEL_1DOF,
     NOBS,
     P_DLAW,
+    P_FRT,
     P_KTYRE,
     P_MASS,
     P_MU,
     P_RULE,
     P_Y0,
     RULE_STOP,
+    S1_V,
     S1_X,
+    S2_VS,
+    S2_VU,
     S2_XS,
     S2_XU,
     ST_CONTACT,
@@ -351,13 +355,25 @@ def _dense(y, Q, h, theta, out):
 
 @njit(cache=True, nogil=True, _nrt=False)
 def local_omega(model, s, p, tab):
-    """Fastest local angular frequency of the linearised system at state s [rad/s] (RK4 step control)."""
+    """Fastest local angular frequency of the linearised system at state s [rad/s] (RK4 step control).
+
+    With device friction the friction's viscous rate ``lambda = |dF_f/dv| / m`` (huge while the contact sticks,
+    ``s F_c / (v_reg m)``) counts as ``lambda / 4``: the step control's ``omega h <= 0.25`` then keeps
+    ``lambda h <= 1``, inside RK4's real-axis stability limit 2.78 with its amplitude error below 2 %.
+    """
     if model == MODEL_1DOF:
         y = p[P_Y0] + s[S1_X]
-        return math.sqrt(spring_stiffness(y, p, tab) / p[P_MASS])
+        w = math.sqrt(spring_stiffness(y, p, tab) / p[P_MASS])
+        if p[P_FRT] > 0.0:
+            w = max(w, 0.25 * friction_slope(y, s[S1_V], p, tab) / p[P_MASS])
+        return w
     y = p[P_Y0] + s[S2_XS] - s[S2_XU]
     k = spring_stiffness(y, p, tab)
-    return max(math.sqrt((k + p[P_KTYRE]) / p[P_MU]), math.sqrt(k / p[P_MASS]))
+    w = max(math.sqrt((k + p[P_KTYRE]) / p[P_MU]), math.sqrt(k / p[P_MASS]))
+    if p[P_FRT] > 0.0:
+        lam = friction_slope(y, s[S2_VS] - s[S2_VU], p, tab) * (1.0 / p[P_MASS] + 1.0 / p[P_MU])
+        w = max(w, 0.25 * lam)
+    return w
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")

@@ -68,7 +68,28 @@ P_XU0 = 32  # static tyre deflection [m] (positive = compressed)
 P_LIFTOFF = 33  # 1: tyre can lift off (unilateral), 0: bilateral linear tyre
 P_G = 34  # |g| [m/s^2]
 P_NOTOP = 35  # 1: no top magnet (the paper's two-magnet system of Eqs. 2-6), 0: three magnets
-P_SIZE = 40
+# device tables (magspring.physics.device.DeviceTables; all 0 without them): rows TAB_* of ``tab`` hold each table
+# and its node slopes (times the node spacing) on the uniform gap grid y_j = P_DG0 + j P_DDY, j < P_DN
+P_DEV = 36  # 1: device tables present (two more energy states: eddy and friction loss)
+P_SED = 37  # state index of the eddy-loss energy [J]
+P_SFR = 38  # state index of the friction-loss energy [J]
+P_KTT = 39  # 1: K_t(y) from the table (row TAB_KT), 0: the constant P_KT
+P_CET = 40  # 1: eddy damping table (row TAB_CE)
+P_FRT = 41  # 1: Coulomb friction table (row TAB_FR)
+P_DG0 = 42  # first grid node [m]
+P_DDY = 43  # grid spacing [m]
+P_DN = 44  # number of grid nodes
+P_STICK = 45  # stiction ratio mu_s / mu_k [-]
+P_VREG = 46  # friction regularisation velocity [m/s]
+P_VSTR = 47  # Stribeck velocity [m/s]
+P_NTAB = 48  # nodes of the force table (rows 0-2) when device rows widen ``tab`` (0: tab.shape[1])
+P_SIZE = 52
+
+# rows of ``tab`` holding the device tables: value row, then its slope row (d/dy times P_DDY)
+TAB_KT = 3  # coil coupling K_t [N/A]
+TAB_CE = 5  # eddy damping [N s/m]
+TAB_FR = 7  # Coulomb friction amplitude [N]
+TAB_ROWS_DEVICE = 9
 
 # excitation header
 X_KIND = 0  # 0 none, 1 sine, 2 sampled, 3 sine + sampled
@@ -156,8 +177,8 @@ ACC_IDX = np.array([O_GAP, O_VREL, O_AREL, O_ABASE, O_ABODY, O_EXC, O_PELEC, O_P
 NB = 20
 B_N = 0  # samples in the batch
 B_T = 1  # time of its first sample [s] (-1: none yet)
-B_S = 2  # state at its first sample (B_SMAX columns; the 2-DOF state has 10 components)
-B_SMAX = 10
+B_S = 2  # state at its first sample (B_SMAX columns; the 2-DOF state has up to 12 components)
+B_SMAX = 12
 B_SUM = B_S + B_SMAX  # then 3 columns per BATCH_IDX entry: sum, sum of squares, sum of |.|
 BATCH_IDX = np.array([O_GAP, O_VREL, O_AREL, O_ABASE, O_ABODY, O_PEQ11, O_PEQ13G, O_PEQ13D, O_TYRE, O_AW],
                      dtype=np.int64)

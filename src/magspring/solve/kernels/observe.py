@@ -8,7 +8,7 @@ import math
 from numba import njit
 
 from magspring.solve.kernels.excitation import excite
-from magspring.solve.kernels.forces import bump, spring_force, spring_potential, tyre_force
+from magspring.solve.kernels.forces import bump, device_terms, spring_force, spring_potential, tyre_force
 from magspring.solve.kernels.layout import (
     DAMP_EQ9,
     MODEL_1DOF,
@@ -38,12 +38,14 @@ from magspring.solve.kernels.layout import (
     O_XU,
     P_CE,
     P_CM,
+    P_DEV,
     P_DLAW,
     P_FSIGN,
     P_GY,
     P_IND,
     P_KB,
     P_KT,
+    P_KTT,
     P_KTYRE,
     P_LIFTOFF,
     P_MASS,
@@ -118,7 +120,7 @@ def observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
         if p[P_IND] > 0.0:
             i = s[S1_I]
         elif p[P_RTOT] > 0.0:
-            i = p[P_KT] * v / p[P_RTOT]
+            i = _coupling(y, p, tab) * v / p[P_RTOT]
         else:
             i = 0.0
         obs[O_CURRENT] = i
@@ -154,10 +156,14 @@ def observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     obs[O_CONTACT] = contact
     obs[O_XU] = xu
     obs[O_ROAD] = dis
+    if p[P_DEV] > 0.0:
+        kt, ceddy, _ff = device_terms(y, v, p, tab)
+        ce = 0.0 if p[P_IND] > 0.0 else (kt * kt / p[P_RTOT] if p[P_KTT] > 0.0 else p[P_CE])
+        obs[O_DAMP] = p[P_CM] + ce + ceddy
     if p[P_IND] > 0.0:
         i = s[S2_I]
     elif p[P_RTOT] > 0.0:
-        i = p[P_KT] * v / p[P_RTOT]
+        i = _coupling(y, p, tab) * v / p[P_RTOT]
     else:
         i = 0.0
     obs[O_CURRENT] = i
@@ -170,6 +176,15 @@ def observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     e13 = ms * p[P_ZE] * p[P_WN] ** 3 / (4.0 * z) if z > 0.0 else 0.0
     obs[O_PEQ13G] = e13 * y * y
     obs[O_PEQ13D] = e13 * (xs - xu) * (xs - xu)
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _coupling(y, p, tab):
+    """Coil coupling at gap y [m]: K_t(y) from the device table, else the constant P_KT [N/A]."""
+    if p[P_DEV] > 0.0 and p[P_KTT] > 0.0:
+        kt, _ce, _ff = device_terms(y, 0.0, p, tab)
+        return kt
+    return p[P_KT]
 
 
 @njit(cache=True, nogil=True, _nrt=False)

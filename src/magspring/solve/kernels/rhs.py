@@ -1,28 +1,38 @@
 """Compiled right-hand sides: the 1-DOF (paper Eq. 10 / physical) and 2-DOF quarter-car equations of motion with their
-energy-rate states."""
+energy-rate states.
+
+With device tables (P_DEV, :mod:`magspring.physics.device`) the coil coupling is K_t(y) (force ``-K_t(y) i``, EMF
+``K_t(y) v``; ``-K_t(y)^2 v / R_tot`` without inductance), the eddy force ``-c_eddy(y) v`` and the smoothed
+friction ``F_f(y, v)`` act on the relative motion, and two more energy states (indices P_SED, P_SFR) integrate
+their losses ``c_eddy v^2`` and ``-F_f v``, so the ledger still closes. Without them every operation of the plain
+path is as before (bit-for-bit results)."""
 
 from __future__ import annotations
 
 from numba import njit
 
 from magspring.solve.kernels.excitation import excite, excite_acc
-from magspring.solve.kernels.forces import bump, damping, spring_force, tyre_force
+from magspring.solve.kernels.forces import bump, damping, device_terms, spring_force, tyre_force
 from magspring.solve.kernels.layout import (
     DAMP_CONSTANT,
     MODEL_1DOF,
     P_CE,
     P_CM,
+    P_DEV,
     P_DLAW,
     P_FSIGN,
     P_GY,
     P_IND,
     P_KB,
     P_KT,
+    P_KTT,
     P_KTYRE,
     P_LIFTOFF,
     P_MASS,
     P_MU,
     P_RTOT,
+    P_SED,
+    P_SFR,
     P_Y0,
     S1_EB,
     S1_EE,
@@ -79,16 +89,30 @@ def _rhs_1dof_aux(s, ds, p, tab, a_exc):
     constant = int(p[P_DLAW]) == DAMP_CONSTANT
     # mechanical part of the damping force (constant law), or the whole Eq. 9 damping force
     force = fmag + m * p[P_GY] + fb - (p[P_CM] * v if constant else c * v)
+    dev = p[P_DEV] > 0.0
+    if dev:
+        kt, ceddy, ffric = device_terms(y, v, p, tab)
+    else:
+        kt = p[P_KT]
+        ceddy = ffric = 0.0
     if p[P_IND] > 0.0:
         i = s[S1_I]
-        force -= p[P_KT] * i
-        ds[S1_I] = (p[P_KT] * v - p[P_RTOT] * i) / p[P_IND]
+        force -= kt * i
+        ds[S1_I] = (kt * v - p[P_RTOT] * i) / p[P_IND]
         pe = i * i * p[P_RTOT]
     elif constant:
-        force -= p[P_CE] * v
-        pe = p[P_CE] * v * v
+        ce = kt * kt / p[P_RTOT] if dev and p[P_KTT] > 0.0 else p[P_CE]
+        force -= ce * v
+        pe = ce * v * v
     else:
         pe = share * c * v * v
+    if dev:
+        fe = ceddy * v
+        force += ffric - fe
+        ds[int(p[P_SED])] = fe * v
+        ds[int(p[P_SFR])] = -ffric * v
+        if constant:  # the linear damping coefficient, for the observables (the current's share without inductance)
+            c = p[P_CM] + ceddy + (0.0 if p[P_IND] > 0.0 else kt * kt / p[P_RTOT] if p[P_KTT] > 0.0 else p[P_CE])
     pm = p[P_CM] * v * v if constant else (1.0 - share) * c * v * v
     ds[S1_X] = v
     ds[S1_V] = force / m + forcing
@@ -115,14 +139,26 @@ def _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd):
     _acc, vel, dis = excite(t, ex, exa, exv, exd)
     ft, defl, _contact = tyre_force(dis, vel, xu, vu, p)
     fsusp = fmag + fb - p[P_CM] * v  # suspension force on the sprung mass (up)
+    dev = p[P_DEV] > 0.0
+    if dev:
+        kt, ceddy, ffric = device_terms(y, v, p, tab)
+    else:
+        kt = p[P_KT]
+        ceddy = ffric = 0.0
     if p[P_IND] > 0.0:
         i = s[S2_I]
-        fsusp -= p[P_KT] * i
-        ds[S2_I] = (p[P_KT] * v - p[P_RTOT] * i) / p[P_IND]
+        fsusp -= kt * i
+        ds[S2_I] = (kt * v - p[P_RTOT] * i) / p[P_IND]
         pe = i * i * p[P_RTOT]
     else:
-        fsusp -= p[P_CE] * v
-        pe = p[P_CE] * v * v
+        ce = kt * kt / p[P_RTOT] if dev and p[P_KTT] > 0.0 else p[P_CE]
+        fsusp -= ce * v
+        pe = ce * v * v
+    if dev:
+        fe = ceddy * v
+        fsusp += ffric - fe
+        ds[int(p[P_SED])] = fe * v
+        ds[int(p[P_SFR])] = -ffric * v
     ds[S2_XS] = vs
     ds[S2_VS] = (fsusp + ms * gy) / ms
     ds[S2_XU] = vu
