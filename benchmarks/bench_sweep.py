@@ -222,24 +222,28 @@ def road_device(quick: bool) -> None:
     for v in variants.values():
         run([replace(p, options=replace(p.options, duration=1.0)) for p in v[:1]])  # warm
     best = dict.fromkeys(variants, np.inf)
+    cpu = dict.fromkeys(variants, np.inf)
     res = {}
     for _ in range(3):  # alternate the variants, best of three each: the machine is shared
         for name, v in variants.items():
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             res[name] = run(v)
             best[name] = min(best[name], time.perf_counter() - t)
+            cpu[name] = min(cpu[name], time.process_time() - c)  # one worker: the CPU time is the run's own
     sim = sum(p.options.duration for p in pts)
     print(f"  13 speeds x {length / 1000:g} km road ({sim:.0f} s simulated), 1 worker, kernels + summaries (road "
-          f"records prebuilt): plain {best['plain']:.2f} s")
+          f"records prebuilt): plain {best['plain']:.2f} s wall, {cpu['plain']:.2f} s CPU")
     for name in variants:
         if name == "plain":
             continue
         r = res[name]
+        print(f"  {name}: CPU {cpu[name]:.2f} s -> ratio {cpu[name] / cpu['plain']:.2f} to the plain run (CPU time, "
+              f"robust to other processes on a shared machine)")
         fr = [x.summary["mean_friction_power_W"] for x in r]
         pe = [x.summary["mean_electrical_power_W"] / y.summary["mean_electrical_power_W"]
               for x, y in zip(r, res["plain"], strict=True)]
         worst = max(x.ledger.residual_rel for x in r)
-        print(f"  {name}: {best[name]:.2f} s -> ratio {best[name] / best['plain']:.2f} to the plain run; statuses "
+        print(f"    wall {best[name]:.2f} s -> ratio {best[name] / best['plain']:.2f}; statuses "
               f"{sorted({x.status for x in r})}; friction power {min(fr):.3g}-{max(fr):.3g} W, electrical power "
               f"{min(pe):.2f}-{max(pe):.2f} x the plain car's; worst ledger residual {worst:.1e}")
 

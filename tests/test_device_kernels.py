@@ -76,8 +76,8 @@ def test_constant_kt_table_is_the_plain_coil_on_the_quarter_car():
 
 def test_kt_table_changes_the_coupling_where_it_should():
     """K_t(y) below the constant everywhere but mid-travel: less electrical power than the plain coil."""
-    a = ms.simulate(PM.__class__.from_preset("paper-n52", coil=COIL), SINE, 3.0, store=False)
-    b = ms.simulate(PM.__class__.from_preset("paper-n52", coil=COIL, device=varied(c_eddy=None, friction=None)),
+    a = ms.simulate(ms.PhysicalModel.from_preset("paper-n52", coil=COIL), SINE, 3.0, store=False)
+    b = ms.simulate(ms.PhysicalModel.from_preset("paper-n52", coil=COIL, device=varied(c_eddy=None, friction=None)),
                     SINE, 3.0, store=False)
     assert b.summary["mean_electrical_power_W"] < a.summary["mean_electrical_power_W"]
 
@@ -116,9 +116,10 @@ def test_ledger_closes_quarter_car_and_reference_agrees():
         assert r.ledger.friction > 0 and r.ledger.eddy > 0
     for key in ("mean_eddy_power_W", "mean_friction_power_W", "mean_electrical_power_W"):
         assert a.summary[key] == pytest.approx(b.summary[key], rel=1e-6), key
-    # a random road on the fixed-step RK4 path (the sweep's): the ledger closes as for the plain car
-    prof = iso8608_profile("C", length=400.0, dx=0.05, seed=4)
-    r = ms.simulate(car, prof.at_speed(60, unit="km/h"), 15.0, settle=1.0, store=False)
+    # a random road on the fixed-step RK4 path (the sweep's): the ledger closes as for the plain car on the same road
+    # (tests/test_quarter_car.py::test_energy_ledger_closes_on_iso_profile_with_tyre_damping)
+    prof = iso8608_profile("C", length=600.0, dx=0.05, seed=4)
+    r = ms.simulate(car, prof.at_speed(80, unit="km/h"), 20.0, settle=1.0, store=False)
     assert r.status == "ok" and r.summary["mean_friction_power_W"] > 0
     assert r.ledger.residual_rel < 1e-5
 
@@ -174,7 +175,7 @@ def test_dp54_keeps_its_order_with_friction():
         return raw.s_final[[K.S1_X, K.S1_V, int(ps.p[K.P_SFR])]]
 
     ref = final(2e-3 / 64)
-    hs = [2e-3 / 4, 2e-3 / 8, 2e-3 / 16]
+    hs = [2e-3, 1e-3, 5e-4, 2.5e-4]  # the finest error is ~1e-12 of the scale: above round-off
     err = [np.max(np.abs(final(h) - ref) / np.array([1e-2, 1e-2, 1e-3])) for h in hs]
     orders = [math.log2(err[k] / err[k + 1]) for k in range(len(err) - 1)]
     assert min(orders) > 4.5, (err, orders)
@@ -228,7 +229,8 @@ def test_device_tables_must_cover_the_travel_and_need_a_coil_for_kt():
 def test_device_tables_equality_and_interpolant():
     a, b = varied(), varied()
     assert a == b and hash(a) == hash(b) and a != varied(stiction_ratio=1.2)
-    assert ms.PhysicalModel.from_preset("paper-n52", device=a) == ms.PhysicalModel.from_preset("paper-n52", device=b)
+    assert (ms.PhysicalModel.from_preset("paper-n52", coil=COIL, device=a)
+            == ms.PhysicalModel.from_preset("paper-n52", coil=COIL, device=b))
     # the kernels' Hermite panels reproduce the shape-preserving interpolant the tables define
     ps = pack_system(ms.PhysicalModel.from_preset("paper-n52", coil=COIL, device=a))
     yq = np.linspace(0.0, L, 997)

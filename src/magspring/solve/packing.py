@@ -398,10 +398,15 @@ def _with_device(packed: PackedSystem, device, e_ref: float) -> PackedSystem:
     p[K.P_DEV] = 1.0
     p[K.P_DG0] = float(device.gap[0])
     p[K.P_DDY] = dy
+    p[K.P_DIDY] = 1.0 / dy
     p[K.P_DN] = n
     p[K.P_STICK] = device.stiction_ratio
     p[K.P_VREG] = device.v_reg
     p[K.P_VSTR] = device.v_stribeck
+    p[K.P_IVREG] = 1.0 / device.v_reg
+    p[K.P_IVSTR] = 1.0 / device.v_stribeck
+    if p[K.P_RTOT] > 0:
+        p[K.P_GTOT] = 1.0 / p[K.P_RTOT]
     ns = packed.n
     p[K.P_SED] = ns
     p[K.P_SFR] = ns + 1

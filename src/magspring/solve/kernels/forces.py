@@ -18,8 +18,8 @@ from magspring.solve.kernels.layout import (
     P_CLR,
     P_CM,
     P_CTYRE,
-    P_DDY,
     P_DG0,
+    P_DIDY,
     P_DLAW,
     P_DN,
     P_DU,
@@ -28,6 +28,8 @@ from magspring.solve.kernels.layout import (
     P_GY,
     P_H1,
     P_H2,
+    P_IVREG,
+    P_IVSTR,
     P_K,
     P_K1,
     P_K2,
@@ -44,8 +46,6 @@ from magspring.solve.kernels.layout import (
     P_NTAB,
     P_RULE,
     P_STICK,
-    P_VREG,
-    P_VSTR,
     P_XU0,
     P_Y0,
     P_ZETA,
@@ -258,7 +258,7 @@ def tyre_force(z_road, v_road, xu, vu, p):
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _device_panel(y, p):
     """Panel index i and local coordinate t in [0, 1] of gap y [m] on the device grid (clamped to its ends)."""
-    x = (y - p[P_DG0]) / p[P_DDY]
+    x = (y - p[P_DG0]) * p[P_DIDY]
     n = int(p[P_DN])
     if not x > 0.0:  # also a NaN gap: the integrator's finiteness check then stops the run
         return 0, 0.0
@@ -282,16 +282,35 @@ def _device_value(tab, row, i, t):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _tanh(x):
+    """tanh(x) as ``sign(x) (1 - e) / (1 + e)`` with ``e = exp(-2|x|)`` (within 2e-16 of libm's tanh and half its
+    cost), and +-1 without any call where tanh is +-1 in double precision (|x| >= 20: 1 - tanh < 1e-17)."""
+    if x >= 20.0:
+        return 1.0
+    if x <= -20.0:
+        return -1.0
+    e = math.exp(-2.0 * abs(x))
+    t = (1.0 - e) / (1.0 + e)
+    return t if x >= 0.0 else -t
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def friction_force(fc, v, p):
     """Smoothed Coulomb-Stribeck friction on the moving part [N] for Coulomb amplitude fc [N] at relative speed v
-    [m/s]: ``-fc [1 + (s - 1) exp(-(v/v_s)^2)] tanh(v/v_reg)`` (magspring.physics.device)."""
+    [m/s]: ``-fc [1 + (s - 1) exp(-(v/v_s)^2)] tanh(v/v_reg)`` (magspring.physics.device).
+
+    The exponential is skipped where ``(v/v_s)^2 >= 40`` (``exp(-40) = 4e-18``: the factor rounds to 1 for any
+    stiction ratio below 25) and the tanh where it is +-1 in double precision, so a sliding contact costs a few
+    multiplications, and the values are those of the formula."""
     if fc == 0.0:
         return 0.0
-    f = fc * math.tanh(v / p[P_VREG])
+    f = fc * _tanh(v * p[P_IVREG])
     sr = p[P_STICK]
     if sr > 1.0:
-        q = v / p[P_VSTR]
-        f *= 1.0 + (sr - 1.0) * math.exp(-q * q)
+        q = v * p[P_IVSTR]
+        q2 = q * q
+        if q2 < 40.0:
+            f *= 1.0 + (sr - 1.0) * math.exp(-q2)
     return -f
 
 
@@ -314,6 +333,6 @@ def friction_slope(y, v, p, tab):
         return 0.0
     i, t = _device_panel(y, p)
     fc = abs(_device_value(tab, TAB_FR, i, t))
-    g = math.tanh(v / p[P_VREG])
+    g = _tanh(v * p[P_IVREG])
     sr = p[P_STICK]
-    return fc * (sr * (1.0 - g * g) / p[P_VREG] + (sr - 1.0) / p[P_VSTR])
+    return fc * (sr * (1.0 - g * g) * p[P_IVREG] + (sr - 1.0) * p[P_IVSTR])

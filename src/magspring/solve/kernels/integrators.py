@@ -358,21 +358,24 @@ def local_omega(model, s, p, tab):
     """Fastest local angular frequency of the linearised system at state s [rad/s] (RK4 step control).
 
     With device friction the friction's viscous rate ``lambda = |dF_f/dv| / m`` (huge while the contact sticks,
-    ``s F_c / (v_reg m)``) counts as ``lambda / 4``: the step control's ``omega h <= 0.25`` then keeps
-    ``lambda h <= 1``, inside RK4's real-axis stability limit 2.78 with its amplitude error below 2 %.
+    ``s F_c / (v_reg m)``) counts as ``lambda / 8``: the step control's ``omega h <= 0.25`` then keeps
+    ``lambda h <= 2`` while it sticks, inside RK4's real-axis stability interval (-2.78, 0) on which its
+    amplification factor stays in (0, 1): the stiff creep transient (duration ~1/lambda) decays monotonically, a
+    little slower than exactly (0.33 against exp(-2) = 0.14 per step at the bound), and the quasi-static creep
+    speed itself is exact; a sliding contact (|v| >> v_reg) adds nothing.
     """
     if model == MODEL_1DOF:
         y = p[P_Y0] + s[S1_X]
         w = math.sqrt(spring_stiffness(y, p, tab) / p[P_MASS])
         if p[P_FRT] > 0.0:
-            w = max(w, 0.25 * friction_slope(y, s[S1_V], p, tab) / p[P_MASS])
+            w = max(w, 0.125 * friction_slope(y, s[S1_V], p, tab) / p[P_MASS])
         return w
     y = p[P_Y0] + s[S2_XS] - s[S2_XU]
     k = spring_stiffness(y, p, tab)
     w = max(math.sqrt((k + p[P_KTYRE]) / p[P_MU]), math.sqrt(k / p[P_MASS]))
     if p[P_FRT] > 0.0:
         lam = friction_slope(y, s[S2_VS] - s[S2_VU], p, tab) * (1.0 / p[P_MASS] + 1.0 / p[P_MU])
-        w = max(w, 0.25 * lam)
+        w = max(w, 0.125 * lam)
     return w
 
 

@@ -83,7 +83,11 @@ P_STICK = 45  # stiction ratio mu_s / mu_k [-]
 P_VREG = 46  # friction regularisation velocity [m/s]
 P_VSTR = 47  # Stribeck velocity [m/s]
 P_NTAB = 48  # nodes of the force table (rows 0-2) when device rows widen ``tab`` (0: tab.shape[1])
-P_SIZE = 52
+P_DIDY = 49  # 1 / P_DDY [1/m]
+P_GTOT = 50  # 1 / P_RTOT [1/ohm] (device path: K_t(y)^2 / R_tot without a division)
+P_IVREG = 51  # 1 / P_VREG [s/m]
+P_IVSTR = 52  # 1 / P_VSTR [s/m]
+P_SIZE = 56
 
 # rows of ``tab`` holding the device tables: value row, then its slope row (d/dy times P_DDY)
 TAB_KT = 3  # coil coupling K_t [N/A]

@@ -41,6 +41,7 @@ from magspring.solve.kernels.layout import (
     P_DEV,
     P_DLAW,
     P_FSIGN,
+    P_GTOT,
     P_GY,
     P_IND,
     P_KB,
@@ -158,7 +159,7 @@ def observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     obs[O_ROAD] = dis
     if p[P_DEV] > 0.0:
         kt, ceddy, _ff = device_terms(y, v, p, tab)
-        ce = 0.0 if p[P_IND] > 0.0 else (kt * kt / p[P_RTOT] if p[P_KTT] > 0.0 else p[P_CE])
+        ce = 0.0 if p[P_IND] > 0.0 else (kt * kt * p[P_GTOT] if p[P_KTT] > 0.0 else p[P_CE])
         obs[O_DAMP] = p[P_CM] + ce + ceddy
     if p[P_IND] > 0.0:
         i = s[S2_I]

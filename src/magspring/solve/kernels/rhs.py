@@ -21,6 +21,7 @@ from magspring.solve.kernels.layout import (
     P_DEV,
     P_DLAW,
     P_FSIGN,
+    P_GTOT,
     P_GY,
     P_IND,
     P_KB,
@@ -101,7 +102,7 @@ def _rhs_1dof_aux(s, ds, p, tab, a_exc):
         ds[S1_I] = (kt * v - p[P_RTOT] * i) / p[P_IND]
         pe = i * i * p[P_RTOT]
     elif constant:
-        ce = kt * kt / p[P_RTOT] if dev and p[P_KTT] > 0.0 else p[P_CE]
+        ce = kt * kt * p[P_GTOT] if dev and p[P_KTT] > 0.0 else p[P_CE]
         force -= ce * v
         pe = ce * v * v
     else:
@@ -112,7 +113,7 @@ def _rhs_1dof_aux(s, ds, p, tab, a_exc):
         ds[int(p[P_SED])] = fe * v
         ds[int(p[P_SFR])] = -ffric * v
         if constant:  # the linear damping coefficient, for the observables (the current's share without inductance)
-            c = p[P_CM] + ceddy + (0.0 if p[P_IND] > 0.0 else kt * kt / p[P_RTOT] if p[P_KTT] > 0.0 else p[P_CE])
+            c = p[P_CM] + ceddy + (0.0 if p[P_IND] > 0.0 else kt * kt * p[P_GTOT] if p[P_KTT] > 0.0 else p[P_CE])
     pm = p[P_CM] * v * v if constant else (1.0 - share) * c * v * v
     ds[S1_X] = v
     ds[S1_V] = force / m + forcing
@@ -151,7 +152,7 @@ def _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd):
         ds[S2_I] = (kt * v - p[P_RTOT] * i) / p[P_IND]
         pe = i * i * p[P_RTOT]
     else:
-        ce = kt * kt / p[P_RTOT] if dev and p[P_KTT] > 0.0 else p[P_CE]
+        ce = kt * kt * p[P_GTOT] if dev and p[P_KTT] > 0.0 else p[P_CE]
         fsusp -= ce * v
         pe = ce * v * v
     if dev:
