@@ -43,7 +43,7 @@ def test_device_none_packs_as_today():
     """device=None keeps the packed arrays of a plain system: no device flag, the force table alone, no new state."""
     for sysm in (PM, ms.QuarterCar.from_preset("medium-car")):
         ps = pack_system(sysm)
-        assert ps.p[K.P_DEV] == 0 and ps.p[K.P_NTAB] == 0
+        assert ps.p[K.P_DEV] == 0 and ps.p[K.P_NTAB] == ps.tab.shape[1]
         assert ps.tab.shape[0] == 3
         assert "eddy_energy" not in ps.state_names and "friction_energy" not in ps.state_names
     r = ms.simulate(PM, SINE, 2.0, store=False)

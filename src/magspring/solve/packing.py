@@ -128,6 +128,7 @@ def _force_law_params(p: np.ndarray, spring: MagneticSpring, law: str) -> np.nda
         tab, du = table_with_integral(spring)
         p[K.P_LAW] = K.LAW_TABLE
         p[K.P_DU] = du
+        p[K.P_NTAB] = tab.shape[1]  # the table's own node count, also when a batch pads it or device rows widen it
         return tab
     pref = (br1 / mu0) * (br2 / mu0) * mu0
     if law == "paper":
@@ -387,8 +388,6 @@ def _with_device(packed: PackedSystem, device, e_ref: float) -> PackedSystem:
     width = max(tab0.shape[1], n)
     tab = np.zeros((K.TAB_ROWS_DEVICE, width))
     tab[: tab0.shape[0], : tab0.shape[1]] = tab0
-    if int(p[K.P_LAW]) == K.LAW_TABLE:
-        p[K.P_NTAB] = tab0.shape[1]  # the force table keeps its own node count in the wider array
     for row, flag, values in ((K.TAB_KT, K.P_KTT, device.k_t), (K.TAB_CE, K.P_CET, device.c_eddy),
                               (K.TAB_FR, K.P_FRT, device.friction)):
         if values is not None:
