@@ -41,7 +41,7 @@ def varied(**kw) -> DeviceTables:
 
 def test_device_none_packs_as_today():
     """device=None keeps the packed arrays of a plain system: no device flag, the force table alone, no new state."""
-    for sysm in (PM, ms.QuarterCar.from_preset("medium-car")):
+    for sysm in (PM, ms.QuarterCar.from_preset("medium-car", device=None)):  # the preset carries a device
         ps = pack_system(sysm)
         assert ps.p[K.P_DEV] == 0 and ps.p[K.P_NTAB] == ps.tab.shape[1]
         assert ps.tab.shape[0] == 3
@@ -65,8 +65,8 @@ def test_constant_kt_table_is_the_plain_coil(coil):
 
 
 def test_constant_kt_table_is_the_plain_coil_on_the_quarter_car():
-    car = ms.QuarterCar.from_preset("medium-car")
-    dev = ms.QuarterCar.from_preset("medium-car", device=DeviceTables(gap=Y, k_t=np.full(Y.size, 75.0)))
+    car = ms.QuarterCar.from_preset("medium-car", device=None)
+    dev = ms.QuarterCar.from_preset("medium-car", device=DeviceTables(gap=Y, k_t=np.full(Y.size, car.coil.k_t)))
     road = ms.Sinusoid(frequency=2.0, displacement=0.02)
     a = ms.simulate(car, road, 2.0, method="rk4", store=False)
     b = ms.simulate(dev, road, 2.0, method="rk4", store=False)
@@ -201,7 +201,7 @@ def test_batch_mixes_systems_with_and_without_tables():
 @pytest.mark.parametrize(("kw", "match"), [
     (dict(gap=[0.0, 0.1, 0.3]), "uniform"),
     (dict(gap=[0.0, 0.1, 0.2], k_t=[1.0, 2.0]), "values but the gap grid has 3"),
-    (dict(gap=[0.0, 0.1, 0.2], k_t=[1.0, 0.0, 2.0]), "k_t must be > 0"),
+    (dict(gap=[0.0, 0.1, 0.2], k_t=[0.0, 0.0, 0.0]), "k_t is zero at every node"),
     (dict(gap=[0.0, 0.1, 0.2], c_eddy=[1.0, -1.0, 2.0]), "c_eddy must be >= 0"),
     (dict(gap=[0.0, 0.1, 0.2], friction=[1.0, np.nan, 2.0]), "not finite"),
     (dict(gap=[0.0, 0.1, 0.2], friction=[1.0, -2.0, 2.0]), "friction must be >= 0"),

@@ -367,6 +367,7 @@ def _print_summary(cfg: RunConfig, rep: dict[str, Any], written: list[str]) -> N
             rows.append(("harvested (load) / road bound", f"{share:.1%}"))
     if rep.get("white_noise_bound_W") is not None:
         rows.append(("white-noise input bound m G_a / 4", fmt(rep["white_noise_bound_W"], "W")))
+    rows += _device_rows(rep)
     rows += [("written", w) for w in written]
     print_table("magspring simulate", rows)
     t = Table(show_header=True, header_style="bold")
@@ -380,6 +381,10 @@ def _print_summary(cfg: RunConfig, rep: dict[str, Any], written: list[str]) -> N
         t.add_row(label, pm(f"mean_{key}", unit), fmt(rep.get(f"peak_{key}"), unit))
     t.add_row("load power i^2 R_L", pm("mean_load_power_W", "W"), "")
     t.add_row("recoverable (after electronics)", pm("mean_recoverable_power_W", "W"), "")
+    for label, key in (("eddy currents (conductive parts)", "mean_eddy_power_W"),
+                       ("guide friction", "mean_friction_power_W")):
+        if rep.get(key):
+            t.add_row(label, pm(key, "W"), "")
     t.add_row("dissipated (all dampers)", pm("mean_dissipated_power_W", "W"), "")
     console.print(t)
     t = Table(show_header=True, header_style="bold")
@@ -396,6 +401,27 @@ def _print_summary(cfg: RunConfig, rep: dict[str, Any], written: list[str]) -> N
                f"(a_w = {pm('a_w_m_s2', 'm/s^2')})")
               if rep.get("iso_comfort_band") else f"ISO 2631-1: n/a ({rep.get('iso_comfort_source') or '-'})")
     console.print(t)
+
+
+def _device_rows(rep: dict) -> list[tuple[str, str]]:
+    """Rows for the device as built (issue 17): the worst demagnetisation margin reached, the coil's current and
+    heat (keys from :func:`magspring.solve.device_summary.device_summary`)."""
+    rows: list[tuple[str, str]] = []
+    m = rep.get("demag_margin_min")
+    if m is not None:
+        text = (f"{m:+.3f} ({rep.get('demag_worst_magnet')} magnet at gap {rep['demag_worst_gap_m'] * 1e3:.1f} mm, "
+                f"{rep.get('demag_grade')} at {rep.get('demag_temperature_C', 20.0):g} C)")
+        if m < 0:
+            text += ": IRREVERSIBLE LOSS EXPECTED"
+        rows.append(("worst demagnetisation margin reached", text))
+    if rep.get("coil_current_rms_A") is not None:
+        rows.append(("coil current (RMS) / copper loss", f"{fmt(rep['coil_current_rms_A'], 'A')} / "
+                                                         f"{fmt(rep.get('coil_loss_W'), 'W')}"))
+    if rep.get("coil_current_density_A_per_mm2") is not None:
+        rows.append(("coil current density / steady temperature rise",
+                     f"{rep['coil_current_density_A_per_mm2']:.3g} A/mm^2 / "
+                     f"{rep.get('coil_temperature_rise_K', float('nan')):.3g} K (natural convection)"))
+    return rows
 
 
 _DUR_HELP = (f"simulated time, e.g. 20s (default: {DEFAULT_DURATIONS['sine']:g} s for a sine, "

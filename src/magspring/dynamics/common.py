@@ -80,9 +80,10 @@ def check_bump_stop(stop, travel: float) -> None:
         )
 
 
-def check_device(device, coil, travel: float) -> None:
+def check_device(device, coil, travel: float, spring=None):
     """Validate a system's device tables: a :class:`~magspring.physics.device.DeviceTables` whose gap grid covers
-    the travel, with a coil when it tabulates K_t.
+    the travel, with a coil when it tabulates K_t; tables computed around other magnets are recomputed from the same
+    parts around ``spring`` (:meth:`~magspring.physics.device.DeviceTables.for_spring`), and returned.
 
     Parameters
     ----------
@@ -92,13 +93,23 @@ def check_device(device, coil, travel: float) -> None:
         The system's coil [-].
     travel : float
         Suspension travel L [m].
+    spring : MagneticSpring or PolynomialSpring, optional
+        The system's spring [-].
+
+    Returns
+    -------
+    DeviceTables or None
+        The tables the system uses.
     """
     if device is None:
-        return
+        return None
     from magspring.physics.device import DeviceTables
 
     if not isinstance(device, DeviceTables):
         raise InputError(f"device must be a magspring.physics.device.DeviceTables(gap=..., k_t=..., friction=...), "
                          f"got {type(device).__name__}")
+    if spring is not None:
+        device = device.for_spring(spring)
     device.check_travel(travel)
     device.check_coil(coil)
+    return device

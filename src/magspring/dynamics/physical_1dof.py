@@ -97,7 +97,7 @@ class PhysicalModel:
         check_positive("g", self.g, "[m/s^2]")
         check_transducer(self.coil, self.c_elec)
         check_bump_stop(self.bump_stop, self.suspension_travel)
-        check_device(self.device, self.coil, self.suspension_travel)
+        object.__setattr__(self, "device", check_device(self.device, self.coil, self.suspension_travel, self.spring))
 
     @property
     def electrical_damping(self) -> float:

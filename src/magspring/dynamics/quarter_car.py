@@ -121,7 +121,8 @@ class QuarterCar:
         elif self.travel is not None or self.static_gap is not None:
             raise InputError("travel and static_gap are set by the MagneticSpring; do not pass them")
         check_bump_stop(self.bump_stop, self.suspension_travel)
-        check_device(self.device, self.coil, self.suspension_travel)
+        device = check_device(self.device, self.coil, self.suspension_travel, self.suspension_spring)
+        object.__setattr__(self, "device", device)  # recomputed around other magnets (DeviceTables.for_spring)
 
     # -- derived quantities --------------------------------------------------------------------------------
     @property

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -69,8 +70,10 @@ class DeviceTables:
     gap : array_like
         Uniform grid of the gap y [m], from 0 to (at least) the travel L of the system's spring; >= 2 nodes.
     k_t : array_like, optional
-        Coil coupling K_t(y) = d(lambda)/dy [N/A] at the nodes, > 0 (None: the system coil's constant K_t). Needs
-        the system to have a :class:`~magspring.Coil` (its resistances and inductance).
+        Coil coupling K_t(y) = d(lambda)/dy [N/A] at the nodes, any sign (a counter-wound coil's coupling changes
+        sign where a magnet face crosses into the other section; the EMF and the force change sign with it, the
+        dissipation ``i^2 R`` does not) (None: the system coil's constant K_t). Needs the system to have a
+        :class:`~magspring.Coil` (its resistances and inductance).
     c_eddy : array_like, optional
         Eddy-current damping c_eddy(y) [N s/m] at the nodes, >= 0 (None: none).
     friction : array_like, optional
@@ -81,6 +84,18 @@ class DeviceTables:
         Regularisation velocity of the friction's tanh [m/s], in (0, 1e-3] (default 1e-3).
     v_stribeck : float, optional
         Stribeck velocity v_s [m/s] over which the stiction excess decays, > v_reg (default 0.01).
+    winding : Winding, optional
+        The coil K_t was computed from [-] (:class:`~magspring.physics.winding.Winding`), kept for the run's
+        summary (coil current density and temperature rise); not used by the kernels. :meth:`from_parts` fills
+        it, as it fills ``tube`` and ``guide``.
+    tube : ConductiveTube, optional
+        The conductive parts c_eddy was computed from [-] (:class:`~magspring.physics.eddy.ConductiveTube`).
+    guide : Guide, optional
+        The guide the friction was computed from [-] (:class:`~magspring.physics.guide.Guide`).
+    spring : MagneticSpring, optional
+        The spring the parts' tables were computed around [-] (:meth:`from_parts` sets it). A system whose
+        magnets differ gets the tables recomputed from the same parts (:meth:`for_spring`): the coil, tube and
+        guide stay where they were declared, the magnets changed.
 
     Raises
     ------
@@ -96,6 +111,10 @@ class DeviceTables:
     stiction_ratio: float = 1.0
     v_reg: float = 1e-3
     v_stribeck: float = 0.01
+    winding: Any = None
+    tube: Any = None
+    guide: Any = None
+    spring: Any = None
 
     def __post_init__(self) -> None:
         g = _table("gap", self.gap, np.size(self.gap), "[m]")
@@ -115,10 +134,8 @@ class DeviceTables:
         object.__setattr__(self, "k_t", _table("k_t", self.k_t, g.size, "[N/A]"))
         object.__setattr__(self, "c_eddy", _table("c_eddy", self.c_eddy, g.size, "[N s/m]"))
         object.__setattr__(self, "friction", _table("friction", self.friction, g.size, "[N]"))
-        if self.k_t is not None and not np.all(self.k_t > 0):
-            bad = int(np.flatnonzero(~(self.k_t > 0))[0])
-            raise InputError(f"k_t must be > 0 at every node (k_t[{bad}] = {self.k_t[bad]} N/A); the coupling's "
-                             f"sign is the coil's winding sense, give its magnitude")
+        if self.k_t is not None and not np.any(self.k_t != 0.0):
+            raise InputError("k_t is zero at every node: the coil couples to nothing; give K_t(y) [N/A] or k_t=None")
         for name in ("c_eddy", "friction"):
             a = getattr(self, name)
             if a is not None and np.any(a < 0):
@@ -153,7 +170,8 @@ class DeviceTables:
     # hash equal (the batch packs a system once per distinct value)
     def _key(self) -> tuple:
         arrays = tuple(None if a is None else a.tobytes() for a in (self.gap, self.k_t, self.c_eddy, self.friction))
-        return (*arrays, self.stiction_ratio, self.v_reg, self.v_stribeck)
+        return (*arrays, self.stiction_ratio, self.v_reg, self.v_stribeck, self.winding, self.tube, self.guide,
+                self.spring)
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, DeviceTables) and self._key() == other._key()
@@ -264,6 +282,78 @@ class DeviceTables:
         strib = 1.0 + (self.stiction_ratio - 1.0) * np.exp(-((v / self.v_stribeck) ** 2))
         return -fc * strib * np.tanh(v / self.v_reg)
 
+    @classmethod
+    def from_parts(cls, spring: Any, *, winding: Any = None, tube: Any = None, guide: Any = None,
+                   nodes: int = 129) -> DeviceTables:
+        """Tabulate a declared coil, conductive tube and guide over the spring's travel (issue 17).
+
+        ``k_t`` is :meth:`Winding.coupling <magspring.physics.winding.Winding.coupling>` (the moving magnet's
+        field through every turn, at the spring's temperature), ``c_eddy`` is
+        :meth:`ConductiveTube.damping <magspring.physics.eddy.ConductiveTube.damping>` and ``friction`` is
+        :meth:`Guide.friction_force <magspring.physics.guide.Guide.friction_force>` (mu_k times the side load
+        from the lateral and tilt stiffness), with the guide's stiction ratio and regularisation velocity. The
+        lateral stiffness is infinite at contact for equal radii, so the friction's end nodes take its value at
+        0.1 % of the travel from each face; the side load (its tilt stiffness costs ~20 ms per gap) is computed on
+        at most 33 nodes and interpolated shape-preserving onto the grid.
+
+        Parameters
+        ----------
+        spring : MagneticSpring
+            The spring the parts sit around [-].
+        winding : Winding, optional
+            The coil [-] (None: the system coil's constant K_t).
+        tube : ConductiveTube, optional
+            Conductive parts in the moving magnet's field [-] (None: no eddy damping).
+        guide : Guide, optional
+            The moving magnet's guide [-] (None: no friction).
+        nodes : int, optional
+            Grid nodes over ``[0, L]`` [-] (default 129: the interpolants agree with the parts to ~1e-4).
+
+        Returns
+        -------
+        DeviceTables
+        """
+        from magspring.physics.spring import MagneticSpring
+
+        if not isinstance(spring, MagneticSpring):
+            raise InputError(f"device tables are computed around a MagneticSpring, got {type(spring).__name__}")
+        if winding is None and tube is None and guide is None:
+            raise InputError("give at least one of winding=, tube=, guide= (the parts to tabulate)")
+        n = int(nodes)
+        if n < 9:
+            raise InputError(f"nodes must be >= 9 over the travel, got {nodes!r}")
+        y = np.linspace(0.0, float(spring.travel), n)
+        kw = _parts_tables(spring, winding, tube, guide, n)
+        return cls(gap=y, winding=winding, tube=tube, guide=guide, spring=spring, **kw)
+
+    def for_spring(self, spring: Any) -> DeviceTables:
+        """These tables for a system whose spring is ``spring``: the same tables when they were computed for it
+        (or for no spring in particular), else recomputed from the same parts around the new magnets.
+
+        Parameters
+        ----------
+        spring : MagneticSpring or PolynomialSpring
+            The system's spring [-].
+
+        Returns
+        -------
+        DeviceTables
+
+        Raises
+        ------
+        InputError
+            If the tables were computed around another magnetic spring but hold no parts to recompute them from.
+        """
+        from magspring.physics.spring import MagneticSpring
+
+        if self.spring is None or not isinstance(spring, MagneticSpring) or spring == self.spring:
+            return self
+        if self.winding is None and self.tube is None and self.guide is None:
+            raise InputError("the device tables were computed for another spring and hold no parts to recompute "
+                             "them from; build them with DeviceTables.from_parts(spring, winding=..., guide=...) "
+                             "or pass device=None")
+        return _rebuilt(self, spring)
+
     def describe(self) -> dict:
         """Summary of the tables for result metadata (ranges, not the arrays)."""
 
@@ -273,3 +363,36 @@ class DeviceTables:
         return {"nodes": int(self.gap.size), "gap_step_m": self.step, "k_t_range_N_per_A": rng(self.k_t),
                 "c_eddy_range_N_s_per_m": rng(self.c_eddy), "friction_range_N": rng(self.friction),
                 "stiction_ratio": self.stiction_ratio, "v_reg_m_s": self.v_reg, "v_stribeck_m_s": self.v_stribeck}
+
+
+_FRICTION_NODES = 33  # the guide's side load is smooth in y: tabulated on 33 nodes, interpolated (PCHIP) [-]
+
+
+def _parts_tables(spring: Any, winding: Any, tube: Any, guide: Any, n: int) -> dict[str, Any]:
+    """K_t, c_eddy and friction tables of declared parts on ``linspace(0, L, n)`` (:meth:`DeviceTables.from_parts`)."""
+    from scipy.interpolate import PchipInterpolator
+
+    y = np.linspace(0.0, float(spring.travel), n)
+    kw: dict[str, Any] = {}
+    if winding is not None:
+        kw["k_t"] = np.asarray(winding.coupling(spring, y), dtype=float)
+    if tube is not None:
+        kw["c_eddy"] = np.asarray(tube.damping(spring, y), dtype=float)
+    if guide is not None:
+        # at contact the lateral stiffness of equal-radius magnets is infinite: the end nodes take the value 0.1 %
+        # of the travel from the face (the end stops keep the magnet further away); the tilt stiffness costs
+        # ~20 ms per gap, so the side load is computed on a coarser grid and interpolated (shape-preserving)
+        m = min(n, _FRICTION_NODES)
+        yc = np.clip(np.linspace(0.0, y[-1], m), 1e-3 * y[-1], (1.0 - 1e-3) * y[-1])
+        f = np.asarray(guide.friction_force(spring, yc), dtype=float)
+        kw["friction"] = f if m == n else np.maximum(PchipInterpolator(np.linspace(0.0, y[-1], m), f)(y), 0.0)
+        kw["v_reg"] = float(guide.v_reg)
+        kw["stiction_ratio"] = float(guide.mu_static / guide.mu_kinetic) if guide.mu_kinetic > 0 else 1.0
+    return kw
+
+
+@lru_cache(maxsize=64)
+def _rebuilt(tables: DeviceTables, spring: Any) -> DeviceTables:
+    """``tables``' parts around another spring (cached: a sweep over magnets rebuilds each spring once)."""
+    return DeviceTables.from_parts(spring, winding=tables.winding, tube=tables.tube, guide=tables.guide,
+                                   nodes=int(tables.gap.size))

@@ -14,6 +14,7 @@ import numpy as np
 from magspring.result import SIGNALS, EnergyLedger, SimulationResult
 from magspring.solve import kernels as K
 from magspring.solve.compiled import RawRun
+from magspring.solve.device_summary import device_summary
 from magspring.solve.packing import PackedExcitation, PackedSystem
 from magspring.solve.uncertainty import batch_means, rms_standard_error, standard_error, stochastic_input
 
@@ -63,6 +64,11 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
             force = f" (peak magnet force {_fmt_force(fpk)})" if fpk is not None else ""
             msg += (f"; came within {margin * 1e3:.3g} mm of contact with the {side} magnet{force} - below the "
                     f"near-contact threshold of {near_contact * 1e3:g} mm")
+    extra, device_flags = device_summary(system, summary)  # demagnetisation margin reached, coil current and heat
+    summary.update(extra)
+    for flag, text in device_flags:
+        flags.append(flag)
+        msg += f"; {text}"
     summary = {k: v for k, v in summary.items() if not _missing(v)}
     signals = {_NAMES[j]: raw.obs[c] for c, j in enumerate(raw.sel)} if raw.time.size else {}  # rows: no copy
     if signals:

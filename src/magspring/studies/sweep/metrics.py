@@ -75,6 +75,20 @@ def _metric_catalogue() -> dict[str, tuple[str, str]]:
         "tyre_liftoff_samples": ("1", "samples with the tyre off the road (quarter car)"),
         "tyre_liftoff_first_s": ("s", "first tyre lift-off (quarter car)"),
         "tyre_liftoff_events": ("1", "separate tyre lift-offs (quarter car; counted on the output samples)"),
+        # the device as built (issue 17): device tables' losses, demagnetisation reached, the coil's current
+        "mean_eddy_power_W": ("W", "mean eddy-current loss in conductive parts (device tables)"),
+        "mean_friction_power_W": ("W", "mean guide friction loss (device tables)"),
+        "demag_margin_min": ("1", "worst demagnetisation margin 1 - H_rev/H_cj reached (negative: irreversible "
+                                  "loss expected)"),
+        "demag_reverse_field_A_per_m": ("A/m", "reverse field at the worst demagnetisation point reached"),
+        "demag_worst_gap_m": ("m", "gap of the worst demagnetisation point reached"),
+        "demag_worst_magnet": ("", "magnet with the worst demagnetisation margin (bottom, moving, top)"),
+        "demag_grade": ("", "magnet grade of the demagnetisation check"),
+        "demag_temperature_C": ("degC", "magnet temperature of the demagnetisation check"),
+        "coil_current_rms_A": ("A", "RMS coil current, sqrt(P_e / (R_c + R_L))"),
+        "coil_loss_W": ("W", "mean copper loss in the coil"),
+        "coil_current_density_A_per_mm2": ("A/mm^2", "RMS current density in the winding's copper"),
+        "coil_temperature_rise_K": ("K", "steady temperature rise of the winding (natural convection)"),
     })
     return cat
 
@@ -84,7 +98,7 @@ def _se_metrics(cat: dict[str, tuple[str, str]]) -> tuple[str, ...]:
     out = [f"mean_{k}_power_W" for k in ("input", "electrical", "mechanical", "dissipated", "load", "recoverable")]
     out += ["mean_total_dissipation_W", "mean_tyre_dissipation_W", "a_w_m_s2", "rms_dynamic_tyre_force_N",
             "tyre_load_ratio_rms", "mean_eq11_recoverable_W", "mean_eq13_gap_recoverable_W",
-            "mean_eq13_deviation_recoverable_W"]
+            "mean_eq13_deviation_recoverable_W", "mean_eddy_power_W", "mean_friction_power_W"]
     for sig in ("relative_acceleration_m_s2", "body_acceleration_m_s2", "base_acceleration_m_s2", "eq11_power_W"):
         out += [f"mean_{sig}", f"mean_abs_{sig}", f"rms_{sig}"]
     out += ["mean_abs_relative_velocity_m_s", "rms_relative_velocity_m_s"]
@@ -103,7 +117,8 @@ METRICS.update({f"{m}_se": (METRICS[m][0], f"batch-means standard error of the {
 :data:`QUARTER_CAR_METRICS`; the string-valued ones in :data:`STRING_METRICS`; ``<name>_se`` is the standard error
 of a metric in :data:`SE_METRICS`."""
 
-STRING_METRICS: tuple[str, ...] = ("contact_side", "paper_comfort_band", "iso_comfort_band", "near_contact_side")
+STRING_METRICS: tuple[str, ...] = ("contact_side", "paper_comfort_band", "iso_comfort_band", "near_contact_side",
+                                   "demag_worst_magnet", "demag_grade")
 """Metrics stored as strings (empty where the summary has None)."""
 
 QUARTER_CAR_METRICS: tuple[str, ...] = ("mean_tyre_dissipation_W", "rms_dynamic_tyre_force_N", "static_tyre_load_N",

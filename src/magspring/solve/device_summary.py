@@ -1,0 +1,136 @@
+"""What a run did to the device as built: the worst demagnetisation margin reached, the coil's current and heat.
+
+Called by :func:`magspring.solve.assemble.build_result` after the summary metrics exist, for the physical models
+(:class:`~magspring.PhysicalModel`, :class:`~magspring.QuarterCar`) with a :class:`~magspring.MagneticSpring`.
+Everything here is computed from the summary (the gap range reached, the mean electrical power) and the
+system's parts; nothing reruns the dynamics.
+
+Demagnetisation
+    The reverse field in each magnet grows as the moving magnet closes on a fixed one, so the worst point of a run
+    is at its nearest approach to either magnet: the smallest gap reached ``min_gap_m`` and the largest
+    ``max_gap_m`` (nearest the top magnet). Both are checked at the face centres, where the reverse field of these
+    stacks peaks (:func:`magspring.physics.demag_screen.axis_reverse_field`, closed form, ~3 ms; the whole-face
+    :func:`magspring.physics.demag.demagnetisation` agrees there and is used when the fixed magnets differ from
+    the moving one), cached per spring and gap (to 0.1 mm, rounded towards the nearer magnet so the check is never
+    optimistic). ``margin = 1 - H_rev / H_cj(T)`` at the spring's temperature;
+    a negative margin is flagged ``"demagnetisation"``: irreversible loss is expected.
+
+Coil
+    The coil's RMS current follows from the ledger exactly: the electrical dissipation is ``<i^2> (R_c + R_L)``,
+    so ``I_rms = sqrt(P_e / (R_c + R_L))`` [A] and the copper loss ``I_rms^2 R_c`` [W]. With a declared
+    :class:`~magspring.physics.winding.Winding` (``device.winding``) the current density ``I_rms / A_wire`` and
+    the steady temperature rise of the winding (:meth:`~magspring.physics.winding.Winding.temperature_rise`) are
+    added, and a limit exceeded is flagged ``"coil-thermal"``.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+from typing import Any
+
+__all__ = ["device_summary"]
+
+_GAP_ROUND = 1e-4  # [m] gaps are rounded to this (towards the nearer magnet) for the cached check
+
+
+def _spring_of(system: Any):
+    from magspring.physics.spring import MagneticSpring
+
+    sp = getattr(system, "suspension_spring", None)
+    if sp is None and type(system).__name__ == "PhysicalModel":
+        sp = getattr(system, "spring", None)
+    return sp if isinstance(sp, MagneticSpring) else None
+
+
+def _identical(spring) -> bool:
+    """The three magnets are equal (the axis screen applies) [-]."""
+    return all(v is None or float(v) == float(ref) for v, ref in (
+        (spring.fixed_radius, spring.radius), (spring.fixed_thickness, spring.thickness),
+        (spring.fixed_remanence, spring.remanence)))
+
+
+@lru_cache(maxsize=512)
+def _margin(spring, gap: float) -> tuple[float, float, str]:
+    """(margin [-], reverse field [A/m], magnet name) at one gap [m]: the face centres (on the axis, closed form)
+    for three equal magnets, else the whole-face check."""
+    import numpy as np
+
+    from magspring.physics.demag import MAGNET_NAMES, demagnetisation
+    from magspring.physics.demag_screen import axis_reverse_field
+
+    if _identical(spring):
+        h = axis_reverse_field(spring.radius, spring.thickness, spring.travel, [[gap]],
+                               remanence=spring.effective_remanence, mu0=float(spring.mu0))[0, 0]
+    else:
+        h = demagnetisation(spring, gap).h_rev[0]
+    k = int(np.argmax(h))
+    hcj = float(spring.material.coercivity(spring.temperature))
+    return 1.0 - float(h[k]) / hcj, float(h[k]), str(MAGNET_NAMES[k])
+
+
+def _rounded(gap: float, travel: float) -> float:
+    """The gap rounded to 0.1 mm towards the nearer magnet (a pessimistic check), clipped to [0, L] [m]."""
+    if gap <= 0.5 * travel:
+        g = math.floor(gap / _GAP_ROUND) * _GAP_ROUND
+    else:
+        g = math.ceil(gap / _GAP_ROUND) * _GAP_ROUND
+    return min(max(g, 0.0), travel)
+
+
+def device_summary(system: Any, summary: dict[str, Any]) -> tuple[dict[str, Any], list[tuple[str, str]]]:
+    """Device figures of a finished run and the flags they raise (module docstring).
+
+    Parameters
+    ----------
+    system : PhysicalModel or QuarterCar
+        The simulated system [-] (others give nothing).
+    summary : dict
+        The run's summary metrics (``min_gap_m`` [m], ``max_gap_m`` [m], ``mean_electrical_power_W`` [W]).
+
+    Returns
+    -------
+    (dict, list of (str, str))
+        New summary keys (``demag_margin_min`` [-], ``demag_reverse_field_A_per_m`` [A/m], ``demag_worst_gap_m``
+        [m], ``demag_worst_magnet``, ``coil_current_rms_A`` [A], ``coil_loss_W`` [W], and with a declared
+        winding ``coil_current_density_A_per_mm2`` [A/mm^2], ``coil_temperature_rise_K`` [K]) and
+        ``(flag, message)`` pairs for the result's flags and message.
+    """
+    out: dict[str, Any] = {}
+    flags: list[tuple[str, str]] = []
+    spring = _spring_of(system)
+    if spring is None:
+        return out, flags
+    L = float(spring.travel)
+    gaps = [summary.get("min_gap_m"), summary.get("max_gap_m")]
+    checked = [(_rounded(float(g), L), *_margin(spring, _rounded(float(g), L)))
+               for g in gaps if g is not None and math.isfinite(g)]
+    if checked:
+        gap, margin, h_rev, magnet = min(checked, key=lambda c: c[1])
+        out.update({"demag_margin_min": margin, "demag_reverse_field_A_per_m": h_rev, "demag_worst_gap_m": gap,
+                    "demag_worst_magnet": magnet, "demag_grade": spring.grade,
+                    "demag_temperature_C": float(spring.temperature)})
+        if margin < 0.0:
+            flags.append(("demagnetisation",
+                          f"irreversible demagnetisation expected: the {magnet} magnet's reverse field reaches "
+                          f"{h_rev / 1e3:.0f} kA/m at gap {gap * 1e3:.1f} mm, above H_cj of {spring.grade} at "
+                          f"{spring.temperature:g} C (margin {margin:+.3f}); a higher-H_cj grade or more travel "
+                          f"margin avoids it"))
+    coil = getattr(system, "coil", None)
+    pe = summary.get("mean_electrical_power_W")
+    if coil is not None and pe is not None and math.isfinite(pe) and pe >= 0.0:
+        r_tot = float(coil.r_coil) + float(coil.r_load)
+        i_rms = math.sqrt(pe / r_tot)
+        out["coil_current_rms_A"] = i_rms
+        out["coil_loss_W"] = i_rms * i_rms * float(coil.r_coil)
+        device = getattr(system, "device", None)
+        winding = getattr(device, "winding", None) if device is not None else None
+        if winding is not None:
+            j = float(winding.current_density(i_rms))
+            rise = float(winding.temperature_rise(out["coil_loss_W"]))
+            out["coil_current_density_A_per_mm2"] = j / 1e6
+            out["coil_temperature_rise_K"] = rise
+            warn = winding.limit_warnings(i_rms)
+            if warn:
+                flags.append(("coil-thermal", "; ".join(warn)))
+    return out, flags
