@@ -178,7 +178,10 @@ def test_medium_car_coil_comes_from_its_declared_winding(capsys):
     s = car.suspension_spring
     y0 = car.equilibrium_gap
     assert car.coil.k_t == float(w.coupling(s, y0))
-    assert car.coil.r_coil == w.resistance and car.coil.inductance == 0.0  # inductance not yet switched on
+    assert car.coil.r_coil == w.resistance and car.coil.inductance == w.inductance
+    # the dynamics use the whole K_t(y) of the winding over the travel, tabulated
+    yy = car.device.gap
+    assert np.allclose(car.device.k_t, w.coupling(s, yy), rtol=0, atol=1e-12 * w.coupling(s, y0))
     assert w.sections == 2 and w.length == 0.36 and w.centre == pytest.approx(y0 + s.thickness / 2, abs=1e-8)
     assert w.turns == 444
     assert "derived from a declared coil" in MEDIUM_CAR_SOURCE

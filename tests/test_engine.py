@@ -360,7 +360,8 @@ def rough_road_run():
     the bottom magnet."""
     from magspring.roads import iso8608_profile
 
-    car = ms.QuarterCar.from_preset("medium-car")
+    # the constant-K_t coil of v0.3 (the preset's wound coil loses coupling far from the static gap and touches)
+    car = ms.QuarterCar.from_preset("medium-car", device=None)
     road = iso8608_profile("E", length=2000.0, dx=0.05, seed=1).at_speed(130, unit="km/h")
     return ms.simulate(car, road, road.duration)
 
@@ -371,7 +372,9 @@ def test_near_contact_is_flagged_not_reported_plain_ok(rough_road_run):
     assert r.status == "ok"  # the run completed: the status stays ok ...
     assert s["gap_margin_m"] < 1e-3
     assert s["near_contact"] is True and s["near_contact_threshold_m"] == 1e-3  # ... but it is flagged
-    assert r.flags == ("near-contact",) and s["near_contact_side"] == "bottom"
+    # within a millimetre of an N52 magnet the reverse field exceeds H_cj: flagged too (issue 17)
+    assert r.flags == ("near-contact", "demagnetisation") and s["near_contact_side"] == "bottom"
+    assert s["demag_margin_min"] < 0 and "irreversible demagnetisation expected" in r.message
     assert f"came within {s['gap_margin_m'] * 1e3:.3g} mm of contact" in r.message
     assert f"peak magnet force {s['peak_magnetic_force_N'] / 1e3:.3g} kN" in r.message
     # the peak magnet force is that of the stored samples (the net spring force is monotonic in the gap)

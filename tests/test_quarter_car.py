@@ -15,6 +15,7 @@ from magspring.physics.springs import PolynomialSpring
 from magspring.studies.compare import baseline_suspensions, compare, optimum_load_resistance
 
 CAR = ms.QuarterCar.from_preset("medium-car")
+CAR_PLAIN = ms.QuarterCar.from_preset("medium-car", device=None)  # constant K_t, no guide friction (v0.3's car)
 
 
 def linear_car(**kw) -> ms.QuarterCar:
@@ -36,8 +37,10 @@ def test_dp54_matches_scipy_on_a_sinusoidal_road():
 
 def test_quarter_car_rk4_agrees_with_dp54_on_smooth_road():
     road = ms.Sinusoid(frequency=2.0, displacement=0.02)
-    a = ms.simulate(CAR, road, 3.0, method="dp54", rtol=1e-10, output_rate=500.0)
-    b = ms.simulate(CAR, road, 3.0, method="rk4", step=5e-4, output_rate=500.0)
+    # the integrators' agreement on the plain car: the guide friction's tanh(v / 1 mm/s) at each velocity reversal
+    # is resolved by RK4's step control only to ~1e-6 (tests/test_device_kernels.py checks the device terms)
+    a = ms.simulate(CAR_PLAIN, road, 3.0, method="dp54", rtol=1e-10, output_rate=500.0)
+    b = ms.simulate(CAR_PLAIN, road, 3.0, method="rk4", step=5e-4, output_rate=500.0)
     np.testing.assert_allclose(a["body_acceleration"], b["body_acceleration"], rtol=0, atol=1e-6)
 
 
@@ -190,7 +193,10 @@ def test_rk4_local_step_control_resolves_the_end_stops(kb):
     # The global RK4 step resolves the modes about the static point only; on the end stops the kernel subdivides
     # each grid step so that omega h <= 0.25 at both of its ends (redoing a step that ran onto a stop). Checked
     # against the adaptive DP5(4) at a tight tolerance on a rough road that drives the car onto the stops.
-    car = ms.QuarterCar.from_preset("medium-car", bump_stop=ms.BumpStop(stiffness=kb, clearance=0.02, damping=1e3))
+    # the plain car (constant K_t): the wound coil's coupling falls far from the static gap and this road then
+    # drives the magnets into contact
+    car = ms.QuarterCar.from_preset("medium-car", device=None,
+                                    bump_stop=ms.BumpStop(stiffness=kb, clearance=0.02, damping=1e3))
     sig = roads.iso8608_profile("F", length=300.0, dx=0.05, seed=3).at_speed(60, unit="km/h")
     a = ms.simulate(car, sig, 5.0, method="rk4")  # (the soft stop lets the magnets touch at 5.2 s)
     b = ms.simulate(car, sig, 5.0, method="dp54", rtol=1e-10, output_rate=1 / a.stats["output_interval_s"])
@@ -227,7 +233,9 @@ def test_total_dissipation_is_every_damper_and_compare_is_public():
     r = ms.simulate(CAR, prof.at_speed(100, unit="km/h"), 20.0)
     s, led = r.summary, r.ledger
     parts = (s["mean_mechanical_power_W"] + s["mean_electrical_power_W"] + s["mean_tyre_dissipation_W"]
-             + led.bump_stops / led.duration)
+             + led.bump_stops / led.duration
+             + s.get("mean_eddy_power_W", 0.0) + s.get("mean_friction_power_W", 0.0))  # the device's losses
+    assert s["mean_friction_power_W"] > 0.0  # the preset's guide rubs
     assert s["mean_total_dissipation_W"] == pytest.approx(parts, rel=1e-12)
     assert s["mean_total_dissipation_W"] == s["mean_dissipated_power_W"]
     from magspring.studies.compare import compare

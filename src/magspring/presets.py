@@ -157,16 +157,20 @@ def preset_winding(name: str) -> Winding | None:
 
 
 @functools.cache
-def _medium_car_coil() -> Coil:
-    # K_t and R_coil from the declared winding at the static gap; inductance kept 0 for now (an inductance adds a
-    # current state and changes every medium-car result; the position-dependent K_t kernel lands separately)
+@functools.lru_cache(maxsize=1)
+def _medium_car_device() -> tuple[Coil, Any]:
+    """The medium-car coil and device tables from its declared winding and guide (built once per process)."""
+    from magspring.physics.device import DeviceTables
+    from magspring.physics.guide import DEFAULT_GUIDE
+
     spring = get_preset("paper-n52").spring
-    c = MEDIUM_CAR_WINDING.to_coil(spring, spring.equilibrium(400.0), r_load=2.0)
-    return Coil(k_t=c.k_t, r_coil=c.r_coil, r_load=c.r_load, inductance=0.0)
+    coil = MEDIUM_CAR_WINDING.to_coil(spring, spring.equilibrium(400.0), r_load=2.0)  # K_t(y0), R_coil, L_coil
+    return coil, DeviceTables.from_parts(spring, winding=MEDIUM_CAR_WINDING, guide=DEFAULT_GUIDE)
 
 
 def _medium_car() -> Any:
     quarter_car, bump_stop = _system_class("QuarterCar"), _system_class("BumpStop")
+    coil, device = _medium_car_device()
     return quarter_car(
         suspension_spring=get_preset("paper-n52").spring,
         sprung_mass=400.0,
@@ -174,7 +178,8 @@ def _medium_car() -> Any:
         tyre_stiffness=200e3,
         tyre_damping=0.0,
         c_mech=230.0,
-        coil=_medium_car_coil(),
+        coil=coil,
+        device=device,
         bump_stop=bump_stop(stiffness=5e5, clearance=0.02, damping=1000.0),
     )
 
@@ -185,9 +190,11 @@ MEDIUM_CAR_SOURCE = (
     "of Vehicle Dynamics, ch. 5: wheel-hop near 11-12 Hz); transducer derived from a declared coil: two counter-wound "
     "sections, 0.36 m long, joined at the moving magnet's centre at the static gap, r = 0.125-0.1313 m, 1.974 mm "
     "copper at fill 0.6 (444 turns; presets.MEDIUM_CAR_WINDING, sized by design_winding_for for K_t = 75 N/A at "
-    "R_coil = 2 ohm and frozen), giving K_t(y0) = 75.28 N/A, R_coil = 2.015 ohm at 20 C (its 15.7 mH inductance "
-    "is not yet in the coil: inductance 0, the current follows the EMF); chosen: R_load = 2 ohm "
-    "(c_e = 1411 N s/m, zeta_e ~ 0.15, the paper's ratio); c_m = 230 N s/m (zeta_m ~ 0.025, seal friction); "
+    "R_coil = 2 ohm and frozen), giving K_t(y0) = 75.28 N/A, R_coil = 2.015 ohm at 20 C and L_coil = 15.7 mH (in "
+    "the dynamics: K_t(y) tabulated over the travel, falling to 44.6 N/A 60 mm from y0 and changing sign near the "
+    "ends); chosen: R_load = 2 ohm (c_e = 1411 N s/m at y0, zeta_e ~ 0.15, the paper's ratio); guide: PTFE-lined "
+    "bushes (physics.guide.DEFAULT_GUIDE: mu 0.15, 48 um radial clearance, 0.12 m span; friction 0.3-3.5 N from "
+    "the magnet's lateral and tilt stiffness); c_m = 230 N s/m (zeta_m ~ 0.025, seal friction); "
     "elastomer bump stops 500 kN/m engaging 20 mm from each magnet face."
 )
 """Where the values of the ``medium-car`` quarter car come from [-]."""
