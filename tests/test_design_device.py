@@ -126,3 +126,87 @@ def test_temperature_input_checked():
         optimise_design(400.0, "C", grade=["N52", "X1"], **TINY)
     with pytest.raises(InputError, match="temperature"):
         optimise_design(400.0, "C", grade="N52", max_temperature=400.0, **TINY)
+
+
+# ---------------------------------------------------------------------------------------------------------------------
+# coil="winding": the coil is a declared winding sized by the search
+# ---------------------------------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def wound():
+    return optimise_design(400.0, "C", coil="winding", **TINY)
+
+
+def test_winding_search_kt_is_the_field_integral_at_the_static_gap(wound):
+    from magspring.physics.winding import COPPER_DENSITY, Winding
+
+    res = wound
+    assert res.feasible and res.coil["model"] == "winding" and res.optimiser["coil_model"] == "winding"
+    c, p, sp = res.coil, res.params, res.car.suspension_spring
+    y0 = res.statics["static_gap_m"]
+    assert y0 == pytest.approx(sp.equilibrium(400.0, g=float(res.car.g)), abs=1e-7)  # a root of the force balance
+    w = Winding(inner_radius=p["radius_m"] + 0.005, outer_radius=p["radius_m"] + 0.005 + p["coil_radial_build_m"],
+                length=p["coil_length_m"], centre=y0 + p["thickness_m"] / 2, sections=2,
+                wire_diameter=c["wire_diameter_m"], fill_factor=0.6)
+    assert c["inner_radius_m"] == pytest.approx(w.inner_radius, rel=1e-12)
+    assert c["centre_m"] == pytest.approx(w.centre, rel=1e-12)
+    kt = float(w.coupling(sp, y0))
+    assert c["k_t_static_N_per_A"] == pytest.approx(kt, rel=1e-9)
+    assert res.car.coil.k_t == pytest.approx(kt, rel=1e-9) and p["k_t_N_per_A"] == pytest.approx(kt, rel=1e-9)
+    assert res.car.coil.r_coil == pytest.approx(w.resistance, rel=1e-9) == c["resistance_ohm"]
+    # the wire is sized for the 2 ohm target: off only by the whole number of turns
+    assert abs(w.resistance / 2.0 - 1.0) <= 1.01 / w.turns_per_section and c["turns"] == w.turns
+    # the length is a variable in magnet thicknesses, the build in metres, both within the bounds
+    assert 0.5 <= p["coil_length_m"] / p["thickness_m"] <= 3.0 and 0.002 <= p["coil_radial_build_m"] <= 0.03
+    # copper mass: density x mean turn x fill x cross-section, whatever the wire
+    cu = COPPER_DENSITY * np.pi * (w.inner_radius + w.outer_radius) * 0.6 * p["coil_radial_build_m"] * w.length
+    assert c["copper_mass_kg"] == pytest.approx(cu, rel=1e-6) == res.statics["copper_mass_kg"]
+    # K_t over the stroke: symmetric two-section winding, largest at y0
+    kts = np.array(c["k_t_stroke_N_per_A"])
+    assert kts.max() == pytest.approx(kt, rel=1e-9) and np.all(kts <= kt * (1 + 1e-12))
+    np.testing.assert_allclose(kts, w.coupling(sp, y0 + np.array(c["stroke_offsets_m"])), rtol=1e-9)
+    assert "turns of" in res.message and "K_t(y0)" in res.message
+    # the runs use K_t(y) of this winding on a gap table over [0, L]
+    dev = res.car.device
+    assert dev is not None and dev.gap[0] == 0.0 and dev.gap[-1] == pytest.approx(sp.travel)
+    np.testing.assert_allclose(dev.k_t, w.coupling(sp, dev.gap), rtol=1e-9)
+
+
+def test_winding_search_copper_limits_from_the_runs(wound):
+    res = wound
+    c = res.coil
+    rc, rl = c["resistance_ohm"], res.params["r_load_ohm"]
+    a_w = np.pi * c["wire_diameter_m"] ** 2 / 4
+    pe = res.per_speed["mean_electrical_power_W"].to_numpy()
+    i_rms = np.sqrt(pe / (rc + rl))
+    assert c["current_density_worst_A_per_m2"] == pytest.approx(float(np.max(i_rms / a_w)), rel=1e-9)
+    rise = pe * rc / (rc + rl) / (10.0 * 2 * np.pi * c["outer_radius_m"] * c["length_m"])
+    assert c["coil_temperature_worst_C"] == pytest.approx(20.0 + float(rise.max()), rel=1e-9)
+    for name in ("coil_current_density", "coil_temperature"):
+        assert name in CONSTRAINTS and res.constraints[name]["satisfied"]
+        assert f"g_{name}" in res.evaluations
+
+
+def test_winding_copper_counts_in_the_budget():
+    res = optimise_design(400.0, "C", coil="winding", max_magnet_mass=90.0, allow_infeasible=True, **TINY)
+    ev = res.evaluations
+    total = ev["magnet_mass_kg"] + ev["copper_mass_kg"]
+    assert np.all(total[ev["feasible"]] <= 90.0)
+    # designs whose magnets alone fit but whose magnets + copper do not are refused for the budget
+    caught = (ev["magnet_mass_kg"] <= 90.0) & (total > 90.0)
+    assert caught.any() and np.all(ev.loc[caught, "g_magnet_mass"] > 0) and not ev.loc[caught, "feasible"].any()
+    if res.feasible:
+        assert res.constraints["magnet_mass"]["value"] == pytest.approx(
+            res.statics["magnet_mass_kg"] + res.coil["copper_mass_kg"], rel=1e-12)
+        assert res.verify()["constraints"]["magnet_mass"]["value"] == pytest.approx(
+            res.constraints["magnet_mass"]["value"], rel=1e-9)
+
+
+def test_coil_name_checked_and_default_unchanged():
+    with pytest.raises(InputError, match="coil must be one of"):
+        optimise_design(400.0, "C", coil="solenoid", **TINY)
+    bare = optimise_design(400.0, "C", **TINY)
+    same = optimise_design(400.0, "C", coil="constant", **TINY)
+    assert same.params == bare.params and same.mean_load_power_W == bare.mean_load_power_W
+    assert bare.coil["model"] == "constant" and bare.coil["k_t_N_per_A"] == bare.params["k_t_N_per_A"]
+    assert not any(n.startswith("coil_") for n in bare.constraints) and "coil_length_m" not in bare.params
+    assert "copper_mass_kg" not in bare.evaluations

@@ -8,6 +8,7 @@ Examples::
     magspring design --mass 400 --frequency 1.5 --max-radius 0.15 --feasibility      # sizing only
     magspring design --mass 400 --road profile.csv --speeds 50km/h,80km/h --json
     magspring design --mass 400 --grade N42SH,N38UH,N35EH --max-temperature 100C   # grade searched, no demagnetisation
+    magspring design --mass 400 --coil winding        # the coil is a declared winding: build and length searched
 
 Speeds carry their unit (a bare number is m/s, as everywhere in the CLI; a bare speed above 70 m/s is refused):
 ``30km/h:130km/h`` is a range sampled at its ends and evenly in between, no more than 50 km/h apart (30, 80, 130);
@@ -144,10 +145,11 @@ def design_cmd(
     grade: Annotated[Optional[str], typer.Option(help="NdFeB grade(s), e.g. N52 or N42SH,N38UH,N35EH (searched): the grades' minimum B_r and H_cj, demagnetisation imposed; default N52 at its nominal 1.45 T without the demagnetisation constraint (the margin is still printed)")] = None,  # noqa: UP045, E501
     temperature: Annotated[Optional[str], typer.Option(help="operating magnet temperature where the ride height is set, e.g. 20C (default 20C)")] = None,  # noqa: UP045, E501
     max_temperature: Annotated[Optional[str], typer.Option(help="highest magnet temperature the design must survive (load margin, demagnetisation), e.g. 100C (default: --temperature)")] = None,  # noqa: UP045, E501
+    coil: Annotated[str, typer.Option(help="coil technology: constant (K_t searched, R_coil = K_t^2/2812.5) or winding (a two-section winding around the moving magnet; its radial build and length searched, K_t(y0) from the field, copper counted in --max-magnet-mass, current density and coil temperature checked)")] = "constant",  # noqa: E501
     max_radius: Annotated[str, typer.Option(help="magnet radius limit, e.g. 0.15 or 150mm")] = "0.15",
     max_thickness: Annotated[str, typer.Option(help="magnet thickness limit")] = "0.15",
     max_travel: Annotated[str, typer.Option(help="travel limit between the fixed magnets")] = "0.6",
-    max_magnet_mass: Annotated[Optional[str], typer.Option(help="NdFeB budget of the three magnets, e.g. 120kg")] = None,  # noqa: UP045, E501
+    max_magnet_mass: Annotated[Optional[str], typer.Option(help="NdFeB budget of the three magnets (with --coil winding: magnets + copper), e.g. 120kg")] = None,  # noqa: UP045, E501
     frequency: Annotated[Optional[str], typer.Option(help="natural-frequency limit or band, e.g. 2 or 1:2 (Hz)")] = None,  # noqa: UP045, E501
     max_tyre_ratio: Annotated[float, typer.Option(help="RMS dynamic tyre load / static limit")] = 1.0 / 3.0,
     travel_margin: Annotated[str, typer.Option(help="clearance kept from the bump stops")] = "10mm",
@@ -172,6 +174,7 @@ def design_cmd(
 
     from magspring.report.design_plots import write_design
     from magspring.studies.design import DesignBounds, feasibility, optimise_design
+    from magspring.studies.design.coil import check_coil
 
     t0 = time.perf_counter()
     m = q(mass, "mass")
@@ -186,6 +189,7 @@ def design_cmd(
             raise InputError(f"folder {str(d.parent)!r} for --out does not exist; create it first")
     # every option is checked whatever the mode (a typo under --feasibility must not pass silently)
     sp, wts = parse_speeds(speeds, weights)
+    coil = check_coil(coil)
     if not json_out and not feasibility_only:
         console.print("speeds: " + ", ".join(f"{v * 3.6:.4g} km/h" for v in sp)
                       + (" (weights " + ", ".join(f"{w:.3g}" for w in wts) + ")" if weights is not None else ""))
@@ -222,7 +226,7 @@ def design_cmd(
         aw_measure=aw_measure, max_tyre_ratio=max_tyre_ratio, travel_margin=q(travel_margin, "length"),
         load_margin=load_margin, max_magnet_mass=mmax, frequency=band, bounds=bounds,
         base=_base_car(unsprung_mass, tyre_stiffness), duration=q(duration, "time"), seed=seed, popsize=popsize,
-        maxiter=maxiter, allow_infeasible=True,
+        maxiter=maxiter, allow_infeasible=True, coil=coil,
     )
     written = write_design(res, out) if out is not None else {}
     rep = res.to_dict()
@@ -271,6 +275,33 @@ def _demag_text(d: dict) -> str:
     return txt
 
 
+def _winding_rows(c: dict) -> list[tuple[str, str]]:
+    """Rows of the chosen winding (``DesignResult.coil`` with ``coil="winding"``), else none."""
+    if c.get("model") != "winding":
+        return []
+    kt = ", ".join(f"{k:.1f}" for k in c["k_t_stroke_N_per_A"])
+    off = c["stroke_offsets_m"]
+    rows = [("winding: turns, wire", f"{c['turns']} ({c['sections']} counter-wound sections of "
+                                     f"{c['turns_per_section']}), {c['wire_diameter_m'] * 1e3:.3f} mm bare copper, "
+                                     f"fill {c['fill_factor']:g}"),
+            ("winding: bore, build, length", f"r = {c['inner_radius_m'] * 1e3:.1f} mm (magnet + "
+                                             f"{c['clearance_m'] * 1e3:g} mm), {c['radial_build_m'] * 1e3:.2f} mm, "
+                                             f"{c['length_m'] * 1e3:.1f} mm"),
+            ("winding: R, L, copper", f"{c['resistance_ohm']:.4g} ohm at {c['temperature_C']:g} C (target "
+                                      f"{c['resistance_target_ohm']:g}), {c['inductance_H'] * 1e3:.3g} mH (not in "
+                                      f"the runs), {c['copper_mass_kg']:.2f} kg"),
+            ("winding: K_t(y0)", f"{c['k_t_static_N_per_A']:.2f} N/A at y0 = {c['static_gap_m']:.4f} m (runs: "
+                                 f"{c['runs_use']})"),
+            (f"winding: K_t over y0 {off[0] * 1e3:+.0f}..{off[-1] * 1e3:+.0f} mm", kt + " N/A"),
+            ("winding: K_t at the largest excursion", f"{c['k_t_at_largest_excursion_ratio']:.0%} of K_t(y0) at "
+                                                      f"+-{c['largest_excursion_m'] * 1e3:.1f} mm"),
+            ("winding: current density, temperature",
+             f"{c['current_density_worst_A_per_m2'] / 1e6:.3g} A/mm^2 (limit "
+             f"{c['current_density_limit_A_per_m2'] / 1e6:g}), {c['coil_temperature_worst_C']:.4g} C (limit "
+             f"{c['temperature_limit_C']:g}; ambient {c['ambient_C']:g} C), worst speed")]
+    return rows
+
+
 def _print_design(res, written: dict[str, str], wall: float) -> None:
     from rich.table import Table
 
@@ -293,6 +324,7 @@ def _print_design(res, written: dict[str, str], wall: float) -> None:
         ("natural / ride frequency", f"{s['natural_frequency_Hz']:.3f} Hz / {s['ride_frequency_Hz']:.3f} Hz"),
         ("coil K_t, R_coil, R_load", f"{p['k_t_N_per_A']:.1f} N/A, {p['r_coil_ohm']:.3g} ohm, "
                                      f"{p['r_load_ohm']:.3g} ohm"),
+        *_winding_rows(res.coil),
         ("damping c_e, c_m (ratio)", f"{p['c_elec_N_s_per_m']:.0f}, {p['c_mech_N_s_per_m']:.0f} N s/m "
                                      f"(zeta = {s['damping_ratio']:.3f})"),
         ("harvested (load) power", fmt(res.mean_load_power_W, "W")),

@@ -67,6 +67,8 @@ class _Eval:
     gap_margin: float = -math.inf
     g: np.ndarray = field(default_factory=lambda: np.zeros(0))
     note: str = ""
+    winding: Any = None  # the candidate's Winding (coil="winding"), else None
+    copper: dict[str, float] = field(default_factory=dict)  # worst current density [A/m^2], coil temperature [C]
 
     @property
     def feasible(self) -> bool:
@@ -83,6 +85,13 @@ class _Eval:
                "a_w_worst_m_s2": self.aw_worst if self.simulated else np.nan,
                "tyre_load_ratio_rms_worst": self.tyre_worst if self.simulated else np.nan,
                "gap_margin_min_m": self.gap_margin if self.simulated else np.nan, "feasible": self.feasible}
+        w = self.winding
+        if w is not None:
+            out.update({"coil_radial_build_m": float(w.outer_radius - w.inner_radius), "coil_length_m": w.length,
+                        "coil_turns": w.turns, "wire_diameter_m": w.wire_diameter,
+                        "copper_mass_kg": w.copper_mass,
+                        "coil_current_density_worst_A_per_m2": self.copper.get("current_density", np.nan),
+                        "coil_temperature_worst_C": self.copper.get("temperature", np.nan)})
         return out
 
 
@@ -90,7 +99,7 @@ class _Evaluator:
     """Evaluates populations of designs: vectorised statics, cached springs, one batch of runs per population."""
 
     def __init__(self, *, mass, base, grades, temperature, max_temperature, coil_model, motor_constant, r_coil,
-                 excitations, speeds, weights, duration, settle, limits, workers):
+                 excitations, speeds, weights, duration, settle, limits, workers, winding=None):
         self.mass = mass
         self.base = base
         self.grades: list[_GradeChoice] = list(grades)
@@ -110,6 +119,10 @@ class _Evaluator:
         self.cache: dict[tuple, _Eval] = {}
         self.archive: list[_Eval] = []
         self.runs = 0
+        self.winding = winding  # WindingTechnology (coil="winding") or None
+        # columns of a candidate vector: 6 variables, then the grade's index (several grades), then the coil length
+        self.grade_col = 6 if len(self.grades) > 1 else None
+        self.length_col = (7 if len(self.grades) > 1 else 6) if winding is not None else None
         self.names = self._names()
 
     def _names(self) -> list[str]:
@@ -122,13 +135,17 @@ class _Evaluator:
             names.append("frequency_min")
         if math.isfinite(self.lim["band"][1]):
             names.append("frequency_max")
+        if self.winding is not None:
+            names += ["coil_current_density", "coil_temperature"]
         return [*names, "comfort", "travel", "road_holding"]
 
-    @staticmethod
-    def key_of(x: np.ndarray) -> tuple:
-        gi = int(round(x[6])) if len(x) > 6 else 0
-        return (int(round(x[0])), int(round(x[1])), int(round(x[2])), round(float(x[3]), 9), round(float(x[4]), 9),
-                round(float(x[5]), 9), gi)
+    def key_of(self, x: np.ndarray) -> tuple:
+        """The cache key of a candidate: geometry [mm], log10 of the coil variable (K_t [N/A], or the winding's
+        radial build [m]), of R_L and c_m, the grade's index and (coil="winding") the coil length / thickness."""
+        gi = int(round(x[self.grade_col])) if self.grade_col is not None else 0
+        key = (int(round(x[0])), int(round(x[1])), int(round(x[2])), round(float(x[3]), 9), round(float(x[4]), 9),
+               round(float(x[5]), 9), gi)
+        return key if self.length_col is None else (*key, round(float(x[self.length_col]), 9))
 
     def stop_gaps(self, travel: float) -> tuple[float, float]:
         """Gaps [m] where the bump stops engage (the nearest approach the stops allow): clearance and L - clearance;
@@ -152,11 +169,15 @@ class _Evaluator:
         return sp
 
     def car(self, e: _Eval):
+        """The candidate as a quarter car: its coil (K_t, or its winding's K_t(y0) and K_t(y) table), no inductance."""
         from magspring.physics.transducer import Coil
 
         coil = Coil(k_t=e.k_t, r_coil=e.r_coil, r_load=e.r_load, inductance=0.0)
-        return replace(self.base, suspension_spring=self.spring(e.key), sprung_mass=self.mass, c_mech=e.c_mech,
-                       coil=coil, c_elec=None)
+        sp = self.spring(e.key)
+        # the constant-K_t technology has no device tables (not the template's: its K_t(y) is another coil's)
+        kw = {"device": None} if e.winding is None else {"device": self.winding.device(e.winding, sp)}
+        return replace(self.base, suspension_spring=sp, sprung_mass=self.mass, c_mech=e.c_mech,
+                       coil=coil, c_elec=None, **kw)
 
     def evaluate(self, X: np.ndarray) -> list[_Eval]:
         X = np.atleast_2d(np.asarray(X, dtype=float))
@@ -187,13 +208,21 @@ class _Evaluator:
                 stat["static_gap_hot_m"] = float(hot["static_gap_m"][i])
                 stat["max_load_hot_N"] = float(hot["max_load_N"][i])
             stat["demag_margin"] = float(margin[i])
-            e = _Eval(k, float(R[i]), float(h[i]), float(L[i]), kt, rl, cm, self.coil_resistance(kt), stat,
-                      grade=self.grades[k[6]].name)
+            if self.winding is None:
+                e = _Eval(k, float(R[i]), float(h[i]), float(L[i]), kt, rl, cm, self.coil_resistance(kt), stat,
+                          grade=self.grades[k[6]].name)
+            else:  # k[3] = log10 radial build [m], k[7] = length / thickness; K_t(y0) once it is simulated
+                y0 = stat["static_gap_m"]
+                w = self.winding.winding(R[i], h[i], y0 if math.isfinite(y0) else 0.5 * L[i], kt, k[7] * h[i])
+                stat["copper_mass_kg"] = w.copper_mass
+                e = _Eval(k, float(R[i]), float(h[i]), float(L[i]), math.nan, rl, cm, w.resistance, stat,
+                          grade=self.grades[k[6]].name, winding=w)
             g = {"load_margin": lim["load_margin"] / max(stat["load_margin"], 1e-12) - 1.0}
             if "demag_margin" in self.names:
                 g["demag_margin"] = -stat["demag_margin"] if math.isfinite(stat["demag_margin"]) else 1.0
-            if lim["max_magnet_mass"] is not None:
-                g["magnet_mass"] = stat["magnet_mass_kg"] / lim["max_magnet_mass"] - 1.0
+            if lim["max_magnet_mass"] is not None:  # with a winding: magnets + copper
+                g["magnet_mass"] = ((stat["magnet_mass_kg"] + stat.get("copper_mass_kg", 0.0))
+                                    / lim["max_magnet_mass"] - 1.0)
             fn = stat["natural_frequency_Hz"]
             if lim["band"][0] > 0:
                 g["frequency_min"] = (lim["band"][0] - fn) / lim["band"][0] if math.isfinite(fn) else 1.0
@@ -211,6 +240,10 @@ class _Evaluator:
         points, owners = [], []
         for e in todo:
             try:
+                if e.winding is not None:
+                    e.k_t = float(e.winding.coupling(self.spring(e.key), e.statics["static_gap_m"]))
+                    if not e.k_t > 0.0:
+                        raise InputError(f"the winding's K_t(y0) is {e.k_t:.4g} N/A")
                 car = self.car(e)
             except (InputError, PhysicsError) as exc:
                 e.note = f"not simulated: {exc}"
@@ -290,6 +323,9 @@ class _Evaluator:
         if not ok:
             g["travel"] = max(g["travel"], 1.0)
         g["road_holding"] = e.tyre_worst / lim["max_tyre_ratio"] - 1.0 if math.isfinite(e.tyre_worst) else 10.0
+        if e.winding is not None:
+            e.copper = self.winding.copper(e.winding, e.r_load, rows)
+            g.update(self.winding.constraints(e.winding, e.copper))
         e.g = np.array([g[n] for n in self.names])
         if not ok:
             e.note = "; ".join(sorted({r["status"] for r in rows if r["status"] != "ok"}))

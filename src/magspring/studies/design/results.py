@@ -30,13 +30,18 @@ CONSTRAINTS: dict[str, str] = {
     "load_margin": "largest static load of the spring / corner weight >= load_margin, at max_temperature [-]",
     "demag_margin": "demagnetisation margin 1 - H_rev / H_cj(T_max) >= 0 in all three magnets at max_temperature, "
                     "at the static gap and where the bump stops engage [-]",
-    "magnet_mass": "NdFeB mass of the three magnets <= max_magnet_mass [kg]",
+    "magnet_mass": "NdFeB mass of the three magnets (with coil='winding': plus the winding's copper) <= "
+                   "max_magnet_mass [kg]",
     "frequency_min": "spring natural frequency >= frequency band minimum [Hz]",
     "frequency_max": "spring natural frequency <= frequency band maximum [Hz]",
     "comfort": "ISO 2631-1 a_w of the body <= max_aw [m/s^2]",
     "travel": "smallest distance of the moving magnet to a magnet face >= bump-stop clearance + travel_margin [m] "
               "(the stops are never touched)",
     "road_holding": "RMS dynamic tyre load / static tyre load <= max_tyre_ratio at every speed [-]",
+    "coil_current_density": "coil='winding': RMS current density in the copper (from the mean electrical power) <= "
+                            "the winding's continuous limit at every speed [A/m^2]",
+    "coil_temperature": "coil='winding': steady winding temperature (max_temperature ambient + the rise of its mean "
+                        "copper loss at natural convection) <= its insulation limit at every speed [C]",
 }
 """Optimisation constraints, by name, with their definitions."""
 
@@ -95,6 +100,11 @@ class DesignResult:
         ``margin`` (full-face :func:`~magspring.physics.demag.demagnetisation`), where it is worst
         (``worst_magnet``, ``worst_gap``, ``worst_y_m``, ``worst_r_m``, ``worst_z_m``, ``where``),
         ``face_worse_than_axis`` and the designs ``rejected`` by the full-face check.
+    coil : dict
+        The coil [SI units in the keys]: ``model`` ("constant": ``k_t_N_per_A``, ``r_coil_ohm``; "winding": the
+        chosen winding's turns, wire diameter, radii, length, resistance, copper mass, inductance, ``K_t`` at the
+        static gap and over it +- 40 mm, worst current density and coil temperature with their limits; see
+        :mod:`magspring.studies.design.coil`).
     """
 
     feasible: bool
@@ -116,6 +126,7 @@ class DesignResult:
     optimiser: dict[str, Any]
     limits: dict[str, Any]
     demag: dict[str, Any] = field(default_factory=dict)
+    coil: dict[str, Any] = field(default_factory=dict)
     _excitations: tuple = field(default=(), init=False, repr=False, compare=False)
 
     def require_feasible(self) -> DesignResult:
@@ -147,6 +158,7 @@ class DesignResult:
             "optimiser": dict(self.optimiser),
             "limits": dict(self.limits),
             "demagnetisation": dict(self.demag),
+            "coil": dict(self.coil),
         }
 
     def verify(self, *, road=None, seed: int | None = None) -> dict[str, Any]:
@@ -219,7 +231,8 @@ class DesignResult:
                 cons["demag_margin"] = _cons(demag.worst_margin, 0.0, "-", upper=False,
                                              definition=CONSTRAINTS["demag_margin"])
         if lim.get("max_magnet_mass_kg") is not None:
-            cons["magnet_mass"] = _cons(spring.magnet_mass, lim["max_magnet_mass_kg"], "kg", upper=True,
+            cons["magnet_mass"] = _cons(spring.magnet_mass + self.coil.get("copper_mass_kg", 0.0),
+                                        lim["max_magnet_mass_kg"], "kg", upper=True,
                                         definition=CONSTRAINTS["magnet_mass"])
         lo, hi = lim["frequency_band_Hz"]
         fn = spring.natural_frequency(mass, g=float(self.car.g))
@@ -339,8 +352,14 @@ def _constraint_table(e: _Eval, ev: _Evaluator, lim: dict) -> dict[str, dict[str
         out["demag_margin"] = _cons(e.statics["demag_margin"], 0.0, "-", upper=False,
                                     definition=CONSTRAINTS["demag_margin"])
     if lim["max_magnet_mass"] is not None:
-        out["magnet_mass"] = _cons(e.statics["magnet_mass_kg"], lim["max_magnet_mass"], "kg", upper=True,
-                                   definition=CONSTRAINTS["magnet_mass"])
+        out["magnet_mass"] = _cons(e.statics["magnet_mass_kg"] + e.statics.get("copper_mass_kg", 0.0),
+                                   lim["max_magnet_mass"], "kg", upper=True, definition=CONSTRAINTS["magnet_mass"])
+    if e.winding is not None:
+        out["coil_current_density"] = _cons(e.copper.get("current_density", math.inf),
+                                            e.winding.current_density_limit, "A/m^2", upper=True,
+                                            definition=CONSTRAINTS["coil_current_density"])
+        out["coil_temperature"] = _cons(e.copper.get("temperature", math.inf), e.winding.max_temperature, "C",
+                                        upper=True, definition=CONSTRAINTS["coil_temperature"])
     fn = e.statics["natural_frequency_Hz"]
     if lim["band"][0] > 0:
         out["frequency_min"] = _cons(fn, lim["band"][0], "Hz", upper=False, definition=CONSTRAINTS["frequency_min"])
@@ -354,7 +373,9 @@ def _constraint_table(e: _Eval, ev: _Evaluator, lim: dict) -> dict[str, dict[str
 _UNITS_OF = {"comfort": ("a_w", "m/s^2"), "travel": ("the smallest distance to a magnet face", "m"),
              "road_holding": ("the worst RMS dynamic tyre load ratio", ""), "load_margin": ("the load margin", ""),
              "demag_margin": ("the demagnetisation margin", ""),
-             "magnet_mass": ("the magnet mass", "kg"), "frequency_min": ("f_n", "Hz"), "frequency_max": ("f_n", "Hz")}
+             "magnet_mass": ("the magnet mass", "kg"), "coil_current_density": ("the coil current density", "A/m^2"),
+             "coil_temperature": ("the coil temperature", "C"), "frequency_min": ("f_n", "Hz"),
+             "frequency_max": ("f_n", "Hz")}
 
 
 def _limit_text(name: str, lim: dict) -> str:
@@ -366,6 +387,8 @@ def _limit_text(name: str, lim: dict) -> str:
         "demag_margin": (f"demagnetisation margin >= 0 at {lim.get('max_temperature', 20.0):g} C (reverse field "
                          f"below the grade's H_cj at the static gap and the bump stops)"),
         "magnet_mass": f"magnet mass <= {lim['max_magnet_mass']} kg",
+        "coil_current_density": "coil current density <= the winding's continuous limit at every speed",
+        "coil_temperature": "coil temperature <= its insulation limit at every speed",
         "frequency_min": f"f_n >= {lim['band'][0]:g} Hz",
         "frequency_max": f"f_n <= {lim['band'][1]:g} Hz",
     }[name]
@@ -382,10 +405,19 @@ def _best_value(name: str, e: _Eval, lim: dict) -> str:
     if name == "load_margin":
         return f"load margin {e.statics['load_margin']:.2f}"
     if name == "magnet_mass":
-        return f"{e.statics['magnet_mass_kg']:.1f} kg of magnets"
+        cu = e.statics.get("copper_mass_kg")
+        return f"{e.statics['magnet_mass_kg']:.1f} kg of magnets" + (f" + {cu:.1f} kg of copper" if cu else "")
+    if name == "coil_current_density":
+        return f"{e.copper.get('current_density', math.inf) / 1e6:.3g} A/mm^2"
+    if name == "coil_temperature":
+        return f"coil at {e.copper.get('temperature', math.inf):.4g} C"
     if name == "demag_margin":
         return f"demagnetisation margin {e.statics['demag_margin']:.3f} ({e.grade})"
     return f"f_n = {e.statics['natural_frequency_Hz']:.2f} Hz"
+
+
+_RUN_CONSTRAINTS = ("comfort", "travel", "road_holding", "coil_current_density", "coil_temperature")
+"""Constraints known only after the runs."""
 
 
 def _infeasible_message(ev: _Evaluator, lim: dict) -> str:
@@ -394,7 +426,7 @@ def _infeasible_message(ev: _Evaluator, lim: dict) -> str:
     sims = [e for e in ev.archive if e.simulated]
     head = (f"no design among the {len(ev.archive)} evaluated ({len(sims)} simulated) meets every constraint")
     if not sims:
-        static = [j for j, n in enumerate(names) if n not in ("comfort", "travel", "road_holding")]
+        static = [j for j, n in enumerate(names) if n not in _RUN_CONSTRAINTS]
         binding = []
         for j in static:
             others = [e for e in ev.archive if all(e.g[i] <= 0.0 for i in static if i != j)]

@@ -4,9 +4,11 @@
 ride comfort (ISO 2631-1 a_w), travel (no bump-stop contact, with margin), road holding (dynamic tyre load RMS over
 static), the magnet budget and demagnetisation (every magnet's reverse field below its grade's H_cj at the maximum
 temperature). Variables: R, h, L, the coil constant K_t, the load resistance R_L and the mechanical damping c_m
-(:class:`DesignBounds`), and the magnet grade when several are offered. The optimiser is
-:func:`scipy.optimize.differential_evolution` (seeded, constraints by :class:`scipy.optimize.NonlinearConstraint`,
-whole generations through the evaluator of :mod:`magspring.studies.design.evaluate`).
+(:class:`DesignBounds`), and the magnet grade when several are offered; with ``coil="winding"`` the coil is a
+declared winding whose radial build and length are searched instead of K_t (:mod:`magspring.studies.design.coil`).
+The optimiser is :func:`scipy.optimize.differential_evolution` (seeded, constraints by
+:class:`scipy.optimize.NonlinearConstraint`, whole generations through the evaluator of
+:mod:`magspring.studies.design.evaluate`).
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from magspring._validate import check_choice, check_nonnegative, check_positive,
 from magspring.errors import InputError, PhysicsError, PhysicsWarning
 from magspring.physics.demag import MAGNET_NAMES, demagnetisation
 from magspring.physics.materials import get_grade, temperature_factor
+from magspring.studies.design.coil import DEFAULT_COIL_CLEARANCE, WindingTechnology, check_coil, winding_text
 from magspring.studies.design.evaluate import _PPW, _Evaluator, _excitations, _GradeChoice, _num, _road_profile
 from magspring.studies.design.feasibility import _band, _resolve_remanence, feasibility
 from magspring.studies.design.results import (
@@ -62,6 +65,10 @@ class DesignBounds:
     c_mech : (float, float), optional
         Mechanical damping c_m [N s/m] (default 20-1000 N s/m; log scale). Its lower end stands for the seal
         friction that no design avoids.
+    coil_build : (float, float), optional
+        Radial build of the winding [m] (``coil="winding"``; default 2-30 mm; log scale).
+    coil_length : (float, float), optional
+        Axial length of the winding over the magnet thickness [-] (``coil="winding"``; default 0.5-3).
     """
 
     radius: tuple[float, float] = (0.05, 0.15)
@@ -70,6 +77,8 @@ class DesignBounds:
     k_t: tuple[float, float] = (20.0, 200.0)
     r_load: tuple[float, float] = (0.2, 50.0)
     c_mech: tuple[float, float] = (20.0, 1000.0)
+    coil_build: tuple[float, float] = (0.002, 0.03)
+    coil_length: tuple[float, float] = (0.5, 3.0)
 
     def __post_init__(self) -> None:
         for name, unit in _VAR_UNITS.items():
@@ -92,7 +101,7 @@ class DesignBounds:
 
 
 _VAR_UNITS = {"radius": "[m]", "thickness": "[m]", "travel": "[m]", "k_t": "[N/A]", "r_load": "[ohm]",
-              "c_mech": "[N s/m]"}
+              "c_mech": "[N s/m]", "coil_build": "[m]", "coil_length": "[-]"}
 
 
 def _de_kwargs(seed: int) -> dict[str, Any]:
@@ -124,6 +133,9 @@ def optimise_design(
     base=None,
     motor_constant: float | None = REFERENCE_MOTOR_CONSTANT,
     r_coil: float = 2.0,
+    coil: str = "constant",
+    coil_clearance: float = DEFAULT_COIL_CLEARANCE,
+    coil_coupling: str = "table",
     duration: float = 20.0,
     settle: float = 2.0,
     seed: int = 1,
@@ -230,7 +242,22 @@ def optimise_design(
         Coil motor constant ``K_t^2 / R_c`` [N s/m] held while K_t varies (default 2812.5, the medium-car coil);
         None holds the coil resistance at ``r_coil`` instead.
     r_coil : float, optional
-        Coil resistance [ohm] when ``motor_constant`` is None.
+        Coil resistance [ohm] when ``motor_constant`` is None; with ``coil="winding"`` the winding's resistance at
+        ``temperature`` that sets its wire diameter (default 2 ohm).
+    coil : {"constant", "winding"}, optional
+        Coil technology [-]. "constant" (default, today's search): K_t is a variable and ``R_c = K_t^2 /
+        motor_constant``. "winding": a two-section :class:`~magspring.physics.winding.Winding` around the moving
+        magnet (bore = radius + ``coil_clearance``, joint at the magnet's centre at the static gap, fill 0.6) whose
+        radial build and length (``bounds.coil_build``, ``bounds.coil_length``) replace K_t as variables; its wire
+        is sized for ``r_coil`` (a flat direction once R_L is free: :mod:`magspring.studies.design.coil`); K_t =
+        K_t(y0) from the field, R_c from the winding; ``max_magnet_mass`` then bounds magnets + copper, and two
+        constraints are added: the coil's RMS current density (from the runs' mean electrical power) and its steady
+        temperature (ambient ``max_temperature``) against the winding's limits (5 A/mm^2, 155 C), at every speed.
+    coil_clearance : float, optional
+        Radial gap between the moving magnet and the winding's bore [m] (default 5 mm; ``coil="winding"``).
+    coil_coupling : {"table", "static"}, optional
+        ``coil="winding"``: the runs use ``K_t(y)`` on a gap table (default) or the constant ``K_t(y0)`` [-]
+        ("static" overstates the power of short windings ~3x; :mod:`magspring.studies.design.coil`).
     duration : float, optional
         Simulated time per speed [s] (default 20 s: with the default population the whole search is ~1,400
         runs, 15-40 s on two cores).
@@ -272,6 +299,7 @@ def optimise_design(
 
     t0 = time.perf_counter()
     m = check_positive("mass", mass, "[kg]")
+    coil_name = check_coil(coil)
     if demag is None:
         demag = any(v is not None for v in (grade, remanence, temperature, max_temperature))
     t_op = 20.0 if temperature is None else check_real("temperature", temperature, "[C]")
@@ -349,19 +377,26 @@ def optimise_design(
     limits = {"max_aw": aw_lim, "aw_measure": aw_measure, "max_tyre_ratio": tyre_lim, "travel_margin": tm,
               "clearance": clearance, "load_margin": lm, "max_magnet_mass": mmax, "band": band,
               "demag": bool(demag), "max_temperature": t_max, "temperature": t_op}
+    tech = None if coil_name == "constant" else WindingTechnology(
+        clearance=check_positive("coil_clearance", coil_clearance, "[m]"), r_coil=rc, temperature=t_op, ambient=t_max,
+        coupling=coil_coupling)
     ev = _Evaluator(mass=m, base=base, grades=grades, temperature=t_op, max_temperature=t_max,
-                    coil_model="motor-constant" if mc else "fixed-resistance",
+                    coil_model="winding" if tech else "motor-constant" if mc else "fixed-resistance",
                     motor_constant=mc, r_coil=rc, excitations=excs, speeds=sp, weights=wts, duration=dur,
-                    settle=st_, limits=limits, workers=workers)
+                    settle=st_, limits=limits, workers=workers, winding=tech)
 
+    c3 = bnd.k_t if tech is None else bnd.coil_build  # the coil variable: K_t [N/A] or the radial build [m]
     lo = np.array([round(bnd.radius[0] * 1e3), round(bnd.thickness[0] * 1e3), round(bnd.travel[0] * 1e3),
-                   math.log10(bnd.k_t[0]), math.log10(bnd.r_load[0]), math.log10(bnd.c_mech[0])], dtype=float)
+                   math.log10(c3[0]), math.log10(bnd.r_load[0]), math.log10(bnd.c_mech[0])], dtype=float)
     hi = np.array([round(bnd.radius[1] * 1e3), round(bnd.thickness[1] * 1e3), round(bnd.travel[1] * 1e3),
-                   math.log10(bnd.k_t[1]), math.log10(bnd.r_load[1]), math.log10(bnd.c_mech[1])], dtype=float)
+                   math.log10(c3[1]), math.log10(bnd.r_load[1]), math.log10(bnd.c_mech[1])], dtype=float)
     integrality = [True, True, True, False, False, False]
     if len(grades) > 1:  # the grade's index (grades sorted by rising H_cj) as a seventh, integer variable
         lo, hi = np.append(lo, 0.0), np.append(hi, float(len(grades) - 1))
         integrality.append(True)
+    if tech is not None:  # the winding's length over the magnet thickness, last
+        lo, hi = np.append(lo, bnd.coil_length[0]), np.append(hi, bnd.coil_length[1])
+        integrality.append(False)
 
     def _cols(x: np.ndarray) -> np.ndarray:
         x = np.asarray(x, dtype=float)
@@ -417,7 +452,9 @@ def optimise_design(
            "spring_tables_built": len(ev.springs), "scipy_message": str(getattr(sol, "message", "")),
            "wall_time_s": wall, "coil_model": ev.coil_model,
            "motor_constant_N_s_per_m": mc,
-           "variables": {**_VARIABLES, **({"grade": "integer index into " + gname} if len(grades) > 1 else {})},
+           "variables": {**_VARIABLES, **({"grade": "integer index into " + gname} if len(grades) > 1 else {}),
+                         **({"k_t_N_per_A": "derived: K_t(y0) of the winding", "coil_radial_build_m": "log10",
+                             "coil_length_m": "linear, over the magnet thickness"} if tech else {})},
            "bounds": bnd.as_dict(), "grades": [{"name": g_.name, "br20_T": g_.br20, "br_source": g_.source}
                                               for g_ in grades],
            "constraint_handling": "scipy NonlinearConstraint (Lampinen: feasible beats infeasible, then violation)"}
@@ -450,7 +487,7 @@ def optimise_design(
     if best is None:
         result = DesignResult(False, msg_fail, {}, {}, pd.DataFrame(), math.nan, math.nan,
                               float(np.dot(wts, bounds_w)), math.nan, {}, evals_df, runs, pareto, pd.DataFrame(),
-                              None, road_info, opt, lim_out, demag_info)
+                              None, road_info, opt, lim_out, demag_info, {"model": coil_name})
         object.__setattr__(result, "_excitations", tuple(excs))
         if not allow_infeasible:
             raise PhysicsError(msg_fail)
@@ -470,7 +507,11 @@ def optimise_design(
                     "stack_height_m": best.travel + 3.0 * best.thickness})
     params = {k: v for k, v in best.row().items()
               if k in ("radius_m", "thickness_m", "travel_m", "k_t_N_per_A", "r_coil_ohm", "r_load_ohm",
-                       "c_mech_N_s_per_m", "c_elec_N_s_per_m")}
+                       "c_mech_N_s_per_m", "c_elec_N_s_per_m", "coil_radial_build_m", "coil_length_m")}
+    coil_info = ({"model": coil_name, "k_t_N_per_A": best.k_t, "r_coil_ohm": best.r_coil, "source": ev.coil_model}
+                 if tech is None else tech.describe(best.winding, ev.spring(best.key), best.statics["static_gap_m"],
+                                                    best.r_load, best.copper,
+                                                    max((r["max_travel_m"] for r in best.per_speed), default=math.nan)))
     cons = _constraint_table(best, ev, limits)
     if not demag_info:
         demag_info = _demag_info(ev, best, _full_demag(ev, best), [], 1)
@@ -482,7 +523,8 @@ def optimise_design(
     wb = float(np.dot(wts, bounds_w))
     if feasible:
         msg = (f"best of {len(evals)} designs ({sum(e.simulated for e in evals)} simulated): R = {best.radius:.3f} m, "
-               f"h = {best.thickness:.3f} m, L = {best.travel:.3f} m, K_t = {best.k_t:.1f} N/A, R_L = "
+               f"h = {best.thickness:.3f} m, L = {best.travel:.3f} m, "
+               + (f"K_t = {best.k_t:.1f} N/A" if tech is None else winding_text(coil_info)) + ", R_L = "
                f"{best.r_load:.2f} ohm, c_m = {best.c_mech:.0f} N s/m: {best.power:.1f} W harvested "
                f"({best.power / wb:.0%} of the {wb:.1f} W road bound), a_w = {best.aw:.3f} m/s^2, "
                f"{best.statics['magnet_mass_kg']:.0f} kg of {best.grade}, demagnetisation margin "
@@ -493,7 +535,7 @@ def optimise_design(
     else:
         msg = msg_fail
     result = DesignResult(bool(feasible), msg, params, statics, per, best.power, best.electrical, wb, best.aw, cons,
-                          evals_df, runs, pareto, bl, car, road_info, opt, lim_out, demag_info)
+                          evals_df, runs, pareto, bl, car, road_info, opt, lim_out, demag_info, coil_info)
     object.__setattr__(result, "_excitations", tuple(excs))
     if not feasible and not allow_infeasible:
         raise PhysicsError(msg_fail)
