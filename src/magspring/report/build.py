@@ -69,7 +69,7 @@ __all__ = [
 ]
 
 STUDY_ORDER: tuple[str, ...] = ("fig3", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "table3", "sensitivity",
-                                "fig13", "forensics")
+                                "device", "fig13", "forensics")
 """The report's order of the paper's studies (others follow in the order given)."""
 
 _DEFAULT_TITLES: dict[str, tuple[str, str]] = {
@@ -82,6 +82,7 @@ _DEFAULT_TITLES: dict[str, tuple[str, str]] = {
     "fig10": ("The road at 50 km/h in the time domain", "Figs. 10 and 11, section 3.3"),
     "table3": ("Average response and power against speed", "Table 3 and Fig. 12, section 3.3"),
     "sensitivity": ("Road-input sensitivity of the road studies", "Table 3, Figs. 10-13, section 3.3"),
+    "device": ("The device as built", "issue 17, physical model"),
     "fig13": ("Average response against the mass", "Fig. 13, section 3.3"),
     "forensics": ("Table 3 forensics: which reading reproduces the table", "Table 3, section 3.3"),
 }

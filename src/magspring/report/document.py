@@ -11,6 +11,7 @@ from typing import Any
 
 from magspring.report import paper_values as PV
 from magspring.report.blocks import _H, _P, FigureImage, StudyInfo, _anchor, _Fig, _Findings, _Table
+from magspring.report.device import device_blocks
 from magspring.report.explain import explanation, findings
 from magspring.report.numbers import _DASH, EQUAL_TOLERANCE, NOT_COMPUTED, _fmt_value, _ratio, _verdict, fmt_num
 from magspring.report.ours import ours_for
@@ -133,6 +134,8 @@ def report_blocks(datasets: Mapping[str, Any], images: Mapping[str, Sequence[Fig
             b.extend(_table3_blocks(ds, datasets))
         if ds is not None and name == "forensics":
             b.extend(_forensics_blocks(ds))
+        if ds is not None and name == "device":
+            b.extend(device_blocks(ds))
         if ds is not None and name == "sensitivity":
             from magspring.report.sensitivity import sensitivity_blocks
 

@@ -351,6 +351,7 @@ def explanation(name: str, datasets: Mapping[str, Any]) -> str:
         "fig10": lambda: _fig10_text(ds, datasets), "table3": lambda: _table3_text(ds, datasets),
         "fig13": lambda: _fig13_text(ds, datasets), "forensics": lambda: _forensics_text(ds),
         "sensitivity": lambda: _sensitivity_text(ds),
+        "device": lambda: _device_text(ds),
     }
     if name not in fn:
         return "No explanation is written for this study."
@@ -541,9 +542,23 @@ def _class_iri(letter: str) -> float:
     return iri_from_gd(iso8608_gd0(letter))
 
 
+def _device_text(ds) -> str:
+    from magspring.report.device import device_explanation
+
+    return device_explanation(ds)
+
+
+def _finding_device(d) -> Finding | None:
+    """The device as built (issue 17): the paper's N52 stack against its demagnetisation margin, from ``device``."""
+    from magspring.report.device import device_finding
+
+    text = device_finding(d.get("device"))
+    return Finding(text, "device", ("device",)) if text else None
+
+
 _FINDINGS: tuple[Callable[[Mapping[str, Any]], Finding | None], ...] = (
     _finding_road_power, _finding_fig10, _finding_fig7, _finding_comfort, _finding_fig13, _finding_fig3,
-    _finding_road)
+    _finding_road, _finding_device)
 
 
 def findings(datasets: Mapping[str, Any]) -> list[Finding]:

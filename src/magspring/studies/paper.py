@@ -34,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
+from magspring.studies.device import device_study
 from magspring.studies.paper_common import (  # noqa: F401 - PRESET and CHAIN kept at their old path
     CHAIN,
     PRESET,
@@ -178,6 +179,8 @@ STUDIES: dict[str, StudySpec] = {
         StudySpec("sensitivity", "Road-input sensitivity of the road studies", "Table 3, Figs. 10-13, section 3.3",
                   band_sensitivity, {"length": 3000.0},  # 3 km: the full run stays within its 90 s budget
                   {"length": 500.0, "band_edges": (1.0, 2.83, 5.66), "law_speeds": (10.0, 50.0, 130.0)}),
+        StudySpec("device", "The device as built", "issue 17, physical model", device_study, {},
+                  {"ride_temperatures": (-30.0, 20.0, 80.0), "kt_points": 5, "duration": 3.0}),
         StudySpec("fig13", "Mass on one corner", "Fig. 13, section 3.3", fig13_mass_sweep, {},
                   {"length": 500.0, "masses": (200.0, 400.0, 1600.0)}),
         StudySpec("forensics", "Table 3 forensics", "Table 3, section 3.3", forensics_study,
