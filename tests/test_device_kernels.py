@@ -243,3 +243,51 @@ def test_device_tables_equality_and_interpolant():
     v = np.array([-0.5, -0.003, 0.003, 0.5])
     f = a.friction_force(L / 2, v)
     assert np.all(f * v < 0) and abs(f[2]) > abs(f[3])
+
+
+def _stick_slip(r: float, beta: float, v_reg: float, periods: int = 60, last: int = 10):
+    """Kernel (smoothed friction) and event-driven reference (exact sticking) on the same shaker case."""
+    from magspring.physics.coulomb import coulomb_oscillator
+
+    m, fn, acc = 1.0, 1.0, 1.0
+    w, k = 2 * math.pi * fn * r, (2 * math.pi * fn) ** 2
+    T = 2 * math.pi / w
+    F = beta * m * acc
+    ref = coulomb_oscillator(m, k, F, m * acc, w, t_end=periods * T)
+    sel = ref.t >= (periods - last) * T
+    stops = ref.stops[ref.stops[:, 0] >= (periods - last) * T]
+    spring = PolynomialSpring.linear(mass=m, frequency=fn)
+    dev = DeviceTables(gap=np.linspace(0.0, 2.0, 3), friction=np.full(3, F), v_reg=v_reg)
+    sysm = ms.PhysicalModel(spring=spring, mass=m, travel=2.0, static_gap=1.0, device=dev)
+    res = ms.simulate(sysm, ms.Sinusoid(frequency=r * fn, amplitude=acc), periods * T,
+                      settle=(periods - last) * T, method="dp54", rtol=1e-9, output_rate=2000 * r)
+    s2 = res.time >= (periods - last) * T
+    return dict(
+        amp=0.5 * (res.summary["max_gap_m"] - res.summary["min_gap_m"]),
+        amp_ref=0.5 * (ref.x[sel].max() - ref.x[sel].min()),
+        p=res.summary["mean_friction_power_W"],
+        p_ref=F * np.sum(np.abs(np.diff(ref.x[sel]))) / (last * T),  # F times the distance slid, per second
+        stop_ref=float(np.sum(stops[:, 1] - stops[:, 0])) / (last * T),
+        slow=float(np.mean(np.abs(res["velocity"][s2]) < 20 * v_reg)),
+        residual=res.ledger.residual_rel)
+
+
+def test_smoothed_friction_against_the_event_driven_reference_in_the_stick_slip_region():
+    """Inside the stick-slip region (w/w_n = 2, F/F0 = 0.7: no non-sticking solution; the reference sticks for 18 %
+    of each period) the kernel's smoothed friction creeps where the reference sticks: |v| stays below 20 v_reg for
+    at least the reference's sticking time, and amplitude and friction loss converge to the reference's as v_reg
+    falls (measured: +13.6 % at 1 mm/s, +1.8 % at 0.1 mm/s; the error is set by v_reg against the motion's peak
+    velocity, here ~22 mm/s). Below resonance (w/w_n = 0.5, F/F0 = 0.5; sticks 17.5 %) it is within 1 %."""
+    coarse, fine = _stick_slip(2.0, 0.7, 1e-3), _stick_slip(2.0, 0.7, 1e-4)
+    assert fine["stop_ref"] == pytest.approx(0.18, abs=0.01)  # the reference stops (H3's case: 2 x 0.090 T)
+    for c in (coarse, fine):
+        assert c["residual"] <= 1e-6
+        assert c["slow"] >= c["stop_ref"]  # creeping (|v| < 20 v_reg) at least while the reference sticks
+    err = {name: (abs(c["amp"] / c["amp_ref"] - 1), abs(c["p"] / c["p_ref"] - 1)) for name, c in
+           (("coarse", coarse), ("fine", fine))}
+    assert max(err["fine"]) < 0.03
+    assert err["fine"][0] < err["coarse"][0] / 4 and err["fine"][1] < err["coarse"][1] / 4  # converges with v_reg
+    low = _stick_slip(0.5, 0.5, 1e-4)
+    assert low["stop_ref"] > 0.1 and low["slow"] >= low["stop_ref"]
+    assert low["amp"] == pytest.approx(low["amp_ref"], rel=0.01)
+    assert low["p"] == pytest.approx(low["p_ref"], rel=0.01)

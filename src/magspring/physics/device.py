@@ -17,7 +17,10 @@
   with ``F_c = mu_k N(y)`` [N] the Coulomb force, ``s = mu_s / mu_k`` the stiction ratio, ``v_s`` the Stribeck
   velocity and ``v_reg <= 1 mm/s``. For ``|v| >> v_reg`` the force is Coulomb's; near ``v = 0`` it is a steep
   viscous law (slope ``s F_c / v_reg``) standing in for sticking: the mass creeps at speeds ``~ v_reg`` instead of
-  stopping exactly.
+  stopping exactly. The smoothing's error is set by ``v_reg`` against the motion's peak relative velocity:
+  inside the stick-slip region of a shaker case (``w/w_n = 2``, ``F/F0 = 0.7``, peak velocity ~22 mm/s) the
+  amplitude and friction loss are +13.6 % off the event-driven reference at ``v_reg = 1 mm/s`` and +1.8 % at
+  0.1 mm/s (tests/test_device_kernels.py); a suspension's ~0.1-1 m/s is resolved at the default.
 
 Between the nodes each term is the piecewise-cubic Hermite interpolant with the shape-preserving slopes of
 Fritsch & Carlson, SIAM J. Numer. Anal. 17 (1980) 238-246 (``scipy.interpolate.PchipInterpolator``): C1 in ``y``,
