@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 import pandas as pd
@@ -246,9 +247,11 @@ def test_every_design_is_below_the_bound_on_a_smoother_road_and_other_speeds():
 def test_a_record_too_short_for_the_bound_is_flagged():
     from magspring.errors import PhysicsWarning
 
+    # the search without the demagnetisation constraint (nominal N52), whose 4 s records exceed the bound; the
+    # warning does not depend on the constraint
     with pytest.warns(PhysicsWarning, match="too short"):
         optimise_design(400.0, "B", speeds=(40 * KMH, 120 * KMH), duration=4.0, settle=0.5, popsize=2, maxiter=1,
-                        seed=5, baselines=False, allow_infeasible=True)
+                        seed=5, baselines=False, allow_infeasible=True, demag=False)
 
 
 def test_pareto_front_and_plot(tiny):
@@ -394,8 +397,12 @@ def test_cli_design_json_and_files(capsys, tmp_path):
     finally:
         ds.close()
     assert len(pd.read_csv(out / "pareto.csv")) == len(rep["pareto"])
-    assert rep["params"]["radius_m"] == pytest.approx(optimise_design(400.0, "C", **TINY,
-                                                                      baselines=False).params["radius_m"])
+    # the CLI runs the API's search: the same design to the last digit (the CLI settles 2 s, the default)
+    api = optimise_design(400.0, "C", **{**TINY, "settle": 2.0}, baselines=False)
+    assert rep["params"] == api.params  # power to 1e-12: the CLI rounds its speeds to 1e-12 m/s
+    assert rep["mean_load_power_W"] == pytest.approx(api.mean_load_power_W, rel=1e-12)
+    assert rep["limits"]["demag_constraint"] is True and rep["limits"]["grades_offered"] == api.limits["grades_offered"]
+    assert "demag_margin" in rep["constraints"]
 
 
 def test_cli_design_infeasible_and_bad_input(capsys, tmp_path):
@@ -431,3 +438,34 @@ def test_cli_design_infeasible_and_bad_input(capsys, tmp_path):
 
 def test_isclose_constants():
     assert math.isclose(2812.5, 75.0**2 / 2.0)
+
+
+def test_cli_design_says_which_grades_and_that_the_constraint_is_on(capsys, monkeypatch, tiny):
+    import magspring.studies.design as d
+    from magspring.cli.design import _print_design
+
+    seen: list[dict] = []
+
+    class _Stop(RuntimeError):
+        pass
+
+    def stop(*a, **k):
+        seen.append(k)
+        raise _Stop("stopped before the search")
+
+    monkeypatch.setattr(d, "optimise_design", stop)
+    for extra, line in (([], "grades searched: N52, N45SH, N42SH, N38UH, N35EH (the grade table's, less N35, N42"),
+                        (["--no-demag"], "grade: N52 at its nominal B_r = 1.45 T"),
+                        (["--grade", "N52"], "grade: N52; demagnetisation constraint on (margin >= 0 at 20 C"),
+                        (["--max-temperature", "100C"], "constraint on (margin >= 0 at 100 C")):
+        with pytest.raises(_Stop):
+            main(["design", "--mass", "400", "--speeds", "50km/h", *extra])
+        out = " ".join(capsys.readouterr().out.split())
+        assert line in out, out
+        assert ("demagnetisation constraint off" in out) == ("--no-demag" in extra)
+        assert seen[-1]["demag"] is ("--no-demag" not in extra)
+    # the result's table names the grades searched and the constraint
+    _print_design(tiny, {}, 1.0)
+    out = " ".join(capsys.readouterr().out.split())
+    assert re.search(r"grades searched \W N52, N45SH, N42SH, N38UH, N35EH \(default: the grade table's", out), out
+    assert re.search(r"demagnetisation constraint \W on \W", out) and "[not imposed]" not in out

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from magspring.errors import InputError
@@ -106,17 +107,61 @@ def test_several_grades_are_one_integer_variable():
         assert res.limits["grade"] in ("N38UH", "N35EH") and _confirm(res).worst_margin >= 0.0
 
 
-def test_bare_call_is_todays_search_and_warns():
+def test_bare_call_imposes_demagnetisation_among_the_table_grades():
+    from magspring.physics.materials import GRADES
+    from magspring.studies.design import search_grades
+
     bare = optimise_design(400.0, "C", **TINY)
-    assert "demag_margin" not in bare.constraints and bare.limits["demag_constraint"] is False
-    assert bare.car.suspension_spring.remanence == 1.45  # nominal N52, as before issue 17
+    assert "demag_margin" in bare.constraints and bare.limits["demag_constraint"] is True
+    offered, left_out = search_grades()
+    assert bare.limits["grades_offered"] == list(offered) == [g["name"] for g in bare.optimiser["grades"]]
+    assert bare.optimiser["variables"]["grade"].startswith("integer index")
+    # every grade of the table is offered but those another grade matches in B_r and beats in H_cj
+    assert set(offered) | set(left_out) == set(GRADES) and not set(offered) & set(left_out)
+    for name in left_out:
+        g = GRADES[name]
+        assert any(o.br == g.br and o.alpha_br == g.alpha_br and o.mu_rec == g.mu_rec and o.hcj > g.hcj
+                   and o.beta_hcj >= g.beta_hcj for o in GRADES.values())
+    hcj = [GRADES[n].hcj for n in offered]
+    assert hcj == sorted(hcj) and "N52" in offered and "N35EH" in offered
+    assert set(bare.evaluations["grade"]) <= set(offered) and len(set(bare.evaluations["grade"])) >= 2
+    # the chosen design survives, on the full face, independently of the search, at each grade's minimum B_r
+    assert bare.feasible and bare.constraints["demag_margin"]["satisfied"]
+    rep = _confirm(bare)
+    assert rep.worst_margin >= 0.0 and bare.demag["margin"] == pytest.approx(rep.worst_margin, rel=1e-6)
+    sp = bare.car.suspension_spring
+    assert sp.grade == bare.limits["grade"] and sp.remanence == get_grade(sp.grade).br
+    assert bare.verify()["constraints"]["demag_margin"]["satisfied"]
+    assert "irreversible loss expected" not in bare.message
+
+
+def test_no_demag_is_the_search_before_issue_17():
+    old = optimise_design(400.0, "C", demag=False, **TINY)
+    assert "demag_margin" not in old.constraints and old.limits["demag_constraint"] is False
+    assert old.limits["grades_offered"] == ["N52"] and "grade" not in old.optimiser["variables"]
+    assert old.car.suspension_spring.remanence == 1.45  # nominal N52, as before issue 17
     # the margin is reported all the same, and it is negative: the message says so
-    assert bare.demag["margin"] < 0.0 and not bare.demag["constraint"]
-    assert "irreversible loss expected" in bare.message
-    same = optimise_design(400.0, "C", demag=False, **TINY)
-    assert same.params == bare.params and same.mean_load_power_W == bare.mean_load_power_W
-    imposed = optimise_design(400.0, "C", demag=True, allow_infeasible=True, **TINY)
+    assert old.demag["margin"] < 0.0 and not old.demag["constraint"]
+    assert "irreversible loss expected" in old.message
+    same = optimise_design(400.0, "C", demag=False, remanence=1.45, **TINY)
+    assert same.params == old.params and same.mean_load_power_W == old.mean_load_power_W
+    pd.testing.assert_frame_equal(same.evaluations, old.evaluations)
+    # the same magnets with the constraint: nothing the tiny search finds survives at the stops
+    imposed = optimise_design(400.0, "C", remanence=1.45, allow_infeasible=True, **TINY)
+    assert imposed.limits["demag_constraint"] is True
     assert not imposed.feasible and "demagnetisation" in imposed.message
+    with pytest.raises(InputError, match="demag must be True"):
+        optimise_design(400.0, "C", demag=None, **TINY)
+
+
+def test_one_grade_named_is_that_grade_alone():
+    res = optimise_design(400.0, "C", grade="N52", allow_infeasible=True, **TINY)
+    assert res.limits["grades_offered"] == ["N52"] and res.limits["demag_constraint"] is True
+    assert set(res.evaluations["grade"]) == {"N52"}
+    if res.feasible:
+        assert _confirm(res).worst_margin >= 0.0
+    else:
+        assert "demagnetisation" in res.message
 
 
 def test_temperature_input_checked():

@@ -7,7 +7,9 @@ Examples::
         --max-aw 1.4 --out design/
     magspring design --mass 400 --frequency 1.5 --max-radius 0.15 --feasibility      # sizing only
     magspring design --mass 400 --road profile.csv --speeds 50km/h,80km/h --json
-    magspring design --mass 400 --grade N42SH,N38UH,N35EH --max-temperature 100C   # grade searched, no demagnetisation
+    magspring design --mass 400 --max-temperature 100C     # grade searched among the table's, none demagnetises
+    magspring design --mass 400 --grade N42SH,N38UH,N35EH --max-temperature 100C   # among these grades
+    magspring design --mass 400 --no-demag             # the search before issue 17: nominal N52, margin only printed
     magspring design --mass 400 --coil winding        # the coil is a declared winding: build and length searched
 
 Speeds carry their unit (a bare number is m/s, as everywhere in the CLI; a bare speed above 70 m/s is refused):
@@ -19,6 +21,12 @@ same). The best design, its metrics and margins print as tables (or one JSON obj
 writes ``design.json``, ``design.nc``, ``pareto.csv``, ``evaluations.csv``, ``per_speed.csv``, ``baselines.csv`` and
 ``tradeoff.png`` atomically. A request nothing can meet exits with code 3 and one line naming the binding
 constraint (the files are still written).
+
+The demagnetisation constraint is on by default: every magnet must survive (margin ``1 - H_rev / H_cj >= 0``) at
+``--max-temperature``, at the hot static gap and where the bump stops engage. Without ``--grade`` the grade is
+searched among the grade table's grades that can matter (:func:`magspring.studies.design.search_grades`); the
+grades searched and the constraint print before the search and in the result. ``--no-demag`` gives the search
+without it (nominal N52 without ``--grade``), whose margin is still printed.
 """
 
 from __future__ import annotations
@@ -142,7 +150,8 @@ def design_cmd(
     weights: Annotated[Optional[str], typer.Option(help="time share of each --speeds group, e.g. 0.7,0.3 (default equal per speed)")] = None,  # noqa: UP045, E501
     max_aw: Annotated[Optional[str], typer.Option(help="comfort limit on ISO 2631-1 a_w, e.g. 0.315 (default 1.6 m/s^2)")] = None,  # noqa: UP045, E501
     aw_measure: Annotated[str, typer.Option(help="a_w over the speeds: exposure (time-weighted r.m.s.) or worst")] = "exposure",  # noqa: E501
-    grade: Annotated[Optional[str], typer.Option(help="NdFeB grade(s), e.g. N52 or N42SH,N38UH,N35EH (searched): the grades' minimum B_r and H_cj, demagnetisation imposed; default N52 at its nominal 1.45 T without the demagnetisation constraint (the margin is still printed)")] = None,  # noqa: UP045, E501
+    grade: Annotated[Optional[str], typer.Option(help="NdFeB grade(s), e.g. N52 (that grade alone) or N42SH,N38UH,N35EH (searched), each at its datasheet minimum B_r and H_cj; default: searched among the grade table's grades that can matter (N52, N45SH, N42SH, N38UH, N35EH; N42 and N35 have the B_r of N42SH and N35EH and less H_cj), or with --no-demag N52 at its nominal 1.45 T")] = None,  # noqa: UP045, E501
+    demag: Annotated[bool, typer.Option("--demag/--no-demag", help="keep only designs whose magnets survive at --max-temperature (demagnetisation margin >= 0 at the hot static gap and the bump stops; default on); --no-demag: the unconstrained search, the margin only printed")] = True,  # noqa: E501
     temperature: Annotated[Optional[str], typer.Option(help="operating magnet temperature where the ride height is set, e.g. 20C (default 20C)")] = None,  # noqa: UP045, E501
     max_temperature: Annotated[Optional[str], typer.Option(help="highest magnet temperature the design must survive (load margin, demagnetisation), e.g. 100C (default: --temperature)")] = None,  # noqa: UP045, E501
     coil: Annotated[str, typer.Option(help="coil technology: constant (K_t searched, R_coil = K_t^2/2812.5) or winding (a two-section winding around the moving magnet; its radial build and length searched, K_t(y0) from the field, copper counted in --max-magnet-mass, current density and coil temperature checked)")] = "constant",  # noqa: E501
@@ -198,6 +207,8 @@ def design_cmd(
         raise InputError(f"--max-aw must be > 0 [m/s^2], got {max_aw!r}; e.g. 0.315 or 1.6")
     grades = None if grade is None else [g.strip() for g in grade.split(",") if g.strip()]
     t_op, t_max = q(temperature, "temperature"), q(max_temperature, "temperature")
+    if not json_out and not feasibility_only:
+        console.print(_search_text(grades, demag, t_op, t_max))
     if feasibility_only:
         if grades is not None and len(grades) > 1:
             raise InputError(f"--feasibility sizes one grade at a time, got --grade {grade!r}; give one grade")
@@ -226,7 +237,7 @@ def design_cmd(
         aw_measure=aw_measure, max_tyre_ratio=max_tyre_ratio, travel_margin=q(travel_margin, "length"),
         load_margin=load_margin, max_magnet_mass=mmax, frequency=band, bounds=bounds,
         base=_base_car(unsprung_mass, tyre_stiffness), duration=q(duration, "time"), seed=seed, popsize=popsize,
-        maxiter=maxiter, allow_infeasible=True, coil=coil,
+        maxiter=maxiter, allow_infeasible=True, coil=coil, demag=demag,
     )
     written = write_design(res, out) if out is not None else {}
     rep = res.to_dict()
@@ -239,6 +250,25 @@ def design_cmd(
     if json_out:
         return
     _print_design(res, written, rep["wall_time_s"])
+
+
+def _search_text(grades: list[str] | None, demag: bool, t_op: float | None, t_max: float | None) -> str:
+    """``"grades searched: N52, ...; demagnetisation constraint on at 20 C ..."`` printed before the search."""
+    from magspring.studies.design import search_grades
+
+    t0 = 20.0 if t_op is None else t_op
+    t1 = t0 if t_max is None else t_max
+    if grades is None and demag:
+        names, left_out = search_grades(t0, t1)
+        which = (f"grades searched: {', '.join(names)} (the grade table's, less {', '.join(sorted(left_out))}: each "
+                 "has another grade's B_r and less H_cj)" if left_out else f"grades searched: {', '.join(names)}")
+    elif grades is None:
+        which = "grade: N52 at its nominal B_r = 1.45 T (the search without the demagnetisation constraint)"
+    else:
+        which = ("grade: " if len(grades) == 1 else "grades searched: ") + ", ".join(grades)
+    return which + "; demagnetisation constraint " + (
+        f"on (margin >= 0 at {t1:g} C, at the hot static gap and the bump stops)" if demag
+        else "off (--no-demag: the margin is printed, not imposed)")
 
 
 def _write_feasibility(rep, d) -> None:
@@ -308,11 +338,11 @@ def _print_design(res, written: dict[str, str], wall: float) -> None:
     p, s = res.params, res.statics
     rows = [
         ("corner mass, magnets", f"{res.limits['mass_kg']:g} kg, {res.limits['grade'] or '-'} "
-                                 f"(B_r = {res.limits['remanence_T']:.4g} T at {res.limits['temperature_C']:g} C"
-                                 + (f"; offered {', '.join(res.limits['grades_offered'])}"
-                                    if len(res.limits["grades_offered"]) > 1 else "") + ")"),
+                                 f"(B_r = {res.limits['remanence_T']:.4g} T at {res.limits['temperature_C']:g} C)"),
         ("temperature: ride height set, max", f"{res.limits['temperature_C']:g} C, "
                                               f"{res.limits['max_temperature_C']:g} C"),
+        ("grades searched", ", ".join(res.limits["grades_offered"]) + f" ({res.limits['grades_source']})"),
+        ("demagnetisation constraint", "on" if res.limits["demag_constraint"] else "off (--no-demag)"),
         ("road", f"{res.road['road']} ({_road_iri(res.road['road'])}Gd(n0) = {res.road['gd0_m3']:.4g} m^3, "
                  f"{res.road['gd0_source']}), "
                  f"seed {res.road['seed']}, {res.road['duration_s']:g} s per speed"),

@@ -11,8 +11,10 @@ tools answer it, each a plain function:
   the budget").
 * :func:`optimise_design` - maximises the speed-weighted mean harvested (load) power on one seeded road record
   under ride comfort (ISO 2631-1 a_w), travel (no bump-stop contact, with margin), road holding (dynamic tyre load
-  RMS over static) and the magnet budget. Variables: R, h, L, the coil constant K_t, the load resistance R_L and
-  the mechanical damping c_m. The optimiser is :func:`scipy.optimize.differential_evolution` (seeded, constraints
+  RMS over static), the magnet budget and, by default, demagnetisation (every magnet survives at the maximum
+  temperature; the grade is a variable chosen among the grade table's grades that can matter,
+  :func:`search_grades`). Variables: R, h, L, the coil constant K_t, the load resistance R_L, the mechanical
+  damping c_m and the grade. The optimiser is :func:`scipy.optimize.differential_evolution` (seeded, constraints
   by :class:`scipy.optimize.NonlinearConstraint`, whole generations through :func:`magspring.solve.batch.run_batch`).
 * the trade-off (:attr:`DesignResult.pareto`, :func:`pareto_front`) - the power vs a_w front of every design
   evaluated, with conventional baselines and the physical road bound of Zuo & Zhang (2013)
@@ -20,9 +22,9 @@ tools answer it, each a plain function:
   one plot.
 
 One module per job: :mod:`~magspring.studies.design.feasibility`, :mod:`~magspring.studies.design.search` (with the
-evaluator of :mod:`~magspring.studies.design.evaluate`) and :mod:`~magspring.studies.design.results`; this package
-re-exports their public names. ``plot_tradeoff`` moved to :mod:`magspring.report.design_plots` (the old path still
-works, with a ``DeprecationWarning``).
+evaluator of :mod:`~magspring.studies.design.evaluate` and the grades of :mod:`~magspring.studies.design.grades`) and
+:mod:`~magspring.studies.design.results`; this package re-exports their public names. ``plot_tradeoff`` moved to
+:mod:`magspring.report.design_plots` (the old path still works, with a ``DeprecationWarning``).
 
 Modelling choices (also in every result's metadata)
 ----------------------------------------------------
@@ -44,6 +46,7 @@ from __future__ import annotations
 from magspring._moved import moved_names
 from magspring.physics.statics import spring_statics
 from magspring.studies.design.feasibility import FeasibilityReport, feasibility
+from magspring.studies.design.grades import search_grades
 from magspring.studies.design.results import CONSTRAINTS, DesignResult, pareto_front
 from magspring.studies.design.search import REFERENCE_MOTOR_CONSTANT as REFERENCE_MOTOR_CONSTANT
 from magspring.studies.design.search import DesignBounds, optimise_design
@@ -56,6 +59,7 @@ __all__ = [
     "feasibility",
     "optimise_design",
     "pareto_front",
+    "search_grades",
     "spring_statics",
 ]
 

@@ -1,13 +1,14 @@
 """Search for the design that harvests most on a road over a speed range: bounds, differential evolution.
 
-:func:`optimise_design` maximises the speed-weighted mean harvested (load) power on one seeded road record under
-ride comfort (ISO 2631-1 a_w), travel (no bump-stop contact, with margin), road holding (dynamic tyre load RMS over
-static), the magnet budget and demagnetisation (every magnet's reverse field below its grade's H_cj at the maximum
-temperature). Variables: R, h, L, the coil constant K_t, the load resistance R_L and the mechanical damping c_m
-(:class:`DesignBounds`), and the magnet grade when several are offered; with ``coil="winding"`` the coil is a
-declared winding whose radial build and length are searched instead of K_t (:mod:`magspring.studies.design.coil`).
-The optimiser is :func:`scipy.optimize.differential_evolution` (seeded, constraints by
-:class:`scipy.optimize.NonlinearConstraint`, whole generations through the evaluator of
+:func:`optimise_design` maximises the speed-weighted mean harvested (load) power on one seeded road record under ride
+comfort (ISO 2631-1 a_w), travel (no bump-stop contact, with margin), road holding (dynamic tyre load RMS over static),
+the magnet budget and demagnetisation (every magnet's reverse field below its grade's H_cj at the maximum temperature).
+Variables: R, h, L, the coil constant K_t, the load resistance R_L and the mechanical damping c_m
+(:class:`DesignBounds`), and the magnet grade when several are offered (by default every grade of
+:data:`magspring.physics.materials.GRADES` that can matter: :func:`magspring.studies.design.grades.search_grades`); with
+``coil="winding"`` the coil is a declared winding whose radial build and length are searched instead of K_t
+(:mod:`magspring.studies.design.coil`). The optimiser is :func:`scipy.optimize.differential_evolution` (seeded,
+constraints by :class:`scipy.optimize.NonlinearConstraint`, whole generations through the evaluator of
 :mod:`magspring.studies.design.evaluate`).
 """
 
@@ -29,8 +30,9 @@ from magspring.errors import InputError, PhysicsError, PhysicsWarning
 from magspring.physics.demag import MAGNET_NAMES, demagnetisation
 from magspring.physics.materials import get_grade, temperature_factor
 from magspring.studies.design.coil import DEFAULT_COIL_CLEARANCE, WindingTechnology, check_coil, winding_text
-from magspring.studies.design.evaluate import _PPW, _Evaluator, _excitations, _GradeChoice, _num, _road_profile
-from magspring.studies.design.feasibility import _band, _resolve_remanence, feasibility
+from magspring.studies.design.evaluate import _PPW, _Evaluator, _excitations, _num, _road_profile
+from magspring.studies.design.feasibility import _band, feasibility
+from magspring.studies.design.grades import _grade_choices
 from magspring.studies.design.results import (
     CONSTRAINTS,
     DesignResult,
@@ -121,7 +123,7 @@ def optimise_design(
     remanence: float | None = None,
     temperature: float | None = None,
     max_temperature: float | None = None,
-    demag: bool | None = None,
+    demag: bool = True,
     max_aw: float = 1.6,
     aw_measure: str = "exposure",
     max_tyre_ratio: float = 1.0 / 3.0,
@@ -180,10 +182,13 @@ def optimise_design(
     re-run hot: the travel on the road with the body sunk to the hot static gap (it is reported,
     ``statics['static_gap_hot_m']``).
 
-    Grades: one grade is searched as today (six variables). Several grades add the grade as a seventh, integer
-    variable (scipy's ``integrality``) whose values index the grades sorted by rising H_cj (so that neighbouring
-    values are similar materials: B_r falls roughly as H_cj rises); one search shares its generations, its batch
-    runs and its budget among the grades, where one search per grade would cost the budget times the number of
+    Grades: by default (no ``grade``, no ``remanence``) the search chooses among the grade table's grades at their
+    datasheet minimum B_r, less those another grade matches in B_r and beats in H_cj
+    (:func:`~magspring.studies.design.grades.search_grades`: N52, N45SH, N42SH, N38UH, N35EH; N42 and N35 left out,
+    ``limits['grades_left_out']`` says why). One grade is searched with six variables. Several grades add the grade as a
+    seventh, integer variable (scipy's ``integrality``) whose values index the grades sorted by rising H_cj (so that
+    neighbouring values are similar materials: B_r falls roughly as H_cj rises); one search shares its generations, its
+    batch runs and its budget among the grades, where one search per grade would cost the budget times the number of
     grades and let no grade borrow another's progress in R, h, L and the coil.
 
     Candidates that fail the static constraints are not simulated. Infeasible candidates are ranked by their total
@@ -201,8 +206,10 @@ def optimise_design(
         Share of driving time at each speed [-] (normalised; default equal).
     grade : str or sequence of str, optional
         Magnet grade(s) [-] (:data:`magspring.physics.materials.GRADES`): each grade's datasheet *minimum* B_r and
-        H_cj, with its temperature coefficients. Default None: N52 at the nominal B_r = 1.45 T of
-        :func:`magspring.constants.remanence_of` (today's search; its H_cj and coefficients are N52's minimum).
+        H_cj, with its temperature coefficients; one name means that grade alone. Default None: with ``demag`` the
+        grade table's grades that can matter (see Grades above; ``limits['grades_offered']``); with
+        ``demag=False`` N52 at the nominal B_r = 1.45 T of :func:`magspring.constants.remanence_of` (the search
+        before issue 17).
     remanence : float, optional
         Remanence B_r at 20 C [T] (instead of ``grade``; coefficients and H_cj of ``grade`` or N52).
     temperature : float, optional
@@ -211,11 +218,12 @@ def optimise_design(
         Highest magnet temperature [C] the design must survive (load margin and demagnetisation; default
         ``temperature``); must be >= ``temperature``.
     demag : bool, optional
-        Impose the demagnetisation constraint [-]. Default None: imposed when ``grade``, ``remanence``,
-        ``temperature`` or ``max_temperature`` is given; not imposed for the bare call, which is then today's
-        search to the last digit (and whose designs, nominal N52 magnets on the medium car, demagnetise at the
-        bump stops already at 20 C: the chosen design's full-face margin is still reported, in the message, which
-        then says that irreversible loss is expected, and in :attr:`DesignResult.demag`).
+        Impose the demagnetisation constraint [-] (default True: only geometries and grades that survive at
+        ``max_temperature`` are kept; with one grade that cannot, the result is infeasible and the message names
+        demagnetisation). False: the unconstrained search; with no ``grade`` it is the search before issue 17 to
+        the last digit (nominal N52, 1.45 T), whose designs on the medium car demagnetise at the bump stops
+        already at 20 C: the chosen design's full-face margin is still reported, in the message, which then says
+        that irreversible loss is expected, and in :attr:`DesignResult.demag`.
     max_aw : float, optional
         Comfort limit on a_w [m/s^2]. Default 1.6, the upper end of ISO 2631-1 Annex C's "uncomfortable" band:
         on an ISO class C road at 30-130 km/h no magnetic spring within the default bounds gets below ~1.25
@@ -300,13 +308,16 @@ def optimise_design(
     t0 = time.perf_counter()
     m = check_positive("mass", mass, "[kg]")
     coil_name = check_coil(coil)
-    if demag is None:
-        demag = any(v is not None for v in (grade, remanence, temperature, max_temperature))
+    if not isinstance(demag, (bool, np.bool_)):
+        raise InputError(f"demag must be True (impose the demagnetisation constraint, the default) or False, got "
+                         f"{demag!r}")
+    demag = bool(demag)
     t_op = 20.0 if temperature is None else check_real("temperature", temperature, "[C]")
     t_max = t_op if max_temperature is None else check_real("max_temperature", max_temperature, "[C]")
     if t_max < t_op:
         raise InputError(f"max_temperature ({t_max:g} C) must be >= the operating temperature ({t_op:g} C)")
-    grades = _grade_choices(grade, remanence)
+    grades, grades_source, grades_left_out = _grade_choices(grade, remanence, demag=demag, temperature=t_op,
+                                                            max_temperature=t_max)
     for gr in grades:
         for t in (t_op, t_max):
             temperature_factor(get_grade(gr.name).beta_hcj, t)  # a temperature the datasheets cover
@@ -464,6 +475,7 @@ def optimise_design(
                "mass_kg": m, "remanence_T": (ev.grades[best.key[6]].remanence(t_op) if best is not None
                                              else grades[0].remanence(t_op)),
                "grade": best.grade if best is not None else gname, "grades_offered": [g_.name for g_ in grades],
+               "grades_source": grades_source, "grades_left_out": grades_left_out,
                "temperature_C": t_op, "max_temperature_C": t_max, "demag_constraint": bool(demag)}
     evals_df = pd.DataFrame([e.row() for e in evals])
     if not evals_df.empty:
@@ -531,7 +543,7 @@ def optimise_design(
                f"{demag_info['margin']:.3f} at {t_max:g} C ({demag_info['where']})"
                + ("" if demag or demag_info["margin"] >= 0.0 else
                   "; the demagnetisation constraint was not imposed and the margin is negative: irreversible loss "
-                  "expected (give grade= and max_temperature=, or demag=True, to impose it)"))
+                  "expected (demag=True, the default, imposes it)"))
     else:
         msg = msg_fail
     result = DesignResult(bool(feasible), msg, params, statics, per, best.power, best.electrical, wb, best.aw, cons,
@@ -540,25 +552,6 @@ def optimise_design(
     if not feasible and not allow_infeasible:
         raise PhysicsError(msg_fail)
     return result
-
-
-def _grade_choices(grade, remanence) -> list[_GradeChoice]:
-    """The grades of a search: the legacy nominal N52, a given remanence, or each named grade's minimum B_r."""
-    if remanence is not None or grade is None or isinstance(grade, str):
-        if remanence is None and grade is not None:
-            g = get_grade(grade)
-            return [_GradeChoice(g.name, g.br, "minimum")]
-        br, gname = _resolve_remanence(grade, remanence)
-        name = get_grade(gname or "N52").name
-        return [_GradeChoice(name, br, "given" if remanence is not None else "nominal")]
-    try:
-        names = [str(v) for v in grade]
-    except TypeError:
-        raise InputError(f"grade must be a grade name or a sequence of names, got {grade!r}") from None
-    if not names:
-        raise InputError("grade must name at least one grade (e.g. 'N52' or ['N42SH', 'N38UH'])")
-    gs = {get_grade(n).name: get_grade(n) for n in names}
-    return [_GradeChoice(g.name, g.br, "minimum") for g in sorted(gs.values(), key=lambda g: (g.hcj, -g.br))]
 
 
 _FULL_CHECKS = 20
