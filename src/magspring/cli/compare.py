@@ -93,6 +93,8 @@ def compare_cmd(
             ("ISO comfort", "iso_comfort_band", "{}"), ("max travel [m]", "max_travel_m", "{:.3g}"),
             ("tyre load rms/static", "tyre_load_ratio_rms", "{:.3f}"),
             ("lift-offs", "tyre_liftoff_events", "{}"), ("end-stop hits", "bump_stop_events", "{}"),
+            ("demag. margin", "demag_margin_min", "{:+.2f}"), ("friction [W]", "mean_friction_power_W", "{:.3g}"),
+            ("coil rise [K]", "coil_temperature_rise_K", "{:.3g}"),
             ("ledger residual", "ledger_residual_rel", "{:.1e}")]
     t.add_column("suspension")
     for label, _, _ in cols:
@@ -114,3 +116,8 @@ def compare_cmd(
     console.print(t)
     for note in df.attrs.get("bound_notes", []):
         console.print(f"note: {note}")
+    worst = df["demag_margin_min"].dropna() if "demag_margin_min" in df else []
+    if len(worst) and float(min(worst)) < 0:
+        console.print(f"note: demagnetisation margin {float(min(worst)):+.3f} < 0: the magnets' reverse field exceeds "
+                      f"H_cj at the nearest approach reached (irreversible loss expected; magspring spring --grade "
+                      f"shows which grades survive)")

@@ -22,6 +22,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
+from magspring.report.device_plots import plot_device
 from magspring.report.drawing import (
     _grid_figure,
     _label,
@@ -533,6 +534,7 @@ FIGURES: dict[str, Callable[[Any], list[Figure]]] = {
     "fig10": plot_fig10,
     "table3": plot_table3,
     "sensitivity": plot_sensitivity,
+    "device": plot_device,
     "fig13": plot_fig13,
     "forensics": plot_forensics,
 }

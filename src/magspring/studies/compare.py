@@ -296,6 +296,12 @@ def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str | No
             "bump_stop_first_s": s.get("bump_stop_first_s"),
             "contact_time_s": s.get("contact_time_s"),
             "ledger_residual_rel": s.get("ledger_residual_rel"),
+            # the device as built (issue 17; None where a system has no magnets, coil or device tables)
+            "demag_margin_min": s.get("demag_margin_min"),
+            "mean_friction_power_W": s.get("mean_friction_power_W"),
+            "mean_eddy_power_W": s.get("mean_eddy_power_W"),
+            "coil_current_density_A_per_mm2": s.get("coil_current_density_A_per_mm2"),
+            "coil_temperature_rise_K": s.get("coil_temperature_rise_K"),
             **ses,
             "harvested_share_of_bound_se": ses["mean_load_power_W_se"] / bound,
             "bound_verdict": bound_verdict(s.get("mean_total_dissipation_W"), s.get("mean_total_dissipation_W_se"),
