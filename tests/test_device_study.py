@@ -133,3 +133,18 @@ def test_the_section_renders_escaped(ds):
     assert "K_t at the static gap" in render_markdown(doc)
     # without the dataset's axes the section says so instead of failing
     assert "not computed" in device_blocks(ds.drop_dims("point"))[0].text
+
+
+def test_a_conductive_former_beside_the_coil_damping(ds, spring):
+    """The eddy damping of a continuous 2 mm 6061 former equals the tube model's, and is of the order of the coil's
+    c_e (why the former must be slit or non-conductive)."""
+    from magspring.physics.eddy import ConductiveTube
+    from magspring.presets import get_preset
+
+    y0 = spring.equilibrium(400.0)
+    tube = ConductiveTube(inner_radius=spring.radius + 1e-3, thickness=2e-3, bottom=-spring.thickness,
+                          top=spring.travel + 2 * spring.thickness)
+    assert float(ds["c_eddy_tube"]) == pytest.approx(float(np.ravel(tube.damping(spring, y0))[0]), rel=1e-12)
+    coil = get_preset("medium-car").coil
+    assert float(ds["c_e_static"]) == pytest.approx(coil.k_t ** 2 / (coil.r_coil + coil.r_load), rel=1e-9)
+    assert 0.5 < float(ds["c_eddy_tube"]) / float(ds["c_e_static"]) < 2.0

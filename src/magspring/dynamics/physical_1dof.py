@@ -241,5 +241,6 @@ class PhysicalModel:
             "c_mech_N_s_per_m": self.c_mech,
             "c_elec_N_s_per_m": self.electrical_damping,
             "coil": None if self.coil is None else vars(self.coil).copy(),
+            "device": None if self.device is None else self.device.describe(),
             "bump_stop": None if self.bump_stop is None else vars(self.bump_stop).copy(),
         }

@@ -365,7 +365,10 @@ class DeviceTables:
 
         return {"nodes": int(self.gap.size), "gap_step_m": self.step, "k_t_range_N_per_A": rng(self.k_t),
                 "c_eddy_range_N_s_per_m": rng(self.c_eddy), "friction_range_N": rng(self.friction),
-                "stiction_ratio": self.stiction_ratio, "v_reg_m_s": self.v_reg, "v_stribeck_m_s": self.v_stribeck}
+                "stiction_ratio": self.stiction_ratio, "v_reg_m_s": self.v_reg, "v_stribeck_m_s": self.v_stribeck,
+                "computed_from": [name for name in ("winding", "tube", "guide") if getattr(self, name) is not None],
+                "magnets": (None if self.spring is None else
+                            f"{self.spring.grade} at {float(self.spring.temperature):g} C")}
 
 
 _FRICTION_NODES = 33  # the guide's side load is smooth in y: tabulated on 33 nodes, interpolated (PCHIP) [-]

@@ -192,7 +192,9 @@ def _rows_device(ds) -> tuple[tuple[str, str], ...]:
              ("Winding: turns, R [ohm], L [mH], copper [kg]",
               f"{_int(ds, 'coil_turns')}, {_f(ds, 'coil_resistance', sig=4)}, "
               f"{_f(ds, 'coil_inductance', 1e3)}, {_f(ds, 'coil_copper_mass')}"),
-             ("K_t at the static gap [N/A]", _f(ds, "k_t_static", sig=4))]
+             ("K_t at the static gap [N/A]", _f(ds, "k_t_static", sig=4)),
+             ("Electrical damping c_e at the static gap / eddy damping of a continuous 2 mm aluminium former [N s/m]",
+              f"{_f(ds, 'c_e_static', sig=4)} / {_f(ds, 'c_eddy_tube', sig=4)}")]
     if "k_t" in ds and ds["k_t"].size:
         kt, gap = np.asarray(ds["k_t"].values, float), np.asarray(ds["kt_gap"].values, float)
         span = 1e3 * float(np.max(np.abs(gap - float(ds["static_gap"].values))))

@@ -34,6 +34,7 @@ import xarray as xr
 
 from magspring.errors import InputError
 from magspring.physics.demag import MAGNET_NAMES, PACEMAKER_LIMIT, demagnetisation, ride_height, stray_field
+from magspring.physics.eddy import ConductiveTube
 from magspring.physics.guide import DEFAULT_GUIDE, lateral_stiffness, tilt_stiffness
 from magspring.physics.materials import get_grade
 from magspring.studies.paper_common import _attrs, _var
@@ -169,6 +170,12 @@ def device_study(*, mass: float = 400.0, survivor: str = "N38UH", temperatures=(
     y0_s = springs[1].equilibrium(float(mass))
     w_s = replace(w, centre=y0_s + 0.5 * float(springs[1].thickness))
     kt_s = float(np.ravel(w_s.coupling(springs[1], y0_s))[0])
+    # a conductive former beside the coil's electrical damping: a continuous 2 mm 6061-T6 tube 1 mm outside the
+    # moving magnet over the whole stack (what a slit or non-conductive former avoids)
+    tube = ConductiveTube(inner_radius=float(base.radius) + 1e-3, thickness=2e-3,
+                          bottom=-float(base.thickness), top=float(base.travel) + 2.0 * float(base.thickness))
+    c_eddy0 = float(np.ravel(tube.damping(base, y0))[0])
+    c_e0 = kt0 ** 2 / (float(car.coil.r_coil) + float(car.coil.r_load))
 
     v = float(speed) / 3.6
     prof = iso8608_profile(road_class, length=v * float(duration) + 20.0, dx=0.05, seed=int(seed))
@@ -195,6 +202,8 @@ def device_study(*, mass: float = 400.0, survivor: str = "N38UH", temperatures=(
                                "worst reverse field over H_cj(T)"),
         "remanence": _var([s.remanence for s in springs], ("grade",), "T", "B_r at 20 C used by the force laws"),
         "static_gap": _var(y0, (), "m", f"static gap of paper-n52 (N52, 20 C) at {mass:g} kg"),
+        "c_eddy_tube": _var(c_eddy0, (), "N s/m", "eddy damping of a continuous 2 mm 6061-T6 former at the static gap"),
+        "c_e_static": _var(c_e0, (), "N s/m", "the coil's electrical damping K_t(y0)^2 / (R_c + R_L)"),
         "survivor_static_gap": _var(y0_s, (), "m", f"static gap with {survivor} magnets (20 C)"),
         "lateral_stiffness": _var(k_lat, (), "N/m", "lateral stiffness at the static gap (Earnshaw: < 0)"),
         "tilt_stiffness": _var(k_tilt, (), "N m/rad", "tilt stiffness at the static gap"),
