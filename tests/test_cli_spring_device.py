@@ -16,7 +16,7 @@ import magspring as ms
 from magspring.cli import main
 from magspring.physics.demag import RIDE_HEIGHT_TEMPERATURES, demagnetisation, stray_field
 from magspring.physics.materials import GRADES, get_grade
-from magspring.presets import MEDIUM_CAR_SOURCE, get_preset, preset_winding
+from magspring.presets import BENCH_WINDING, MEDIUM_CAR_SOURCE, PAPER_N52_WINDING, get_preset, preset_winding
 from magspring.units import parse_quantity, parse_temperature
 
 NEW_KEYS = {
@@ -102,9 +102,12 @@ def test_json_has_the_device_keys_and_matches_the_physics(capsys):
     sf = stray_field(s, y0)
     assert rep["stray_field"]["axial_T"] == sf.axial.tolist() and rep["stray_field"]["radial_T"] == sf.radial.tolist()
     assert rep["stray_field"]["limit_T"] == 0.5e-3 and rep["stray_field"]["exceeds_limit"] == sf.exceeds
-    assert rep["coil"] == {"declared": False, "note": "no coil declared by preset paper-n52"}
+    # issue 17: paper-n52 declares a winding (presets.PAPER_N52_WINDING); magnets without a preset declare none
+    assert rep["coil"]["declared"] is True and rep["coil"]["turns"] == preset_winding("paper-n52").turns
+    plain = run_json(capsys, "spring", "--radius", "0.12", "--thickness", "0.12", "--travel", "0.5", "--mass", "400")
+    assert plain["coil"] == {"declared": False, "note": "no coil declared"}
     code, out, _ = run(capsys, "spring", "--preset", "paper-n52")
-    assert code == 0 and "no coil declared" in out and "0.5 mT implant guidance" in out
+    assert code == 0 and "coil turns" in out and "0.5 mT implant guidance" in out
     assert "lateral stiffness at y0" in out and "tilt stiffness at y0" in out
 
 
@@ -185,7 +188,7 @@ def test_medium_car_coil_comes_from_its_declared_winding(capsys):
     assert w.sections == 2 and w.length == 0.36 and w.centre == pytest.approx(y0 + s.thickness / 2, abs=1e-8)
     assert w.turns == 444
     assert "derived from a declared coil" in MEDIUM_CAR_SOURCE
-    assert preset_winding("paper-n52") is None and preset_winding("bench") is None
+    assert preset_winding("paper-n52") is PAPER_N52_WINDING and preset_winding("bench") is BENCH_WINDING  # issue 17
     with pytest.raises(ms.InputError, match="unknown preset 'nope'"):
         preset_winding("nope")
     rep = run_json(capsys, "spring", "--preset", "medium-car")

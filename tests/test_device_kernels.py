@@ -22,7 +22,7 @@ from magspring.solve.batch import run_batch
 from magspring.solve.compiled import run_dp54
 from magspring.solve.packing import initial_state, pack_excitation, pack_system
 
-PM = ms.PhysicalModel.from_preset("paper-n52")
+PM = ms.PhysicalModel.from_preset("paper-n52", transducer="ratio")  # the plain constant-c_e model (issue 17)
 L = PM.suspension_travel
 Y = np.linspace(0.0, L, 41)
 COIL = ms.Coil(k_t=75.0, r_coil=2.0, r_load=2.0)
@@ -221,7 +221,8 @@ def test_device_tables_must_cover_the_travel_and_need_a_coil_for_kt():
     with pytest.raises(InputError, match="must cover the travel"):
         ms.PhysicalModel.from_preset("paper-n52", device=short)
     with pytest.raises(InputError, match="needs a coil"):
-        ms.PhysicalModel.from_preset("paper-n52", device=DeviceTables(gap=Y, k_t=np.full(Y.size, 50.0)))
+        ms.PhysicalModel.from_preset("paper-n52", transducer="ratio",
+                                     device=DeviceTables(gap=Y, k_t=np.full(Y.size, 50.0)))
     with pytest.raises(InputError, match="DeviceTables"):
         ms.QuarterCar.from_preset("medium-car", device={"gap": Y})
 

@@ -59,7 +59,7 @@ def test_dp54_reproduces_scipy_rk45_step_for_step(system, rtol):
 
 
 def test_rk4_on_sampled_input_matches_reference():
-    sysm = ms.PhysicalModel.from_preset("paper-n52")
+    sysm = ms.PhysicalModel.from_preset("paper-n52", transducer="ratio")  # constant c_e: the integrator's test
     rec = ms.WhiteNoise(psd=0.05, band=50.0, seed=3, sample_rate=200.0).sample(1.0)
     a = ms.simulate(sysm, rec, 1.0, method="rk4", step=rec.dt / 4, output_rate=200.0)
     b = ms.simulate(sysm, rec, 1.0, method="reference", rtol=1e-10, max_step=rec.dt / 4, output_rate=200.0)
@@ -92,7 +92,7 @@ def test_linear_oscillator_matches_closed_form_at_default_tolerance():
 
 
 def test_small_amplitude_magnetic_spring_follows_linear_frequency_response():
-    sysm = ms.PhysicalModel.from_preset("paper-n52")
+    sysm = ms.PhysicalModel.from_preset("paper-n52", transducer="ratio")  # linear limit of a constant c_e (no friction)
     k = float(sysm.spring.stiffness(sysm.equilibrium_gap))
     c = sysm.total_damping
     for f in (0.5, 1.86, 5.0):

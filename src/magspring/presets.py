@@ -21,6 +21,7 @@ from typing import Any
 
 from magspring.constants import GRADES
 from magspring.errors import InputError
+from magspring.physics.guide import DEFAULT_GUIDE, Guide
 from magspring.physics.spring import MagneticSpring
 from magspring.physics.transducer import Coil, DampingSplit, Efficiency
 from magspring.physics.winding import Winding
@@ -30,6 +31,8 @@ __all__ = [
     "Preset",
     "get_preset",
     "get_preset_for",
+    "preset_device",
+    "preset_guide",
     "preset_kind",
     "preset_names",
     "preset_source",
@@ -64,6 +67,15 @@ class Preset:
         Where each value comes from ("paper: ...", "chosen: ...") [-].
     extra : dict
         Further named values used by other systems (tyre, unsprung mass, coil) with SI units in the key names [-].
+    winding : Winding, optional
+        The declared coil around the moving magnet [-] (None: no coil declared; the physical model's c_e then comes
+        from ``damping.zeta_e``). With it :meth:`PhysicalModel.from_preset
+        <magspring.dynamics.physical_1dof.PhysicalModel.from_preset>` derives the coil and the K_t(y) table from
+        the field (:func:`preset_device`); the paper's model keeps the ratios.
+    guide : Guide, optional
+        The moving magnet's guide [-] (None: frictionless); tabulated with the winding.
+    r_load : float, optional
+        Load resistance [ohm] on the winding (None: matched load, ``R_L = R_coil`` at the winding's temperature).
     """
 
     name: str
@@ -74,6 +86,68 @@ class Preset:
     efficiency: Efficiency
     source: str
     extra: dict[str, Any] = field(default_factory=dict)
+    winding: Winding | None = None
+    guide: Guide | None = None
+    r_load: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.winding is not None and not isinstance(self.winding, Winding):
+            raise InputError(f"winding must be a magspring.physics.winding.Winding, got {type(self.winding).__name__}")
+        if self.guide is not None and not isinstance(self.guide, Guide):
+            raise InputError(f"guide must be a magspring.physics.guide.Guide, got {type(self.guide).__name__}")
+        if self.guide is not None and self.winding is None:
+            raise InputError("a preset's guide is tabulated with its winding: declare winding=Winding(...) too, or "
+                             "build DeviceTables.from_parts(spring, guide=...) yourself")
+        if self.r_load is not None and not (isinstance(self.r_load, (int, float)) and self.r_load > 0):
+            raise InputError(f"r_load must be a positive load resistance [ohm] or None (matched), got {self.r_load!r}")
+
+
+PAPER_N52_WINDING = Winding(
+    inner_radius=0.125,
+    outer_radius=0.13125259,
+    length=0.36,
+    centre=0.16562934,
+    sections=2,
+    wire_diameter=1.967978e-3,
+    fill_factor=0.6,
+)
+"""The paper-n52 preset's declared coil [m]: two counter-wound sections of 0.18 m joined at the moving magnet's
+centre at the static gap (y0 + h1/2 = 0.10562934 + 0.06 m), 6.25 mm radial build from r = 0.125 m (magnet radius +
+5 mm for the guide tube), 1.968 mm bare copper at fill 0.6: 444 turns, 2.026 ohm, 15.7 mH, 9.74 kg Cu,
+K_t(y0) 75.29 N/A. Sized (issue 17) so that with a matched load (R_L = R_coil) ``c_e = K_t(y0)^2 / (2 R_coil)``
+equals the 1399.01 N s/m that the preset's zeta_e = 0.15 gives at the tangent stiffness (``2 zeta_e sqrt(k m)``):
+222 turns per section, radial build solved for that c_e, frozen to 8 digits (c_e 1399.0116, -2e-7). The
+medium-car's winding (same magnets, mass and geometry, sized for R_coil = 2 ohm) differs by 0.4 % in build."""
+
+BENCH_WINDING = Winding(
+    inner_radius=0.011,
+    outer_radius=0.013594086,
+    length=0.03,
+    centre=0.024470918,
+    sections=2,
+    wire_diameter=0.2910147e-3,
+    fill_factor=0.6,
+)
+"""The bench preset's declared coil [m]: two counter-wound sections of 15 mm joined at the moving magnet's centre at
+the static gap (y0 + h1/2 = 0.019470918 + 0.005 m), 2.59 mm radial build from r = 11 mm (1 mm for the PTFE sleeve
+and clearance), 0.291 mm bare copper (close to the 0.28/0.30 mm IEC 60317 sizes) at fill 0.6: 702 turns,
+14.06 ohm, 3.51 mH, 32 g Cu, K_t(y0) 8.01 N/A. Sized (issue 17) so that with a matched load c_e = K_t^2 / (2 R_coil)
+equals the 2.284 N s/m that zeta_e = 0.05 gives: 351 turns per section, radial build solved for that c_e (the
+smaller of the two builds that reach it: K_t^2/R_coil peaks at 6.2 N s/m near a 7 mm build for this bore and
+length), frozen to 8 digits (-1e-7)."""
+
+BENCH_GUIDE = Guide(
+    clearance=0.1e-3,
+    span=0.01,
+    mu_kinetic=0.15,
+    mu_static=0.15,
+    source=(
+        "chosen: a PTFE sleeve (bore radius 10.1 mm, 0.9 mm wall) around the 20 mm magnet; radial clearance 0.1 mm "
+        "and bearing span 10 mm (the magnet's own two edges bear on the sleeve); mu 0.15 static = kinetic as "
+        "physics.guide.DEFAULT_GUIDE (dry PTFE, GGB's range 0.02-0.25; PTFE runs without stick-slip)"
+    ),
+)
+"""The bench preset's guide: a PTFE sleeve (values and source in ``BENCH_GUIDE.source``)."""
 
 
 def _paper_n52() -> Preset:
@@ -90,8 +164,16 @@ def _paper_n52() -> Preset:
             "the smallest round sizes found that levitate 400 kg under the exact charge model with a car-like "
             "small-amplitude natural frequency (1.86 Hz, static gap 0.106 m); chosen: zeta_m = zeta_e = 0.15, "
             "zeta_p = 0 (the paper states zeta_m ~ zeta_e >> zeta_p but gives no number; total 0.3 is a typical "
-            "passenger-car damping ratio)."
+            "passenger-car damping ratio). Physical model's transducer derived from a declared coil "
+            "(presets.PAPER_N52_WINDING): two counter-wound sections, 0.36 m long, joined at the moving magnet's "
+            "centre at the static gap, r = 0.125-0.1313 m, 1.968 mm copper at fill 0.6 (444 turns), sized so that "
+            "with a matched load (chosen: R_L = R_coil = 2.026 ohm) c_e = K_t(y0)^2 / (2 R_coil) = 1399 N s/m, "
+            "the value zeta_e gives (K_t(y0) = 75.29 N/A, L_coil = 15.7 mH; K_t(y) tabulated over the travel); "
+            "guide: PTFE-lined bushes (physics.guide.DEFAULT_GUIDE: mu 0.15, 48 um radial clearance, 0.12 m "
+            "span). The paper's model keeps the ratios as printed."
         ),
+        winding=PAPER_N52_WINDING,
+        guide=DEFAULT_GUIDE,
     )
 
 
@@ -106,8 +188,15 @@ def _bench() -> Preset:
         source=(
             "chosen: off-the-shelf 20 mm diameter x 10 mm N52 disc magnets, 50 mm travel, 0.5 kg moving mass "
             "(static gap 19.5 mm, 7.3 Hz), zeta_m 0.02 and zeta_e 0.05 typical of small electromagnetic "
-            "harvesters"
+            "harvesters. Physical model's transducer derived from a declared coil (presets.BENCH_WINDING): two "
+            "counter-wound sections, 30 mm long, joined at the magnet's centre at the static gap, r = 11-13.6 mm, "
+            "0.291 mm copper at fill 0.6 (702 turns), sized so that with a matched load (chosen: R_L = R_coil = "
+            "14.06 ohm) c_e = K_t(y0)^2 / (2 R_coil) = 2.284 N s/m, the value zeta_e gives (K_t(y0) = 8.01 N/A, "
+            "L_coil = 3.5 mH); guide: chosen PTFE sleeve (presets.BENCH_GUIDE: mu 0.15, 0.1 mm radial clearance, "
+            "10 mm span)."
         ),
+        winding=BENCH_WINDING,
+        guide=BENCH_GUIDE,
     )
 
 
@@ -153,7 +242,70 @@ def preset_winding(name: str) -> Winding | None:
     if not isinstance(name, str) or name not in _REGISTRY:
         raise InputError(f"unknown preset {name!r}{_did_you_mean(name, _REGISTRY)}; valid presets: "
                          f"{', '.join(_REGISTRY)}")
-    return _WINDINGS.get(name)
+    if name in _WINDINGS:
+        return _WINDINGS[name]
+    return getattr(get_preset(name), "winding", None)
+
+
+def preset_guide(name: str) -> Guide | None:
+    """The declared guide of preset ``name`` (its friction table is derived from it), or None [-].
+
+    Parameters
+    ----------
+    name : str
+        Preset name (:func:`preset_names`) [-]; an unknown name is refused.
+
+    Returns
+    -------
+    Guide or None
+        The guide (clearance, span [m], friction coefficients [-], source); None when the preset declares none
+        (frictionless).
+    """
+    if not isinstance(name, str) or name not in _REGISTRY:
+        raise InputError(f"unknown preset {name!r}{_did_you_mean(name, _REGISTRY)}; valid presets: "
+                         f"{', '.join(_REGISTRY)}")
+    if name in _WINDINGS:
+        return DEFAULT_GUIDE
+    return getattr(get_preset(name), "guide", None)
+
+
+def preset_device(name: str) -> tuple[Coil, Any] | None:
+    """The coil and device tables of 1-DOF preset ``name`` from its declared winding and guide, or None.
+
+    The coil is ``winding.to_coil(spring, y0, r_load)`` (K_t at the static gap ``y0`` of the preset's mass, the
+    winding's resistance and inductance, the preset's load: matched, ``R_L = R_coil``, unless it states one); the
+    tables are :meth:`DeviceTables.from_parts(spring, winding=..., guide=...)
+    <magspring.physics.device.DeviceTables.from_parts>` (K_t(y) [N/A], friction F_c(y) [N]). Built once per
+    (spring, mass, winding, guide, load) and process, so ``from_preset`` stays fast.
+
+    Parameters
+    ----------
+    name : str
+        Name of a 1-DOF preset (:func:`presets_of_kind`) [-].
+
+    Returns
+    -------
+    tuple of (Coil, DeviceTables) or None
+        None when the preset declares no winding.
+    """
+    pr = get_preset(name)
+    if not isinstance(pr, Preset):
+        raise InputError(f"{name} is a {_kind_of(pr)} preset; preset_device takes a 1-DOF preset "
+                         f"({', '.join(presets_of_kind('1-dof'))})")
+    if pr.winding is None:
+        return None
+    return _device_of(pr.spring, float(pr.mass), pr.winding, pr.guide, pr.r_load)
+
+
+@functools.lru_cache(maxsize=16)
+def _device_of(spring: MagneticSpring, mass: float, winding: Winding, guide: Guide | None,
+               r_load: float | None) -> tuple[Coil, Any]:
+    """(coil at the static gap, device tables) of declared parts (cached: each preset's are built once)."""
+    from magspring.physics.device import DeviceTables
+
+    y0 = spring.equilibrium(mass)
+    coil = winding.to_coil(spring, y0, r_load=winding.resistance if r_load is None else float(r_load))
+    return coil, DeviceTables.from_parts(spring, winding=winding, guide=guide)
 
 
 @functools.cache

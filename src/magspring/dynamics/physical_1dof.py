@@ -187,19 +187,39 @@ class PhysicalModel:
         return cls(spring=spring, mass=mass, c_mech=zeta_m * cc, c_elec=zeta_e * cc, **kw)
 
     @classmethod
-    def from_preset(cls, name: str = "paper-n52", **changes) -> PhysicalModel:
-        """The physical model of a named preset: its spring, mass and damping ratios (zeta_m + zeta_p, zeta_e).
+    def from_preset(cls, name: str = "paper-n52", *, transducer: str | None = None, **changes) -> PhysicalModel:
+        """The physical model of a named preset: its spring, mass, damping ratios and declared coil and guide.
+
+        ``c_mech`` comes from ``zeta_m + zeta_p`` (``c = 2 zeta sqrt(k m)`` at the tangent stiffness). The electrical
+        side depends on ``transducer``:
+
+        - ``"winding"`` (the default when the preset declares a winding, :attr:`magspring.presets.Preset.winding`):
+          the coil derived from the field, ``coil = winding.to_coil(spring, y0, r_load)`` (K_t at the static gap,
+          the winding's resistance and inductance, the preset's load: matched, ``R_L = R_coil``), and the device
+          tables ``DeviceTables.from_parts(spring, winding=..., guide=...)`` (K_t(y) over the travel, the guide's
+          friction); :func:`magspring.presets.preset_device` builds them once per process. The presets' windings
+          are sized so that ``c_e = K_t(y0)^2 / (R_c + R_L)`` equals ``2 zeta_e sqrt(k m)``.
+        - ``"ratio"`` (the default for a preset without a winding): a constant ``c_elec = 2 zeta_e sqrt(k m)``, no
+          coil, no tables: the physical model before issue 17 (``from_preset("paper-n52", transducer="ratio")``).
+
+        Passing ``damping``, ``c_elec`` or ``coil`` selects ``"ratio"`` unless ``transducer`` is given (their values
+        then replace the ratios' damping, as they always did); ``device`` replaces the winding's tables
+        (``device=None``: the winding's constant coil, no K_t(y) table and no friction).
 
         Parameters
         ----------
         name : str, optional
             Name of a 1-DOF preset (:func:`magspring.presets.presets_of_kind`) [-]; default ``"paper-n52"``.
+        transducer : {"winding", "ratio"}, optional
+            Where the electrical damping comes from (above) [-]; default: ``"winding"`` when the preset declares one
+            and none of ``damping``, ``c_elec``, ``coil`` is given, else ``"ratio"``.
         **changes
             ``spring``, ``mass`` [kg], ``efficiency`` and ``damping`` (a :class:`~magspring.DampingSplit` whose
             ratios set ``c_mech`` and ``c_elec``) replace the preset's; ``c_mech`` [N s/m], ``c_elec`` [N s/m] or
             ``coil`` replace the damping the ratios give (``device`` tables are applied with them); the rest are
             passed on to :meth:`from_damping_ratio` (other fields of :class:`PhysicalModel`, each in its own unit)
-            [-].
+            [-]. With ``"winding"`` and another ``spring`` or ``mass`` the coil is taken at the new static gap and the
+            tables are recomputed around the new magnets (the winding must still clear them).
 
         Returns
         -------
@@ -208,23 +228,47 @@ class PhysicalModel:
         Raises
         ------
         InputError
-            If ``name`` is unknown or not a 1-DOF preset (the message says which class takes it), or a keyword of
-            ``changes`` is not a field (the message gives the closest field).
+            If ``name`` is unknown or not a 1-DOF preset (the message says which class takes it), a keyword of
+            ``changes`` is not a field (the message gives the closest field), ``transducer`` is not one of the two,
+            or ``transducer="winding"`` is asked of a preset without a winding, of a non-magnetic spring, or together
+            with ``c_elec`` / ``coil``.
         """
 
         from magspring.physics.transducer import DampingSplit
-        from magspring.presets import get_preset_for
+        from magspring.presets import get_preset_for, preset_device
 
         pr = get_preset_for("PhysicalModel", name)
         check_keywords(f"PhysicalModel.from_preset({name!r})", changes, [*(f.name for f in fields(cls)), "damping"])
+        if transducer not in (None, "winding", "ratio"):
+            raise InputError(f"transducer must be 'winding' (the preset's declared coil and guide) or 'ratio' (a "
+                             f"constant c_elec from zeta_e), got {transducer!r}")
         spring = changes.pop("spring", pr.spring)
         mass = changes.pop("mass", pr.mass)
+        given = {k for k in ("damping", "c_elec", "coil") if k in changes}
         damping = changes.pop("damping", pr.damping)
         if not isinstance(damping, DampingSplit):
             raise InputError(f"damping must be a DampingSplit(zeta_m=..., zeta_e=..., zeta_p=...), got "
                              f"{type(damping).__name__}")
+        if transducer is None:
+            transducer = "winding" if pr.winding is not None and not given else "ratio"
+        elif transducer == "winding":
+            if pr.winding is None:
+                raise InputError(f"preset {name!r} declares no winding; use transducer='ratio' or give coil=Coil(...)")
+            if given & {"c_elec", "coil"}:
+                raise InputError(f"transducer='winding' derives the coil from preset {name!r}'s winding; do not pass "
+                                 f"{' / '.join(sorted(given & {'c_elec', 'coil'}))} with it (or use transducer="
+                                 f"'ratio')")
+            if not isinstance(spring, MagneticSpring):
+                raise InputError(f"transducer='winding' needs a MagneticSpring (the coil is derived from its field), "
+                                 f"got {type(spring).__name__}; use transducer='ratio'")
         # the coil (and the device tables, which may need it) replace the ratios' damping after it is built
         explicit = {k: changes.pop(k) for k in ("c_mech", "c_elec", "coil", "device") if k in changes}
+        if transducer == "winding":
+            coil, device = preset_device(name)
+            if spring != pr.spring or float(mass) != float(pr.mass) or "g" in changes:
+                y0 = spring.equilibrium(mass, g=changes.get("g", G))
+                coil = pr.winding.to_coil(spring, y0, r_load=coil.r_load)
+            explicit = {"device": device, **explicit, "coil": coil, "c_elec": None}
         if "coil" in explicit and "c_elec" not in explicit:
             explicit["c_elec"] = None  # the coil defines the electrical damping
         model = cls.from_damping_ratio(

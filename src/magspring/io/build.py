@@ -234,8 +234,16 @@ def _physical(ctx: Context, preset: str, pr: Any, vals: dict[str, Any], sub: dic
         raise ConfigError("[system] c_elec and [system.coil] both set the electrical damping; give c_elec or a coil "
                           "(the coil defines c_e = K_t^2/(R_c + R_L))")
     zm = damping.zeta_m + damping.zeta_p
+    if "c_mech" not in vals and not explicit_e and "zeta_e" not in damp_over \
+            and getattr(pr, "winding", None) is not None:
+        # exactly PhysicalModel.from_preset: the preset's declared winding and guide (issue 17)
+        kw: dict[str, Any] = {"spring": spring, "mass": mass, "efficiency": eff, "bump_stop": bump, **g_kw}
+        if {"zeta_m", "zeta_p"} & set(damp_over):
+            y0 = _build("[system.spring]", spring.equilibrium, mass, **g_kw)
+            kw["c_mech"] = zm * 2.0 * math.sqrt(float(spring.stiffness(y0)) * mass)
+        return _build("[system]", PhysicalModel.from_preset, preset, **kw)
     if "c_mech" not in vals and not explicit_e:
-        # exactly PhysicalModel.from_preset / from_damping_ratio
+        # exactly PhysicalModel.from_preset(..., transducer="ratio") / from_damping_ratio
         return _build("[system]", PhysicalModel.from_damping_ratio, spring, mass, zeta_m=zm,
                       zeta_e=damping.zeta_e, efficiency=eff, bump_stop=bump, **g_kw)
     c_mech = vals.get("c_mech")
