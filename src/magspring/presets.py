@@ -226,6 +226,13 @@ does not move when the design helper changes; the wire is the helper's continuou
 _WINDINGS: dict[str, Winding] = {"medium-car": MEDIUM_CAR_WINDING}
 
 
+def _check_name(name: Any) -> None:
+    """Refuse an unknown preset name (with the closest valid one) [-]."""
+    if not isinstance(name, str) or name not in _REGISTRY:
+        raise InputError(f"unknown preset {name!r}{_did_you_mean(name, _REGISTRY)}; valid presets: "
+                         f"{', '.join(_REGISTRY)}")
+
+
 def preset_winding(name: str) -> Winding | None:
     """The declared winding of preset ``name`` (its transducer's coil is derived from it), or None [-].
 
@@ -239,9 +246,7 @@ def preset_winding(name: str) -> Winding | None:
     Winding or None
         The winding [m]; None when the preset declares none (its coil, if any, is chosen).
     """
-    if not isinstance(name, str) or name not in _REGISTRY:
-        raise InputError(f"unknown preset {name!r}{_did_you_mean(name, _REGISTRY)}; valid presets: "
-                         f"{', '.join(_REGISTRY)}")
+    _check_name(name)
     if name in _WINDINGS:
         return _WINDINGS[name]
     return getattr(get_preset(name), "winding", None)
@@ -261,9 +266,7 @@ def preset_guide(name: str) -> Guide | None:
         The guide (clearance, span [m], friction coefficients [-], source); None when the preset declares none
         (frictionless).
     """
-    if not isinstance(name, str) or name not in _REGISTRY:
-        raise InputError(f"unknown preset {name!r}{_did_you_mean(name, _REGISTRY)}; valid presets: "
-                         f"{', '.join(_REGISTRY)}")
+    _check_name(name)
     if name in _WINDINGS:
         return DEFAULT_GUIDE
     return getattr(get_preset(name), "guide", None)
@@ -411,9 +414,7 @@ def get_preset(name: str) -> Any:
     Preset
         A fresh preset object.
     """
-    if not isinstance(name, str) or name not in _REGISTRY:
-        raise InputError(f"unknown preset {name!r}{_did_you_mean(name, _REGISTRY)}; valid presets: "
-                         f"{', '.join(_REGISTRY)}")
+    _check_name(name)
     return _REGISTRY[name]()
 
 
