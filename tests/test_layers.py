@@ -50,12 +50,14 @@ ALLOWED: dict[str, frozenset[str]] = {
     "dynamics": _LOW | {"presets"},
     "result": _LOW,
     "solve": _LOW | {"presets", "dynamics", "result"},
+    "spectral": _LOW | {"presets", "dynamics"},
     "io": _LOW | {"presets", "dynamics", "solve", "result"},
     "roads": BASE | {"excitation", "io"},
     "vehicle": _LOW | {"presets", "dynamics"},
-    "studies": _LOW | {"presets", "dynamics", "solve", "result", "io", "roads", "vehicle"},
-    "report": _LOW | {"presets", "dynamics", "solve", "result", "io", "roads", "studies", "vehicle"},
-    "cli": _LOW | {"presets", "dynamics", "solve", "result", "io", "roads", "studies", "report", "vehicle"},
+    "studies": _LOW | {"presets", "dynamics", "solve", "result", "io", "roads", "vehicle", "spectral"},
+    "report": _LOW | {"presets", "dynamics", "solve", "result", "io", "roads", "studies", "vehicle", "spectral"},
+    "cli": _LOW | {"presets", "dynamics", "solve", "result", "io", "roads", "studies", "report", "vehicle",
+                   "spectral"},
 }
 """For each layer (top-level package or module of magspring), the layers it may import: DESIGN.md section 2's
 one-way flow (params + presets, physics, excitation -> dynamics -> solve -> Result -> metrics -> studies -> report,
