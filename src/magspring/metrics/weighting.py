@@ -45,6 +45,7 @@ __all__ = [
     "weighting",
     "weighting_filter",
     "weighting_response",
+    "weighting_sections",
     "wk_weighting",
 ]
 
@@ -320,6 +321,42 @@ def _analog_zpk(p: WeightingParameters, warp_fs: float | None = None) -> tuple[n
         zeros += list(np.roots([1.0, w5 / p.q5, w5**2]))
         poles += list(np.roots([1.0, w6 / p.q6, w6**2]))
     return np.asarray(zeros, dtype=complex), np.asarray(poles, dtype=complex), float(k)
+
+
+def weighting_sections(name: str = "Wk") -> np.ndarray:
+    """The analog weighting ``W(s)`` (ISO 2631-1:1997 Annex A) as a cascade of second-order sections in ``s``
+    [rad/s]: each row ``[b0, b1, b2, a0, a1, a2]`` is ``(b0 s^2 + b1 s + b2) / (a0 s^2 + a1 s + a2)`` and the product
+    of the rows is ``W`` (a well-scaled form for a state-space realisation: no coefficient above the square of the
+    highest corner).
+
+    Parameters
+    ----------
+    name : str, optional
+        Weighting name (:data:`WEIGHTINGS`) [-].
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 6)
+        The sections [SI, s and rad/s].
+    """
+    p = _params(name)
+    z, pl, k = _analog_zpk(p)
+    zs = sorted(z, key=lambda c: (abs(c.imag) == 0.0, abs(c)))  # complex pairs first, then the real ones
+    ps = sorted(pl, key=lambda c: abs(c))
+    poles = [ps[i:i + 2] for i in range(0, len(ps), 2)]
+    rows = []
+    zi = 0
+    for j, pp in enumerate(poles):
+        zz = zs[zi:zi + 2]
+        zi += len(zz)
+        b = np.real(np.poly(zz)) if zz else np.array([1.0])
+        a = np.real(np.poly(pp))
+        b = np.concatenate([np.zeros(3 - b.size), b])
+        a = np.concatenate([np.zeros(3 - a.size), a])
+        rows.append(np.concatenate([b * (k if j == 0 else 1.0), a]))
+    if zi != len(zs):
+        raise RuntimeError(f"weighting {name}: more zeros than poles; please report this")
+    return np.array(rows)
 
 
 def _design_bilinear(p: WeightingParameters, fs: float) -> np.ndarray:

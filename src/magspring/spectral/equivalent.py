@@ -15,10 +15,13 @@ relative velocity ``v ~ N(0, sigma_v^2)`` (independent: ``E[y v] = 0`` in a stat
 * **coil coupling** ``K_t(y)``: ``K_eq = sqrt(E[K_t(y)^2])``, which gives the exact equivalent electrical damping
   ``E[K_t^2] / R`` in the resistive limit (the coil's time constant ``L_c / R`` is shorter than the body and wheel
   periods); the coil's inductance stays a state;
+* the exact magnet force is read from the spring's force table (:attr:`~magspring.physics.spring.MagneticSpring.table`,
+  as the compiled engine reads it);
 * end stops, when the model has them, join ``F_s`` (the stop's spring beyond its clearance); the magnetic force is
   read at the nearest gap inside the travel beyond it.
 
-The expectations are Gauss-Hermite quadratures; the linear model's response (:mod:`magspring.spectral.response`)
+The expectations are Gauss-Legendre quadratures of the Gaussian density over ``mu +- 8 sigma``, on panels split at
+the laws' kinks (end stops, the ends of the travel); the linear model's response (:mod:`magspring.spectral.response`)
 gives the next ``sigma`` and ``sigma_v``, iterated to a fixed point. The method is exact for a linear system and
 underestimates the variance of a hardening (Duffing) spring by up to about 15 % (``tests``: against the exact
 Fokker-Planck stationary density). Its own validity: under the Gaussian assumption it reports the probability of
@@ -39,15 +42,29 @@ from scipy.special import ndtr
 
 from magspring.errors import InputError, PhysicsWarning
 from magspring.spectral.linear import LinearModel, linearise
-from magspring.spectral.response import SpectralResponse, road_response, white_noise_response
+from magspring.spectral.response import SpectralResponse, lyapunov_variances, road_response, white_noise_response
 
 __all__ = ["EXCEEDANCE_LIMIT", "EquivalentResult", "equivalent_linearisation", "equivalent_white_noise"]
 
 EXCEEDANCE_LIMIT: float = 1e-3
 """Gaussian probability of reaching a stop, a magnet or lift-off above which the linearisation warns [-]."""
 
-_NODES, _WEIGHTS = np.polynomial.hermite_e.hermegauss(60)
-_WEIGHTS = _WEIGHTS / math.sqrt(2.0 * math.pi)  # E[f(xi)] for xi ~ N(0, 1)
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
+_SPAN = 8.0  # standard deviations each side (the tails beyond hold 1.2e-15)
+
+
+def _gauss(mu: float, sigma: float, kinks: tuple[float, ...] = ()) -> tuple[np.ndarray, np.ndarray]:
+    """Nodes ``y`` and weights of ``E[f(y)]`` for ``y ~ N(mu, sigma^2)`` [m, -]: 8-point Gauss-Legendre on panels
+    of one standard deviation over ``mu +- 8 sigma``, split at the laws' kinks (end stops, travel ends) so each
+    panel integrates a smooth function."""
+    edges = mu + sigma * np.arange(-_SPAN, _SPAN + 0.5)
+    inside = [k for k in kinks if edges[0] < k < edges[-1]]
+    edges = np.unique(np.concatenate([edges, inside]))
+    a, b = edges[:-1, None], edges[1:, None]
+    y = (0.5 * (a + b) + 0.5 * (b - a) * _GL_X[None]).ravel()
+    z = (y - mu) / sigma
+    w = (0.5 * (b - a) * _GL_W[None]).ravel() * np.exp(-0.5 * z * z) / (sigma * math.sqrt(2.0 * math.pi))
+    return y, w / w.sum()
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)
@@ -144,6 +161,7 @@ class _Laws:
         spring = system.suspension_spring if self.quarter else system.spring
         self.magnetic = isinstance(spring, MagneticSpring)
         self.spring = spring
+        self.table = spring.table if (self.magnetic and spring.model == "exact") else None
         self.travel = float(system.suspension_travel)
         self.y0 = float(system.equilibrium_gap)
         mass = float(system.sprung_mass if self.quarter else system.mass)
@@ -151,12 +169,20 @@ class _Laws:
         self.stop = system.bump_stop
         self.device = system.device
         self.coil = system.coil
+        kinks = [0.0, self.travel] if self.magnetic else []
+        if self.stop is not None:
+            kinks += [float(self.stop.clearance), self.travel - float(self.stop.clearance)]
+        self.kinks = tuple(kinks)
 
     def force(self, y: np.ndarray) -> np.ndarray:
         """Upward spring force at gap ``y`` [N], end stops included."""
         if self.magnetic:
             eps = 1e-9 * self.travel
-            f = np.asarray(self.spring.force(np.clip(y, eps, self.travel - eps)), dtype=float)
+            yc = np.clip(y, eps, self.travel - eps)
+            if self.table is not None:  # the exact force as the compiled engine reads it (table error < 1e-7)
+                f = self.table.force(yc) - self.table.force(self.travel - yc)
+            else:
+                f = np.asarray(self.spring.force(yc), dtype=float)
         else:
             f = self.load + np.asarray(self.spring.force(self.y0 - y), dtype=float)
         if self.stop is not None:
@@ -164,23 +190,40 @@ class _Laws:
             f = f + kb * np.maximum(clr - y, 0.0) - kb * np.maximum(y - (self.travel - clr), 0.0)
         return f
 
-    def table(self, name: str, y: np.ndarray) -> np.ndarray | None:
+    def tabulated(self, name: str, y: np.ndarray) -> np.ndarray | None:
         dev = self.device
         if dev is None or getattr(dev, name) is None:
             return None
         return dev.evaluate(name, y)
 
 
-def _expect(fun, mu: float, sigma: float) -> float:
-    return float(np.dot(_WEIGHTS, fun(mu + sigma * _NODES)))
+def _expect(laws: _Laws, fun, mu: float, sigma: float) -> float:
+    y, w = _gauss(mu, sigma, laws.kinks)
+    return float(np.dot(w, fun(y)))
 
 
 def _mean_gap(laws: _Laws, sigma: float, guess: float) -> float:
-    """The gap ``mu`` with ``E[F_s(mu + sigma xi)] = W`` [m]."""
-    def resid(mu: float) -> float:
-        return _expect(laws.force, mu, sigma) - laws.load
-
+    """The gap ``mu`` with ``E[F_s(mu + sigma xi)] = W`` [m]: Newton steps from ``guess`` on the Gaussian's own
+    slope ``dE[F_s]/dmu = E[F_s (y - mu)] / sigma^2``, bracketed by Brent's method when they fail."""
     L = laws.travel
+    mu = guess
+    for _ in range(12):
+        y, w = _gauss(mu, sigma, laws.kinks)
+        f = laws.force(y)
+        r = float(np.dot(w, f)) - laws.load
+        slope = float(np.dot(w, f * (y - mu))) / sigma**2
+        if not (math.isfinite(r) and math.isfinite(slope) and slope < 0.0):
+            break
+        step = -r / slope
+        mu += step
+        if laws.magnetic and not (0.0 < mu < L):
+            break
+        if abs(step) <= 1e-13 * L:
+            return mu
+
+    def resid(m: float) -> float:
+        return _expect(laws, laws.force, m, sigma) - laws.load
+
     lo, hi = 1e-6 * L, (1 - 1e-6) * L
     if not laws.magnetic:
         lo, hi = laws.y0 - 10 * L, laws.y0 + 10 * L
@@ -192,58 +235,73 @@ def _mean_gap(laws: _Laws, sigma: float, guess: float) -> float:
     return float(optimize.brentq(resid, lo, hi, xtol=1e-14 * L, rtol=1e-14))
 
 
-def _friction_damping(laws: _Laws, mu: float, sigma: float, sigma_v: float) -> float:
-    fc = laws.table("friction", np.clip(mu + sigma * _NODES, laws.device.gap[0], laws.device.gap[-1])) \
-        if laws.device is not None else None
-    if fc is None or sigma_v <= 0.0:
-        return 0.0
+def _friction_damping(laws: _Laws, y: np.ndarray, w: np.ndarray, sigma_v: float) -> float:
+    """Equivalent viscous damping of the guide friction at the gap nodes ``y`` (weights ``w``) [N s/m]."""
     dev = laws.device
-    v = sigma_v * _NODES
+    if dev is None or dev.friction is None or sigma_v <= 0.0:
+        return 0.0
+    fc = float(np.dot(w, dev.evaluate("friction", np.clip(y, dev.gap[0], dev.gap[-1]))))
+    v, wv = _gauss(0.0, sigma_v, (-dev.v_reg, 0.0, dev.v_reg))  # the regularised sign turns within +- v_reg
     strib = 1.0 + (dev.stiction_ratio - 1.0) * np.exp(-((v / dev.v_stribeck) ** 2))
-    ev = float(np.dot(_WEIGHTS, strib * np.tanh(v / dev.v_reg) * v))
-    return float(np.dot(_WEIGHTS, fc)) * ev / sigma_v**2
+    return fc * float(np.dot(wv, strib * np.tanh(v / dev.v_reg) * v)) / sigma_v**2
 
 
-def _solve(system, respond, *, tol: float, max_iter: int) -> EquivalentResult:
+def _solve(system, respond, variances, *, tol: float, max_iter: int) -> EquivalentResult:
+    """The fixed point: ``variances(model)`` gives the outputs' variances during the iteration (closed form where
+    :func:`~magspring.spectral.response.lyapunov_variances` applies), ``respond(model)`` the final response."""
     laws = _Laws(system)
     base = linearise(system)
     k_tan = float(base.meta["stiffness_N_per_m"])
     gap_out = "suspension_travel" if laws.quarter else "gap"
-    resp = respond(base)
-    sigma = math.sqrt(resp.variance[gap_out])
-    sigma_v = math.sqrt(resp.variance["relative_velocity"])
+    var = variances(base)
+    sigma = math.sqrt(var[gap_out])
+    sigma_v = math.sqrt(var["relative_velocity"])
     mu = laws.y0
     converged = False
     it = 0
     k_eq, c_eq, kt_eq, eddy = k_tan, 0.0, None, None
     model = base
+    alpha, last = 1.0, 0.0
+    change = math.inf
     for it in range(1, max_iter + 1):  # noqa: B007 - the count is reported
+        if not (math.isfinite(sigma) and math.isfinite(sigma_v)):
+            raise InputError("the equivalent linear response diverges (infinite gap or velocity variance); give a "
+                             "finite band")
         mu = _mean_gap(laws, sigma, mu)
-        nodes = mu + sigma * _NODES
-        k_eq = -float(np.dot(_WEIGHTS, laws.force(nodes) * _NODES)) / sigma if sigma > 0 else k_tan
+        nodes, wts = _gauss(mu, sigma, laws.kinks)
+        k_eq = -float(np.dot(wts, laws.force(nodes) * (nodes - mu))) / sigma**2
         if not (math.isfinite(k_eq) and k_eq > 0.0):
             raise InputError(f"the equivalent stiffness is {k_eq:.6g} N/m at mean gap {mu:.6g} m and standard "
                              f"deviation {sigma:.4g} m: no stable equivalent linear system (the motion is too large "
                              f"for this spring)")
-        c_eq = _friction_damping(laws, mu, sigma, sigma_v)
+        c_eq = _friction_damping(laws, nodes, wts, sigma_v)
         if laws.device is not None:
             yy = np.clip(nodes, laws.device.gap[0], laws.device.gap[-1])
-            kt = laws.table("k_t", yy)
-            ce = laws.table("c_eddy", yy)
-            kt_eq = math.sqrt(float(np.dot(_WEIGHTS, kt * kt))) if (kt is not None and laws.coil is not None) else None
-            eddy = float(np.dot(_WEIGHTS, ce)) if ce is not None else None
+            kt = laws.tabulated("k_t", yy)
+            ce = laws.tabulated("c_eddy", yy)
+            kt_eq = math.sqrt(float(np.dot(wts, kt * kt))) if (kt is not None and laws.coil is not None) else None
+            eddy = float(np.dot(wts, ce)) if ce is not None else None
         model = linearise(system, stiffness=k_eq, damping=c_eq, gap=mu, coupling=kt_eq, eddy=eddy)
-        resp = respond(model)
-        s_new = math.sqrt(resp.variance[gap_out])
-        sv_new = math.sqrt(resp.variance["relative_velocity"])
+        var = variances(model)
+        s_new = math.sqrt(var[gap_out])
+        sv_new = math.sqrt(var["relative_velocity"])
         if not (math.isfinite(s_new) and math.isfinite(sv_new)):
             raise InputError("the equivalent linear response diverges (infinite gap or velocity variance); give a "
                              "finite band")
         change = max(abs(s_new - sigma) / max(sigma, 1e-300), abs(sv_new - sigma_v) / max(sigma_v, 1e-300))
-        sigma, sigma_v = s_new, sv_new
         if change < tol:
             converged = True
+            sigma, sigma_v = s_new, sv_new
             break
+        # a hardening spring's map has a slope in (-1, 0]: it oscillates and, strongly nonlinear, does not settle;
+        # once it oscillates, half steps in the variances contract by at most 1/2
+        step = s_new - sigma
+        if step * last < 0.0:
+            alpha = 0.5
+        last = step
+        sigma = math.sqrt(sigma * sigma + alpha * (s_new * s_new - sigma * sigma))
+        sigma_v = math.sqrt(sigma_v * sigma_v + alpha * (sv_new * sv_new - sigma_v * sigma_v))
+    resp = respond(model)
     L = laws.travel
     exc: dict[str, float] = {}
     if laws.magnetic or laws.stop is not None:
@@ -273,8 +331,8 @@ def _solve(system, respond, *, tol: float, max_iter: int) -> EquivalentResult:
 
 
 def equivalent_linearisation(system, road: str | None = None, *, speed: float, gd0: float | None = None,
-                             waviness: float = 2.0, band: tuple[float, float] | None = None, tol: float = 1e-9,
-                             max_iter: int = 200) -> EquivalentResult:
+                             waviness: float = 2.0, band: tuple[float, float] | None = None, tol: float = 1e-10,
+                             max_iter: int = 200, resolution: float | None = None) -> EquivalentResult:
     """Equivalent linearisation of a quarter car (or a 1-DOF model on a rigid base) on an ISO 8608 road at constant
     speed (module docstring).
 
@@ -296,6 +354,9 @@ def equivalent_linearisation(system, road: str | None = None, *, speed: float, g
         Relative change of the gap's and velocity's standard deviations that ends the iteration [-].
     max_iter : int, optional
         Iteration limit [-].
+    resolution : float, optional
+        Step in ``ln f`` of the response's frequency grid [-] (:func:`~magspring.spectral.response.frequency_grid`;
+        a coarser one, e.g. 0.02, for screening many designs).
 
     Returns
     -------
@@ -307,12 +368,24 @@ def equivalent_linearisation(system, road: str | None = None, *, speed: float, g
         If the system has no equivalent linearisation here (not a physical model; a motion too large for the spring).
     """
     def respond(model: LinearModel) -> SpectralResponse:
-        return road_response(model, road, speed=speed, gd0=gd0, waviness=waviness, band=band)
+        return road_response(model, road, speed=speed, gd0=gd0, waviness=waviness, band=band,
+                             resolution=resolution)
 
-    return _solve(system, respond, tol=tol, max_iter=int(max_iter))
+    closed = None
+    if band is None and abs(float(waviness) - 2.0) < 1e-12:
+        from magspring.spectral.response import _road_level
+
+        v = float(speed)
+        closed = 4.0 * math.pi**2 * _road_level(road, gd0)[0] * 0.1**2 * v  # white road velocity, one-sided
+
+    def variances(model: LinearModel) -> dict[str, float]:
+        out = lyapunov_variances(model, velocity_psd=closed) if closed is not None else None
+        return out if out is not None else respond(model).variance
+
+    return _solve(system, respond, variances, tol=tol, max_iter=int(max_iter))
 
 
-def equivalent_white_noise(system, *, psd: float, band: tuple[float, float] | None = None, tol: float = 1e-9,
+def equivalent_white_noise(system, *, psd: float, band: tuple[float, float] | None = None, tol: float = 1e-10,
                            max_iter: int = 200) -> EquivalentResult:
     """Equivalent linearisation of a 1-DOF model under a white base acceleration of one-sided PSD ``G_a`` (module
     docstring; the classic case of Roberts & Spanos ch. 5).
@@ -337,4 +410,8 @@ def equivalent_white_noise(system, *, psd: float, band: tuple[float, float] | No
     def respond(model: LinearModel) -> SpectralResponse:
         return white_noise_response(model, psd=psd, band=band)
 
-    return _solve(system, respond, tol=tol, max_iter=int(max_iter))
+    def variances(model: LinearModel) -> dict[str, float]:
+        out = lyapunov_variances(model, acceleration_psd=psd) if band is None else None
+        return out if out is not None else respond(model).variance
+
+    return _solve(system, respond, variances, tol=tol, max_iter=int(max_iter))

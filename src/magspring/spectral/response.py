@@ -12,13 +12,13 @@ Mean powers are sums of weighted variances (:class:`~magspring.spectral.linear.L
 of the acceleration weighted in the frequency domain, ``sqrt(int |W_k(f)|^2 G_a(f) df)`` (ISO 2631-1:1997, 6.4.2
 and Annex A: the weighting's band limits included).
 
-Quadrature: Simpson's rule in ``ln f`` on a geometric grid fine enough for the least-damped mode
-(``d ln f <= zeta_min / 4``). Over an unbounded band the grid spans three decades beyond the slowest and the fastest
-mode and each output's tail beyond it is integrated in closed form from its power law there; a tail that does not
-converge (a rigid base on a w = 2 road puts infinite mean power into a 1-DOF model; a tyre damper on a white road
-velocity dissipates without bound) gives ``inf`` and a note. For w = 2 and a quarter car without tyre damping the
-mean dissipated power equals the road bound ``pi^2 k_t G_d(n0) n0^2 V`` (Zuo & Zhang, 2013) over an unbounded band;
-a finite band loses the share :attr:`SpectralResponse.band_deficit` of it.
+Quadrature: Simpson's rule in ``ln f`` on a geometric grid fine enough for the least-damped mode (``d ln f <=
+min(0.005, zeta_min / 10)``). Over an unbounded band the grid spans three decades beyond the slowest and the
+fastest mode and each output's tail beyond it is integrated in closed form from its power law there; a tail that
+does not converge (a rigid base on a w = 2 road puts infinite mean power into a 1-DOF model; a tyre damper on a
+white road velocity dissipates without bound) gives ``inf`` and a note. For w = 2 and a quarter car without tyre
+damping the mean dissipated power equals the road bound ``pi^2 k_t G_d(n0) n0^2 V`` (Zuo & Zhang, 2013) over an
+unbounded band; a finite band loses the share :attr:`SpectralResponse.band_deficit` of it.
 """
 
 from __future__ import annotations
@@ -33,7 +33,8 @@ from magspring._validate import check_positive
 from magspring.errors import InputError
 from magspring.spectral.linear import LinearModel, linearise
 
-__all__ = ["SpectralResponse", "frequency_grid", "profile_response", "road_response", "white_noise_response"]
+__all__ = ["SpectralResponse", "frequency_grid", "lyapunov_variances", "profile_response", "road_response",
+           "white_noise_response"]
 
 _DECADES = 3.0
 _WEIGHTED = ("body_acceleration", "heave_acceleration")
@@ -129,6 +130,60 @@ class SpectralResponse:
         return df
 
 
+def lyapunov_variances(model: LinearModel, *, velocity_psd: float | None = None,
+                       acceleration_psd: float | None = None) -> dict[str, float] | None:
+    """Output variances under a white input velocity (a w = 2 road) or a white input acceleration, from the
+    Lyapunov equation, exactly (no quadrature) [output unit^2].
+
+    With the input's velocity ``w`` white of one-sided PSD ``G_v`` (two-sided intensity ``q = G_v / 2``), the
+    states about their static response to the input, ``x~ = x + A^-1 B0 u``, obey ``x~' = A x~ + (B1 + A^-1 B0) w``,
+    so ``A P + P A' + q b b' = 0`` and ``var(y) = C P C'`` when ``C A^-1 B0 = D0`` (no static gain from the
+    input's displacement) and nothing feeds the white input straight through (``D1 = 0``). A white acceleration
+    drives ``B2`` alike. (Lin, *Probabilistic Theory of Structural Dynamics*, 1967, ch. 5; Newland ch. 7.)
+
+    Parameters
+    ----------
+    model : LinearModel
+        One input [-].
+    velocity_psd : float, optional
+        One-sided PSD of the white input velocity [(m/s)^2/Hz] (a w = 2 ISO road: ``4 pi^2 G_d(n0) n0^2 V``).
+    acceleration_psd : float, optional
+        One-sided PSD of the white input acceleration [(m/s^2)^2/Hz].
+
+    Returns
+    -------
+    dict of str to float or None
+        The variance of every output; ``inf`` for an output the white input reaches directly or through a
+        static gain; None when the model's form does not allow the closed form (several inputs, a velocity input
+        with an acceleration term, an unstable ``A``).
+    """
+    import scipy.linalg
+
+    if (velocity_psd is None) == (acceleration_psd is None) or len(model.inputs) != 1 or not model.stable():
+        return None
+    A, B, C, D = model.A, model.B, model.C, model.D
+    if velocity_psd is not None:
+        if np.any(B[2] != 0.0) or np.any(D[2] != 0.0):
+            return None
+        G = np.linalg.solve(A, B[0])
+        b = B[1] + G
+        q = 0.5 * float(velocity_psd)
+        gain = C @ G - D[0]  # static gain from the displacement: y = C x~ - (C A^-1 B0 - D0) u + D1 w
+        direct = D[1]
+    else:
+        if np.any(B[0] != 0.0) or np.any(B[1] != 0.0) or np.any(D[0] != 0.0) or np.any(D[1] != 0.0):
+            return None
+        b = B[2]
+        q = 0.5 * float(acceleration_psd)
+        gain = np.zeros((C.shape[0], 1))
+        direct = D[2]
+    P = scipy.linalg.solve_continuous_lyapunov(A, -q * (b @ b.T))
+    var = np.einsum("pn,nm,pm->p", C, P, C)
+    scale = np.abs(C) @ np.sqrt(np.abs(np.diag(P))) + 1e-300
+    infinite = (np.abs(gain[:, 0]) > 1e-9 * scale) | (direct[:, 0] != 0.0)
+    return {o: (math.inf if infinite[k] else float(max(var[k], 0.0))) for k, o in enumerate(model.outputs)}
+
+
 def _model(system) -> LinearModel:
     return system if isinstance(system, LinearModel) else linearise(system)
 
@@ -144,7 +199,7 @@ def frequency_grid(model: LinearModel, band: tuple[float, float] | None = None, 
     band : (float, float), optional
         ``(low, high)`` [Hz]; default three decades beyond the model's slowest and fastest modes.
     resolution : float, optional
-        Step in ``ln f`` [-] (default ``min(0.01, zeta_min / 4)``).
+        Step in ``ln f`` [-] (default ``min(0.005, zeta_min / 10)``).
 
     Returns
     -------
@@ -157,7 +212,7 @@ def frequency_grid(model: LinearModel, band: tuple[float, float] | None = None, 
         raise InputError("the model has no non-zero eigenvalue to place a frequency grid; give band=")
     cplx = lam[np.abs(lam.imag) > 1e-12 * np.abs(lam)]
     zmin = float(np.min(-cplx.real / np.abs(cplx))) if cplx.size else 1.0
-    d = min(0.01, max(zmin, 1e-4) / 4.0) if resolution is None else check_positive("resolution", resolution, "[-]")
+    d = min(0.005, max(zmin, 1e-4) / 10.0) if resolution is None else check_positive("resolution", resolution, "[-]")
     if band is None:
         lo = float(mag.min()) / (2 * math.pi) * 10 ** -_DECADES
         hi = float(mag.max()) / (2 * math.pi) * 10**_DECADES
@@ -275,7 +330,7 @@ def _bound(model: LinearModel, gd: float, speed: float, n0: float, waviness: flo
 
 def road_response(system, road: str | None = None, *, speed: float, gd0: float | None = None,
                   waviness: float = 2.0, band: tuple[float, float] | None = None, coherence="isotropic",
-                  n0: float = 0.1, weighting: str = "Wk") -> SpectralResponse:
+                  n0: float = 0.1, weighting: str = "Wk", resolution: float | None = None) -> SpectralResponse:
     """Response of a linear model (or a system, linearised) to an ISO 8608 road at constant speed (module
     docstring).
 
@@ -302,6 +357,8 @@ def road_response(system, road: str | None = None, *, speed: float, gd0: float |
         Reference spatial frequency [cycle/m].
     weighting : str, optional
         ISO 2631-1 weighting of the body accelerations [-] (default ``"Wk"``).
+    resolution : float, optional
+        Step in ``ln f`` of the quadrature grid [-] (:func:`frequency_grid`).
 
     Returns
     -------
@@ -317,7 +374,7 @@ def road_response(system, road: str | None = None, *, speed: float, gd0: float |
     notes: list[str] = []
 
     def solve(fband):
-        f = frequency_grid(model, fband)
+        f = frequency_grid(model, fband, resolution=resolution)
         Gz = gd * (f / v / n0) ** (-w) / v
         return (f, *_respond(model, f, _cross(model, f, Gz, v, coh), tails=fband is None, weighting=weighting))
 
