@@ -235,3 +235,25 @@ def test_decoupled_half_car_front_corner_is_the_quarter_car():
 def test_bad_input_is_refused_with_a_clear_message(call, match):
     with pytest.raises(InputError, match=match):
         call()
+
+
+def test_full_car_on_partly_coherent_tracks_equals_contact_input_power():
+    from magspring.dynamics.full_car import FullCar
+    from magspring.excitation.two_track import isotropic_coherence
+
+    corner = QuarterCar.from_preset("medium-car", device=None, coil=None, c_elec=1500.0)
+    rear = QuarterCar.from_preset("medium-car", device=None, coil=None, c_elec=1300.0, sprung_mass=320.0)
+    car = FullCar.decoupled((corner, corner, rear, rear), 2.6, 1.5)
+    v, band = 60 / 3.6, (0.011, 2.83)
+
+    def coh(n):
+        return isotropic_coherence(n, 1.5, 2.0)
+
+    want = contact_input_power(car, v, gd0=iso8608_gd0("C"), band=band, coherence=coh, points=400_000)
+    iso = road_response(car, "C", speed=v, band=band)  # the car's own track width, isotropic
+    assert iso.powers["dissipated_power"] == pytest.approx(want["total"], rel=1e-5)
+    same = road_response(car, "C", speed=v, band=band, coherence="same")
+    one = road_response(corner, "C", speed=v, band=band)
+    # one track under both sides: each front corner is its own quarter car (the decoupled body)
+    assert same.powers["load_power:front-left"] == pytest.approx(one.powers["load_power"], rel=1e-6)
+    assert iso.a_w["body_acceleration:front-left"] < same.a_w["body_acceleration:front-left"]

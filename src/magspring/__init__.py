@@ -110,6 +110,7 @@ SUBMODULES: tuple[str, ...] = (
     "result",
     "roads",
     "solve",
+    "spectral",
     "studies",
     "units",
 )
