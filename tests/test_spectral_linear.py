@@ -257,3 +257,14 @@ def test_full_car_on_partly_coherent_tracks_equals_contact_input_power():
     # one track under both sides: each front corner is its own quarter car (the decoupled body)
     assert same.powers["load_power:front-left"] == pytest.approx(one.powers["load_power"], rel=1e-6)
     assert iso.a_w["body_acceleration:front-left"] < same.a_w["body_acceleration:front-left"]
+
+
+def test_power_gain_integrates_to_the_mean_power():
+    lm = linearise(CAR)
+    v = 80 / 3.6
+    gv = 4 * math.pi**2 * iso8608_gd0("C") * 0.1**2 * v  # white road velocity, one-sided PSD
+    f = np.geomspace(1e-3, 1e4, 200_001)
+    got = scipy.integrate.trapezoid(lm.power_gain(f, "load_power")[:, 0] * gv, f)
+    assert got == pytest.approx(road_response(CAR, "C", speed=v).powers["load_power"], rel=1e-6)
+    with pytest.raises(InputError, match="unknown power"):
+        lm.power_gain(f, "harvest")

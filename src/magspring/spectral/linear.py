@@ -158,6 +158,32 @@ class LinearModel:
             H = H / (s * s)[:, None, None]
         return H
 
+    def power_gain(self, f: Any, power: str, *, input: str = "velocity") -> np.ndarray:
+        """Spectral density of a mean power per unit one-sided PSD of one input, ``sum_k w_k |H_k(f)|^2``
+        (the powers' quadratic form, :attr:`powers`): the load power's "transfer function".
+
+        Parameters
+        ----------
+        f : array_like
+            Frequencies [Hz].
+        power : str
+            A name of :attr:`powers` (``"load_power"``, ``"dissipated_power"``...) [-].
+        input : {"displacement", "velocity", "acceleration"}, optional
+            The input's quantity whose PSD it multiplies [-].
+
+        Returns
+        -------
+        ndarray, shape (len(f), m)
+            Per input: W per unit PSD, e.g. [W / ((m/s)^2/Hz)] per Hz for a velocity input.
+        """
+        if power not in self.powers:
+            raise InputError(f"unknown power {power!r}; valid: {', '.join(self.powers)}")
+        H = self.frf(f, input=input)
+        out = np.zeros((H.shape[0], H.shape[2]))
+        for name, w in self.powers[power]:
+            out += w * np.abs(H[:, self.outputs.index(name), :]) ** 2
+        return out
+
     def modes(self) -> list[dict[str, Any]]:
         """Modes: the eigenvalues of :attr:`A` by rising natural frequency (module docstring).
 
