@@ -82,3 +82,22 @@ def test_bad_grids_are_refused(kw, match):
 def test_only_a_quarter_car():
     with pytest.raises(InputError, match="takes a QuarterCar"):
         quarter_car_grid("car", gd0=1e-5, speed=10.0)
+
+
+def test_grid_of_a_duffing_suspension_equals_the_point_by_point_path():
+    from magspring.physics.springs import PolynomialSpring
+
+    qc = QuarterCar.from_preset("medium-car", device=None)
+    duff = qc.with_suspension(PolynomialSpring.duffing(qc.sprung_mass, qc.body_frequency, hardening=0.5,
+                                                       reference=0.03))
+    g, v = iso8608_gd0("D"), np.array([40.0, 110.0]) / 3.6
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PhysicsWarning)
+        df = quarter_car_grid(duff, gd0=g, speed=v)
+        for i, vi in enumerate(v):
+            one = equivalent_linearisation(duff, gd0=g, speed=vi).summary()
+            assert df["equivalent_stiffness_N_per_m"][i] == pytest.approx(one["equivalent_stiffness_N_per_m"],
+                                                                          rel=1e-8)
+            for key in KEYS:
+                assert df[key][i] == pytest.approx(one[key], rel=1e-8), key
+    assert df["equivalent_stiffness_N_per_m"].min() > duff.suspension_stiffness  # a hardening spring stiffens

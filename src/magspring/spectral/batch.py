@@ -1,20 +1,19 @@
 """Many road points of one quarter car at once: the equivalent (or tangent) linearisation in closed form, batched.
 
-For a w = 2 ISO 8608 road over an unbounded band the road velocity under the tyre is white, of one-sided PSD
-``G_v = 4 pi^2 G_d(n0) n0^2 V``; every variance of the linear quarter car is then the Lyapunov solution of
+For a w = 2 ISO 8608 road over an unbounded band the road velocity under the tyre is white, of one-sided PSD ``G_v =
+4 pi^2 G_d(n0) n0^2 V``; every variance of the linear quarter car is then the Lyapunov solution of
 :func:`magspring.spectral.response.lyapunov_variances`, and the whole (speed, level) grid depends on the one scalar
 ``G_v`` per point. This module solves all points together: the Lyapunov equations as one batched Kronecker solve,
-the equivalent linearisation's fixed point (:mod:`magspring.spectral.equivalent`, same laws and quadrature) in
-lockstep, and ISO 2631-1 ``a_w`` exactly from the cascade of the car with the analog W_k weighting
-(:func:`magspring.metrics.weighting.weighting_sections`): with the weighting's states ``x_w`` driven by the body
-acceleration ``C_a x``, the joint covariance has blocks ``A P11 + P11 A' + q b b' = 0``,
-``A_w P21 + P21 A' + B_w C_a P11 = 0`` and ``A_w P22 + P22 A_w' + B_w C_a P12 + P21 C_a' B_w' = 0``, and
-``a_w^2 = C_w P22 C_w'`` (W_k is strictly proper). (Lyapunov and Sylvester equations by the Kronecker form,
-``vec(A X + X B') = (I (x) A + B (x) I) vec(X)``; Laub, *Matrix Analysis for Scientists and Engineers*, 2005,
-ch. 13.)
+the equivalent linearisation's fixed point (:mod:`magspring.spectral.equivalent`, same laws and quadrature) in a
+compiled loop over the points (:mod:`magspring.spectral._numba`), and ISO 2631-1 ``a_w`` exactly from the cascade of
+the car with the analog W_k weighting (:func:`magspring.metrics.weighting.weighting_sections`): with the weighting's
+states ``x_w`` driven by the body acceleration ``C_a x``, the joint covariance has blocks ``A P11 + P11 A' + q b b'
+= 0``, ``A_w P21 + P21 A' + B_w C_a P11 = 0`` and ``A_w P22 + P22 A_w' + B_w C_a P12 + P21 C_a' B_w' = 0``, and
+``a_w^2 = C_w P22 C_w'`` (W_k is strictly proper). (Lyapunov and Sylvester equations by the Kronecker form, ``vec(A
+X + X B') = (I (x) A + B (x) I) vec(X)``; Laub, *Matrix Analysis for Scientists and Engineers*, 2005, ch. 13.)
 
 It gives the same numbers as :func:`~magspring.spectral.equivalent.equivalent_linearisation` point by point
-(``tests/test_spectral_batch.py``), a hundred times faster per point on a grid.
+(``tests/test_spectral_batch.py``), about 150 times faster per point on a grid (``benchmarks/bench_spectral.py``).
 """
 
 from __future__ import annotations
@@ -26,24 +25,9 @@ import numpy as np
 from scipy.special import ndtr
 
 from magspring.errors import InputError, PhysicsWarning
-from magspring.spectral.equivalent import _GL_W, _GL_X, _SPAN, EXCEEDANCE_LIMIT, _Laws
+from magspring.spectral.equivalent import EXCEEDANCE_LIMIT, _Laws
 
 __all__ = ["quarter_car_grid"]
-
-
-def _gauss_batch(mu: np.ndarray, sigma: np.ndarray, kinks: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
-    """Batched :func:`magspring.spectral.equivalent._gauss`: kinks outside a point's range become zero-width
-    panels, so every point has the same node count."""
-    k = np.arange(-_SPAN, _SPAN + 0.5)
-    edges = mu[:, None] + sigma[:, None] * k[None]
-    if kinks:
-        kk = np.clip(np.asarray(kinks, dtype=float)[None, :], edges[:, :1], edges[:, -1:])
-        edges = np.sort(np.concatenate([edges, kk], axis=1), axis=1)
-    a, b = edges[:, :-1, None], edges[:, 1:, None]
-    y = (0.5 * (a + b) + 0.5 * (b - a) * _GL_X[None, None]).reshape(mu.size, -1)
-    z = (y - mu[:, None]) / sigma[:, None]
-    w = (0.5 * (b - a) * _GL_W[None, None]).reshape(mu.size, -1) * np.exp(-0.5 * z * z)
-    return y, w / w.sum(axis=1, keepdims=True)
 
 
 def _weighting_ss(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
@@ -77,10 +61,10 @@ def _weighting_ss(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]
 
 
 def _lyap(A: np.ndarray, Q: np.ndarray) -> np.ndarray:
-    """Batched ``A P + P A' + Q = 0`` [-] (compiled Kronecker solves)."""
-    from magspring.spectral._numba import sylvester_batch
+    """Batched ``A P + P A' + Q = 0`` for symmetric ``Q`` [-] (compiled, on the upper triangle)."""
+    from magspring.spectral._numba import lyapunov_batch
 
-    return sylvester_batch(np.ascontiguousarray(A), np.ascontiguousarray(A), np.ascontiguousarray(Q))
+    return lyapunov_batch(np.ascontiguousarray(A), np.ascontiguousarray(Q))
 
 
 def _sylvester_w(Aw: np.ndarray, A: np.ndarray, R: np.ndarray) -> np.ndarray:
@@ -171,7 +155,6 @@ def quarter_car_grid(car, *, gd0: Any, speed: Any, equivalent: bool = True, weig
     import pandas as pd
 
     from magspring.dynamics.quarter_car import QuarterCar
-    from magspring.metrics.bound import road_bound
 
     if not isinstance(car, QuarterCar):
         raise InputError(f"quarter_car_grid takes a QuarterCar, got {type(car).__name__}")
@@ -191,16 +174,18 @@ def quarter_car_grid(car, *, gd0: Any, speed: Any, equivalent: bool = True, weig
     c = np.full(N, parts.cm)
     kc = np.full(N, parts.k_t0)
     dev = laws.device
+    both, tab = None, {}
     if dev is not None:
         from scipy.interpolate import PchipInterpolator
 
-        tab = {name: PchipInterpolator(dev.gap, getattr(dev, name)) for name in ("k_t", "c_eddy", "friction")
-               if getattr(dev, name) is not None}
-        y0 = np.full(1, laws.y0)
+        names = [name for name in ("k_t", "c_eddy", "friction") if getattr(dev, name) is not None]
+        both = PchipInterpolator(dev.gap, np.stack([getattr(dev, nm) for nm in names], axis=-1)) if names else None
+        tab = {nm: i for i, nm in enumerate(names)}
+        at0 = both(np.full(1, laws.y0))[0] if both is not None else None
         if "k_t" in tab and parts.coil:
-            kc[:] = float(tab["k_t"](y0)[0])
+            kc[:] = float(at0[tab["k_t"]])
         if "c_eddy" in tab:
-            c[:] += float(tab["c_eddy"](y0)[0])
+            c[:] += float(at0[tab["c_eddy"]])
     mu = np.full(N, laws.y0)
 
     def solve(k, c, kc):
@@ -209,59 +194,18 @@ def quarter_car_grid(car, *, gd0: Any, speed: Any, equivalent: bool = True, weig
         return A, P
 
     A, P = solve(k, c, kc)
-    sig, sv = np.sqrt(_var(P, c_travel)), np.sqrt(_var(P, c_rel))
+    sig = np.sqrt(_var(P, c_travel))
     it = np.zeros(N, int)
     done = np.zeros(N, bool)
-    alpha = np.ones(N)
-    last = np.zeros(N)
     if equivalent:
-        L = laws.travel
-        for step in range(1, max_iter + 1):
-            act = ~done
-            # one force evaluation per step: a Newton step of the mean gap and the equivalent stiffness from the
-            # same nodes (the joint fixed point is that of the scalar path, which solves the mean gap exactly)
-            y, w = _gauss_batch(mu[act], sig[act], laws.kinks)
-            f = laws.force(y)
-            r = np.sum(w * f, axis=1) - laws.load
-            slope = np.sum(w * f * (y - mu[act, None]), axis=1) / sig[act] ** 2
-            k[act] = -slope
-            if np.any(~np.isfinite(slope) | (slope >= 0)):
-                raise InputError("no stable equivalent linear system at some points (the motion is too large for "
-                                 "this spring); use magspring.spectral.equivalent_linearisation point by point to "
-                                 "see which")
-            dmu = -r / slope
-            mu_new = mu[act] + dmu
-            if laws.magnetic and np.any((mu_new <= 0) | (mu_new >= L)):
-                mu_new = _mean_gap_batch(laws, mu[act], sig[act])
-            c[act] = parts.cm
-            if dev is not None:
-                yy = np.clip(y, dev.gap[0], dev.gap[-1])
-                if "k_t" in tab and parts.coil:
-                    kc[act] = np.sqrt(np.sum(w * tab["k_t"](yy) ** 2, axis=1))
-                if "c_eddy" in tab:
-                    c[act] += np.sum(w * tab["c_eddy"](yy), axis=1)
-                if "friction" in tab:
-                    fc = np.sum(w * tab["friction"](yy), axis=1)
-                    vv, wv = _gauss_batch(np.zeros(act.sum()), sv[act], (-dev.v_reg, 0.0, dev.v_reg))
-                    strib = 1.0 + (dev.stiction_ratio - 1.0) * np.exp(-((vv / dev.v_stribeck) ** 2))
-                    c[act] += fc * np.sum(wv * strib * np.tanh(vv / dev.v_reg) * vv, axis=1) / sv[act] ** 2
-            A, P = solve(k, c, kc)
-            s_new, sv_new = np.sqrt(_var(P, c_travel)), np.sqrt(_var(P, c_rel))
-            change = np.maximum(np.abs(s_new - sig) / sig, np.abs(sv_new - sv) / sv)
-            change[act] = np.maximum(change[act], np.abs(dmu) / (tol * L) * tol)  # the mean gap's step, in L
-            mu[act] = mu_new
-            it[act] = step
-            conv = act & (change < tol)
-            sig[conv], sv[conv] = s_new[conv], sv_new[conv]
-            done |= conv
-            if done.all():
-                break
-            upd = ~done
-            stepv = s_new - sig
-            alpha[upd & (stepv * last < 0)] = 0.5
-            last = stepv
-            sig[upd] = np.sqrt(sig[upd] ** 2 + alpha[upd] * (s_new[upd] ** 2 - sig[upd] ** 2))
-            sv[upd] = np.sqrt(sv[upd] ** 2 + alpha[upd] * (sv_new[upd] ** 2 - sv[upd] ** 2))
+        mu, sig, k, c, kc, it, status, A, P = _fixed_points(laws, parts, q, both, tab, k[0], c[0], kc[0], tol,
+                                                            int(max_iter))
+        if np.any(status >= 2):
+            bad = np.flatnonzero(status >= 2)
+            raise InputError(f"no stable equivalent linear system at {bad.size} point(s) (first: gd0 "
+                             f"{g[bad[0]]:.4g} m^3, speed {v[bad[0]]:.4g} m/s): the motion is too large for this "
+                             f"spring; run those points in the time domain")
+        done = status == 0
     else:
         done[:] = True
     # a_w: the car cascaded with the analog weighting
@@ -305,7 +249,7 @@ def quarter_car_grid(car, *, gd0: Any, speed: Any, equivalent: bool = True, weig
         "gd0_m3": g, "speed_m_per_s": v,
         "mean_load_power_W": load, "mean_electrical_power_W": elec,
         "mean_total_dissipation_W": elec + c_mech * var_rel + tyre,
-        "bound_W": [road_bound(gd0=gi, speed=vi, tyre_stiffness=parts.kt, n0=n0) for gi, vi in zip(g, v, strict=True)],
+        "bound_W": math.pi**2 * parts.kt * g * n0**2 * v,  # road_bound (Zuo & Zhang 2013), every point at once
         "a_w_m_s2": np.sqrt(np.maximum(aw2, 0.0)),
         "rms_body_acceleration_m_s2": np.sqrt(_var(P, c_acc)),
         "rms_travel_m": sig, "rms_dynamic_tyre_force_N": ft,
@@ -322,28 +266,34 @@ def quarter_car_grid(car, *, gd0: Any, speed: Any, equivalent: bool = True, weig
     return df
 
 
-def _mean_gap_batch(laws: _Laws, mu: np.ndarray, sigma: np.ndarray) -> np.ndarray:
-    """Batched Newton steps of :func:`magspring.spectral.equivalent._mean_gap`; points whose steps fail go to the
-    bracketed scalar solve."""
-    from magspring.spectral.equivalent import _mean_gap
+def _fixed_points(laws: _Laws, parts: _Car, q: np.ndarray, both, tab: dict, k0: float, c0: float, kc0: float,
+                  tol: float, max_iter: int):
+    """Pack the laws for the compiled fixed-point loop (:func:`magspring.spectral._numba.equivalent_fixed_points`)."""
+    from magspring.spectral._numba import equivalent_fixed_points
 
-    mu = mu.copy()
-    L = laws.travel
-    ok = np.ones(mu.size, bool)
-    for _ in range(12):
-        y, w = _gauss_batch(mu, sigma, laws.kinks)
-        f = laws.force(y)
-        r = np.sum(w * f, axis=1) - laws.load
-        slope = np.sum(w * f * (y - mu[:, None]), axis=1) / sigma**2
-        good = np.isfinite(r) & np.isfinite(slope) & (slope < 0)
-        ok &= good
-        step = np.where(good, -r / np.where(good, slope, -1.0), 0.0)
-        mu += step
-        if laws.magnetic:
-            ok &= (mu > 0) & (mu < L)
-            mu = np.clip(mu, 1e-6 * L, (1 - 1e-6) * L)
-        if np.all(np.abs(step) <= 1e-13 * L):
-            break
-    for i in np.flatnonzero(~ok):
-        mu[i] = _mean_gap(laws, float(sigma[i]), laws.y0)
-    return mu
+    stop = laws.stop
+    cp = np.array([parts.ms, parts.mu, parts.kt, parts.ct, parts.cm, parts.r, parts.l, parts.c_elec,
+                   float(parts.coil), float(parts.ind)])
+    spring = laws.spring
+    sp = np.array([float(laws.magnetic), laws.travel, laws.load, laws.y0,
+                   laws.table.u_step if laws.table is not None else 1.0,
+                   float(stop is not None), float(stop.clearance) if stop else 0.0,
+                   float(stop.stiffness) if stop else 0.0,
+                   0.0 if laws.magnetic else float(spring.k1), 0.0 if laws.magnetic else float(spring.k2),
+                   0.0 if laws.magnetic else float(spring.k3)])
+    if laws.magnetic and laws.table is None:
+        raise InputError(f"quarter_car_grid needs the exact force law (a force table); this spring uses "
+                         f"{spring.model!r}: use magspring.spectral.equivalent_linearisation point by point")
+    f = laws.table.f if laws.table is not None else np.zeros(2)
+    dfdu = laws.table.dfdu if laws.table is not None else np.zeros(2)
+    dev = laws.device
+    if both is not None:
+        dp = np.array([1.0, tab.get("k_t", -1), tab.get("c_eddy", -1), tab.get("friction", -1), dev.v_reg,
+                       dev.v_stribeck, dev.stiction_ratio], dtype=float)
+        brk, coef = np.asarray(both.x, dtype=float), np.ascontiguousarray(both.c, dtype=float)
+    else:
+        dp = np.array([0.0, -1, -1, -1, 1e-3, 1e-2, 1.0])
+        brk, coef = np.array([0.0, 1.0]), np.zeros((4, 1, 1))
+    return equivalent_fixed_points(np.ascontiguousarray(q), cp, sp, np.ascontiguousarray(f),
+                                   np.ascontiguousarray(dfdu), np.asarray(laws.kinks, dtype=float), dp, brk, coef,
+                                   float(k0), float(c0), float(kc0), float(tol), int(max_iter))
