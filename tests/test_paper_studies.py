@@ -19,7 +19,7 @@ def quick():
 def test_every_study_has_provenance_and_units(quick):
     assert list(quick) == ["fig3", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "table3", "sensitivity", "device",
                            "fig13",
-                           "forensics", "pays"]
+                           "forensics", "spectral", "pays"]
     for name, ds in quick.items():
         assert ds.attrs["study"] == name
         assert ds.attrs["paper_ref"]

@@ -71,6 +71,7 @@ def _register() -> None:
     from magspring.cli import compare  # noqa: F401
     from magspring.cli import sweep  # noqa: F401
     from magspring.cli import trip  # noqa: F401
+    from magspring.cli import frf  # noqa: F401
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -69,7 +69,7 @@ __all__ = [
 ]
 
 STUDY_ORDER: tuple[str, ...] = ("fig3", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "table3", "sensitivity",
-                                "device", "fig13", "forensics", "pays")
+                                "device", "fig13", "forensics", "spectral", "pays")
 """The report's order of the paper's studies (others follow in the order given)."""
 
 _DEFAULT_TITLES: dict[str, tuple[str, str]] = {
@@ -85,6 +85,7 @@ _DEFAULT_TITLES: dict[str, tuple[str, str]] = {
     "device": ("The device as built", "issue 17, physical model"),
     "fig13": ("Average response against the mass", "Fig. 13, section 3.3"),
     "forensics": ("Table 3 forensics: which reading reproduces the table", "Table 3, section 3.3"),
+    "spectral": ("Frequency domain: linearised PSD beside the time-domain Welch PSD", "issue 20, frequency domain"),
     "pays": ("Does the concept pay for itself?", "issue 18, net energy"),
 }
 

@@ -139,6 +139,10 @@ def report_blocks(datasets: Mapping[str, Any], images: Mapping[str, Sequence[Fig
             b.extend(device_blocks(ds))
         if ds is not None and name == "pays":
             b.extend(pays_blocks(ds))
+        if ds is not None and name == "spectral":
+            from magspring.report.spectral_plots import spectral_check_blocks
+
+            b.extend(spectral_check_blocks(ds))
         if ds is not None and name == "sensitivity":
             from magspring.report.sensitivity import sensitivity_blocks
 

@@ -353,6 +353,7 @@ def explanation(name: str, datasets: Mapping[str, Any]) -> str:
         "sensitivity": lambda: _sensitivity_text(ds),
         "device": lambda: _device_text(ds),
         "pays": lambda: _pays_text(ds),
+        "spectral": lambda: _spectral_text(ds),
     }
     if name not in fn:
         return "No explanation is written for this study."
@@ -548,6 +549,12 @@ def _pays_text(ds) -> str:
     from magspring.report.pays import pays_explanation
 
     return pays_explanation(ds)
+
+
+def _spectral_text(ds) -> str:
+    from magspring.report.spectral_plots import spectral_check_explanation
+
+    return spectral_check_explanation(ds)
 
 
 def _finding_pays(d) -> Finding | None:

@@ -40,6 +40,7 @@ from magspring.report.drawing import (
 )
 from magspring.report.pays_plots import plot_pays
 from magspring.report.sensitivity_plots import plot_sensitivity
+from magspring.report.spectral_plots import plot_spectral_check
 
 __all__ = [
     "FIGURES",
@@ -539,6 +540,7 @@ FIGURES: dict[str, Callable[[Any], list[Figure]]] = {
     "fig13": plot_fig13,
     "forensics": plot_forensics,
     "pays": plot_pays,
+    "spectral": plot_spectral_check,
 }
 """The plot function of each study, by study name."""
 

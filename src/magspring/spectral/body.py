@@ -32,7 +32,8 @@ def linearise_body(car, *, damping: float | None = None) -> LinearModel:
     LinearModel
         Outputs ``heave_acceleration`` [m/s^2], ``pitch_acceleration`` [rad/s^2], (``roll_acceleration``) and per
         corner ``body_acceleration:<c>`` (the body point above it) [m/s^2], ``suspension_travel:<c>`` [m],
-        ``relative_velocity:<c>`` [m/s], ``tyre_force:<c>`` [N] and ``tyre_deflection_rate:<c>`` [m/s]; powers
+        ``relative_velocity:<c>`` [m/s], ``tyre_force:<c>`` [N] and (with tyre damping) ``tyre_deflection_rate:<c>``
+        [m/s]; powers
         per corner (``load_power:<c>``, ``electrical_power:<c>``, ``mechanical_power:<c>``, ``tyre_power:<c>``)
         and their totals over the car [W]. Inputs are in ``car.corner_names`` order with ``offsets`` the road
         offsets behind the front axle [m] and ``sides`` the track (0 left, 1 right) [-].
@@ -104,8 +105,9 @@ def linearise_body(car, *, damping: float | None = None) -> LinearModel:
             (f"suspension_travel:{cn}", body_pos - wheel, zero, zero, "m"),
             (f"relative_velocity:{cn}", body_rate - wheel_rate, zero, zero, "m/s"),
             (f"tyre_force:{cn}", -kt[i] * wheel - ct[i] * wheel_rate, kt[i] * e_i, ct[i] * e_i, "N"),
-            (f"tyre_deflection_rate:{cn}", -wheel_rate, zero, e_i, "m/s"),
         ]
+        if ct[i] > 0.0:
+            rows.append((f"tyre_deflection_rate:{cn}", -wheel_rate, zero, e_i, "m/s"))
         ce = float(c.electrical_damping)
         share = float(c.coil.load_fraction) if c.coil is not None else 1.0
         cm = float(c.c_mech) + extra
@@ -113,7 +115,7 @@ def linearise_body(car, *, damping: float | None = None) -> LinearModel:
             "load_power": ((f"relative_velocity:{cn}", ce * share),),
             "electrical_power": ((f"relative_velocity:{cn}", ce),),
             "mechanical_power": ((f"relative_velocity:{cn}", cm),),
-            "tyre_power": ((f"tyre_deflection_rate:{cn}", ct[i]),),
+            "tyre_power": ((f"tyre_deflection_rate:{cn}", ct[i]),) if ct[i] > 0.0 else (),
         }
         for k, terms in per.items():
             powers[f"{k}:{cn}"] = terms

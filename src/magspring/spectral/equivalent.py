@@ -33,7 +33,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -302,6 +302,7 @@ def _solve(system, respond, variances, *, tol: float, max_iter: int) -> Equivale
         last = step
         sigma = math.sqrt(sigma * sigma + alpha * (s_new * s_new - sigma * sigma))
         sigma_v = math.sqrt(sigma_v * sigma_v + alpha * (sv_new * sv_new - sigma_v * sigma_v))
+    model = replace(model, name=model.name.replace("linearised", "equivalent-linearised"))
     resp = respond(model)
     L = laws.travel
     exc: dict[str, float] = {}

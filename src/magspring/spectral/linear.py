@@ -356,7 +356,7 @@ def linearise(system, *, stiffness: float | None = None, damping: float | None =
         Inputs: the road contacts' displacements (cars) or the base displacement (1-DOF) [m]. Outputs of a
         quarter car: ``body_acceleration`` (absolute) [m/s^2], ``wheel_acceleration`` [m/s^2],
         ``suspension_travel`` (gap minus static gap) [m], ``relative_velocity`` [m/s], ``tyre_force``
-        (dynamic) [N], ``tyre_deflection_rate`` [m/s] and with a coil ``coil_current`` [A]; powers
+        (dynamic) [N], with tyre damping ``tyre_deflection_rate`` [m/s] and with a coil ``coil_current`` [A]; powers
         ``load_power``, ``electrical_power``, ``mechanical_power`` (``c_m`` and eddy), ``tyre_power`` and
         ``dissipated_power`` (their sum) [W]. A 1-DOF model has ``body_acceleration`` (absolute ``y'' + u''``),
         ``relative_acceleration``, ``gap`` (deviation) [m], ``relative_velocity`` and the powers. A body car:
@@ -504,15 +504,16 @@ def _quarter_car(qc, y0: float, k: float, extra: float, yd: float, over: dict) -
         "suspension_travel": (e[0] - e[1], (0.0, 0.0)),
         "relative_velocity": (e[2] - e[3], (0.0, 0.0)),
         "tyre_force": (-kt * e[1] - ct * e[3], (kt, ct)),
-        "tyre_deflection_rate": (-e[3], (0.0, 1.0)),
     }
+    if ct > 0.0:  # the road's own velocity, white on a w = 2 road: an output only where a tyre damper works on it
+        rows["tyre_deflection_rate"] = (-e[3], (0.0, 1.0))
     units = {"body_acceleration": "m/s^2", "wheel_acceleration": "m/s^2", "suspension_travel": "m",
              "relative_velocity": "m/s", "tyre_force": "N", "tyre_deflection_rate": "m/s"}
     powers = _power_terms(tr)
     if tr["k_t"] > 0.0:
         rows["coil_current"] = (e[4] if coil else (e[2] - e[3]) * tr["k_t"] / tr["r"], (0.0, 0.0))
         units["coil_current"] = "A"
-    powers["tyre_power"] = (("tyre_deflection_rate", ct),)
+    powers["tyre_power"] = (("tyre_deflection_rate", ct),) if ct > 0.0 else ()
     powers["dissipated_power"] = powers["dissipated_power"] + powers["tyre_power"]
     outputs = tuple(rows)
     C = np.array([rows[o][0] for o in outputs])
@@ -523,5 +524,6 @@ def _quarter_car(qc, y0: float, k: float, extra: float, yd: float, over: dict) -
             "unsprung_mass_kg": mu, "dof_masses": {"body_displacement": ms, "wheel_displacement": mu},
             "tyre_stiffness_N_per_m": kt, "tyre_damping_N_s_per_m": ct,
             "coupling_N_per_A": tr["k_t"], "input": "road displacement under the tyre z_r [m]"}
-    return LinearModel(A=A, B=B, C=C, D=D, states=states, inputs=("road",), outputs=outputs, units=units,
+    return LinearModel(A=A, B=B, C=C, D=D, states=states, inputs=("road",), outputs=outputs,
+                       units={o: units[o] for o in outputs},
                        powers=powers, name="QuarterCar linearised", leaves_out=_leaves_out(qc, tyre=True), meta=meta)

@@ -54,6 +54,7 @@ from magspring.studies.paper_road import (  # noqa: F401 - TABLE3_SPEEDS kept at
 )
 from magspring.studies.paper_sensitivity import band_sensitivity
 from magspring.studies.pays import PAYS_QUICK, pays_study
+from magspring.studies.spectral_check import SPECTRAL_CHECK_QUICK, spectral_check
 
 __all__ = [
     "STUDIES",
@@ -190,6 +191,8 @@ STUDIES: dict[str, StudySpec] = {
                    "damping_rules": ("eq9", 0.3, 0.7), "feature_spacings": (1.0, None, 10.0)},
                   {"quick": True, "natural_frequencies": (None, 1.0, 10.0), "damping_rules": ("eq9", 0.3),
                    "feature_spacings": (None, 1.0)}),
+        StudySpec("spectral", "Frequency domain: linearised PSD beside the time-domain Welch PSD",
+                  "issue 20, frequency domain", spectral_check, {}, SPECTRAL_CHECK_QUICK),
         StudySpec("pays", "Does the concept pay for itself?", "issue 18, net energy", pays_study, {}, PAYS_QUICK),
     )
 }
