@@ -43,6 +43,7 @@ def compare_cmd(
         BASELINES),
     model: Annotated[str, typer.Option(help="quarter-car (--preset), or half-car / full-car: --vehicle's body on a magnetic suspension sized for each corner")] = "quarter-car",  # noqa: E501
     vehicle: Annotated[str, typer.Option(help="vehicle preset of --model half-car / full-car")] = "compact-ev",
+    spectral: Annotated[bool, typer.Option("--spectral", help="the spectral fast path: each suspension by its equivalent linearisation on the road's ISO 8608 spectrum, no time-domain runs (quarter car only)")] = False,  # noqa: E501
     json_out: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
 ) -> None:
     """Run the magnetic quarter car and conventional suspensions (same static load and natural frequency) over the
@@ -67,10 +68,17 @@ def compare_cmd(
     names = tuple(b.strip() for b in baselines.split(",") if b.strip())
     mdl = model.strip().lower()
     if mdl != "quarter-car":
+        if spectral:
+            raise InputError("--spectral takes the quarter car (--model quarter-car); the body models run in the time "
+                             "domain")
         _compare_body(mdl, vehicle, prof, iso, L, seed, v, dur, names, json_out)
         return
     car = QuarterCar.from_preset(preset)
-    df = compare(car, prof, speed=v, unit="m/s", duration=dur, baselines=names)
+    df = compare(car, prof, speed=v, unit="m/s", duration=dur, baselines=names,
+                 method="spectral" if spectral else "time")
+    if spectral:
+        _print_spectral(df, prof, road, seed, v, car, json_out)
+        return
     if json_out:
         # a quantity that does not apply to a suspension (no coil: no load power) is left out, never null
         rows = {k: omit_missing(r) for k, r in df.to_dict(orient="index").items()}
@@ -172,3 +180,47 @@ def _compare_body(model: str, vehicle: str, prof, iso: str | None, length: float
     console.print(t)
     console.print(f"note: {df.attrs['road_bound']}; {df.attrs['means']}; seat at {df.attrs['seat_m']} m from the "
                   f"centre of mass (ISO 2631-1 W_k vertical, W_e roll and pitch)")
+
+
+def _print_spectral(df, prof, road, seed: int, v: float, car, json_out: bool) -> None:
+    """The ``--spectral`` table: equivalent-linearisation figures, validity, no standard errors."""
+    keys = ("mean_load_power_W", "mean_electrical_power_W", "mean_total_dissipation_W", "harvested_share_of_bound",
+            "a_w_m_s2", "iso_comfort_band", "rms_travel_m", "mean_gap_m", "rms_dynamic_tyre_force_N",
+            "tyre_load_ratio_rms", "bound_verdict", "valid", "exceedance_probability", "linearisation")
+    if json_out:
+        rows = {k: omit_missing({c: r[c] for c in keys}) for k, r in df.to_dict(orient="index").items()}
+        seed_kw = {"seed": seed} if road is None else {}
+        print_json({"method": "spectral", "speed_m_per_s": v, **seed_kw, "road_bound_W": df.attrs["road_bound_W"],
+                    "gd0_m3": df.attrs["gd0_m3"], "gd0_source": df.attrs["gd0_source"],
+                    "waviness": df.attrs["waviness"], "band_cycle_per_m": df.attrs["band_cycle_per_m"],
+                    "linearisation": df.attrs["linearisation"], "standard_error": df.attrs["standard_error"],
+                    "tyre_stiffness_N_per_m": car.tyre_stiffness, "notes": df.attrs["spectral_notes"],
+                    "suspensions": rows})
+        return
+    seed_txt = f" (synthetic, seed {seed})" if road is None else ""
+    band = df.attrs["band_cycle_per_m"]
+    band_txt = f"{band[0]:.3g}-{band[1]:.3g} cycle/m" if band is not None else "unbounded band"
+    t = Table(title=(f"SPECTRAL (equivalent linearisation, no time-domain runs): {with_class_iri(prof.name)}{seed_txt} "
+                     f"at {v * 3.6:.4g} km/h, Gd(n0) = {df.attrs['gd0_m3']:.3g} m^3 ({df.attrs['gd0_source']}), "
+                     f"{band_txt} - road bound {df.attrs['road_bound_W']:.4g} W"))
+    cols = [("load power [W]", "mean_load_power_W", "{:.4g}"), ("dissipated [W]", "mean_total_dissipation_W",
+                                                                 "{:.4g}"),
+            ("share of bound", "harvested_share_of_bound", "{:.1%}"), ("a_w [m/s^2]", "a_w_m_s2", "{:.4g}"),
+            ("ISO comfort", "iso_comfort_band", "{}"), ("rms travel [m]", "rms_travel_m", "{:.3g}"),
+            ("mean gap [m]", "mean_gap_m", "{:.4g}"), ("tyre load rms/static", "tyre_load_ratio_rms", "{:.3f}"),
+            ("P(stops/contact/lift-off)", "exceedance_probability", "{:.2g}"), ("valid", "valid", "{}"),
+            ("linearisation", "linearisation", "{}")]
+    t.add_column("suspension")
+    for label, _, _ in cols:
+        t.add_column(label, justify="right")
+    for name, row in df.iterrows():
+        cells = []
+        for _, key, f in cols:
+            x = row[key]
+            cells.append("-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f.format(x))
+        t.add_row(str(name), *cells)
+    console.print(t)
+    console.print(f"note: {df.attrs['standard_error']}; counts, events and the maximum travel need the time domain "
+                  f"(drop --spectral)")
+    for note in df.attrs.get("spectral_notes", []):
+        console.print(f"note: {note}")

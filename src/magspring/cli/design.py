@@ -188,6 +188,9 @@ def design_cmd(
     vehicle: Annotated[str, typer.Option(help="vehicle that carries the design: its mass cost and net Wh/km (compact-ev, mid-size-car)")] = "compact-ev",  # noqa: E501
     rank: Annotated[str, typer.Option(help="which feasible design to return: harvest (most power, the objective) or net (most net Wh/km on --vehicle)")] = "harvest",  # noqa: E501
     housing: Annotated[str, typer.Option(help="where each design's housing, fixed magnets and coil sit: wheel (the paper's arrangement) or body (only the moving magnet on the wheel)")] = "wheel",  # noqa: E501
+    spectral: Annotated[bool, typer.Option("--spectral", help="spectral pre-screen: the same search scores every design by its equivalent linearisation instead of time-domain runs (seconds), then the best --confirm are simulated; prints both figures")] = False,  # noqa: E501
+    confirm: Annotated[int, typer.Option(help="with --spectral: designs confirmed in the time domain")] = 5,
+    screen_size: Annotated[Optional[int], typer.Option(help="with --spectral: screen this many Latin-hypercube designs instead of the optimiser's search")] = None,  # noqa: UP045, E501
 ) -> None:
     """Size a magnetic-spring suspension for a corner and optimise it for a road and a speed range.
 
@@ -258,6 +261,7 @@ def design_cmd(
         load_margin=load_margin, max_magnet_mass=mmax, frequency=band, bounds=bounds,
         base=_base_car(unsprung_mass, tyre_stiffness), duration=q(duration, "time"), seed=seed, popsize=popsize,
         maxiter=maxiter, allow_infeasible=True, coil=coil, demag=demag, vehicle=veh, rank=rank, housing=housing,
+        **({"prescreen": "spectral", "confirm": confirm, "screen_size": screen_size} if spectral else {}),
     )
     written = write_design(res, out) if out is not None else {}
     rep = res.to_dict()
@@ -386,7 +390,8 @@ def _print_design(res, written: dict[str, str], wall: float) -> None:
         (f"a_w ({res.limits['aw_measure']})", fmt(res.a_w_m_s2, "m/s^2", 4)),
         ("demagnetisation margin (worst)", _demag_text(res.demag)),
         ("optimiser", f"{res.optimiser['evaluations']} designs, {res.optimiser['runs']} runs, seed "
-                      f"{res.optimiser['seed']}, {wall:.1f} s"),
+                      f"{res.optimiser['seed']}, {wall:.1f} s"
+                      + (" (spectral pre-screen + time-domain confirmation)" if res.prescreen is not None else "")),
     ]
     rows += [("written", v) for v in written.values()]
     print_table("magspring design", rows)
@@ -415,7 +420,31 @@ def _print_design(res, written: dict[str, str], wall: float) -> None:
                       f"{r.a_w_worst_m_s2:.3f}", f"{r.tyre_load_ratio_rms_worst:.3f}")
         console.print(t)
     _print_energy(res)
+    _print_prescreen(res)
     console.print(res.message)
+
+
+def _print_prescreen(res) -> None:
+    """``--spectral``: the confirmed designs, spectral figure beside the time-domain one."""
+    if res.prescreen is None:
+        return
+    from rich.table import Table
+
+    st = res.optimiser["prescreen"]
+    t = Table(show_header=True, header_style="bold",
+              title=(f"spectral pre-screen ({st['search']}): {st['unique_candidates']} designs, {st['screened']} "
+                     f"pass the statics ({st['spectral_s']:.2f} s), {st['spectral_feasible']} feasible spectrally; "
+                     f"best {st['confirmed']} confirmed in the time domain ({st['time_domain_s']:.1f} s)"))
+    for c in ("rank", "R, h, L [mm]", "load W spectral", "load W time", "a_w spectral", "a_w time",
+              "gap margin m spectral", "gap margin m time", "feasible spectral / time"):
+        t.add_column(c, justify="right")
+    for _, r in res.prescreen[res.prescreen["confirmed"]].iterrows():
+        t.add_row(str(r["rank"]), f"{r.radius_m * 1e3:.0f}, {r.thickness_m * 1e3:.0f}, {r.travel_m * 1e3:.0f}",
+                  f"{r.spectral_mean_load_power_W:.1f}", f"{r.time_mean_load_power_W:.1f}",
+                  f"{r.spectral_a_w_m_s2:.3f}", f"{r.time_a_w_m_s2:.3f}", f"{r.spectral_gap_margin_min_m:.3f}",
+                  f"{r.time_gap_margin_min_m:.3f}",
+                  f"{'yes' if r.spectral_feasible else 'no'} / {'yes' if r.time_feasible else 'no'}")
+    console.print(t)
 
 
 def _print_energy(res) -> None:

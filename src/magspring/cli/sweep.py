@@ -44,6 +44,7 @@ def sweep_cmd(
     plot: Annotated[Optional[str], typer.Option(help="draw maps of the finished sweep in this folder (DIR/plots/*.png)")] = None,  # noqa: UP045, E501
     json_out: Annotated[bool, typer.Option("--json", help="print one JSON object instead of tables")] = False,
     yes: Annotated[bool, typer.Option("--yes", "-y", help="run a large sweep (see the estimate) without asking")] = False,  # noqa: E501
+    spectral: Annotated[bool, typer.Option("--spectral", help="the spectral fast path (as [study] method = \"spectral\"): each quarter-car point on an ISO 8608 road by its equivalent linearisation, no time-domain runs")] = False,  # noqa: E501
 ) -> None:
     """Run a parameter sweep from a study file, or draw the maps of a finished one (--plot DIR).
 
@@ -66,6 +67,10 @@ def sweep_cmd(
         from magspring.studies.sweep import SweepSpec
 
         spec = SweepSpec.from_toml(study)
+        if spectral:
+            from dataclasses import replace
+
+            spec = replace(spec, method="spectral")
         show = bool(not json_out and sys.stderr.isatty())
         est = estimate_sweep(spec, out, resume=resume, workers=workers, scheduler=scheduler)
         _confirm(est, yes)

@@ -174,9 +174,14 @@ def _spring(y, sp, f, dfdu):  # pragma: no cover - compiled
 
 @numba.njit(cache=True, nogil=True)
 def _pp(x, brk, coef, row):  # pragma: no cover - compiled
-    """Piecewise cubic (scipy PPoly coefficients ``coef[4, intervals, rows]``) at x, clamped to the breakpoints."""
+    """Piecewise cubic (scipy PPoly coefficients ``coef[4, intervals, rows]``) at x, clamped to the breakpoints
+    (uniformly spaced, as a DeviceTables gap grid; the index is corrected by one where rounding puts x outside)."""
     xc = min(max(x, brk[0]), brk[-1])
-    i = min(max(np.searchsorted(brk, xc, side="right") - 1, 0), brk.size - 2)
+    i = min(max(int((xc - brk[0]) / (brk[1] - brk[0])), 0), brk.size - 2)  # a uniform gap grid (DeviceTables)
+    if xc < brk[i]:
+        i -= 1
+    elif xc >= brk[i + 1] and i < brk.size - 2:
+        i += 1
     d = xc - brk[i]
     return ((coef[0, i, row] * d + coef[1, i, row]) * d + coef[2, i, row]) * d + coef[3, i, row]
 
@@ -296,7 +301,7 @@ def equivalent_fixed_points(q, cp, sp, f, dfdu, kinks, dp, brk, coef, k0, c0, kc
                     ev = 0.0
                     for j in range(mv):
                         vv = yv[j]
-                        strib = 1.0 + (dp[6] - 1.0) * np.exp(-((vv / dp[5]) ** 2))
+                        strib = 1.0 if dp[6] == 1.0 else 1.0 + (dp[6] - 1.0) * np.exp(-((vv / dp[5]) ** 2))
                         ev += wv[j] * strib * np.tanh(vv / dp[4]) * vv
                     c += e_fc * ev / (sv * sv)
             _matrices(k, c, kc, cp, A, b)

@@ -46,6 +46,8 @@ from magspring.spectral.response import SpectralResponse, lyapunov_variances, ro
 
 __all__ = ["EXCEEDANCE_LIMIT", "EquivalentResult", "equivalent_linearisation", "equivalent_white_noise"]
 
+_ITERATION_RESOLUTION = 0.02
+
 EXCEEDANCE_LIMIT: float = 1e-3
 """Gaussian probability of reaching a stop, a magnet or lift-off above which the linearisation warns [-]."""
 
@@ -225,10 +227,8 @@ def _mean_gap(laws: _Laws, sigma: float, guess: float) -> float:
     def resid(m: float) -> float:
         return _expect(laws, laws.force, m, sigma) - laws.load
 
-    lo, hi = 1e-6 * L, (1 - 1e-6) * L
-    if not laws.magnetic:
-        lo, hi = laws.y0 - 10 * L, laws.y0 + 10 * L
-    rl, rh = resid(lo), resid(hi)
+    lo, hi = 1e-6 * L, (1 - 1e-6) * L  # the mean gap lies inside the travel (a polynomial spring's force need not
+    rl, rh = resid(lo), resid(hi)       # be monotone beyond it: an air spring's quadratic turns over)
     if not (rl > 0.0 > rh):
         raise InputError(f"no mean gap balances the static load {laws.load:.6g} N at gap standard deviation "
                          f"{sigma:.4g} m (the mean spring force runs from {rl + laws.load:.6g} to "
@@ -382,7 +382,12 @@ def equivalent_linearisation(system, road: str | None = None, *, speed: float, g
 
     def variances(model: LinearModel) -> dict[str, float]:
         out = lyapunov_variances(model, velocity_psd=closed) if closed is not None else None
-        return out if out is not None else respond(model).variance
+        if out is not None:
+            return out
+        # over a band: the iteration's quadrature on a grid of step 0.02 in ln f (Simpson's error there is below
+        # 1e-6 for the damping of a car); the final response on the fine grid
+        return road_response(model, road, speed=speed, gd0=gd0, waviness=waviness, band=band,
+                             resolution=_ITERATION_RESOLUTION if resolution is None else resolution).variance
 
     return _solve(system, respond, variances, tol=tol, max_iter=int(max_iter))
 

@@ -23,8 +23,29 @@ from magspring.physics.spring import MagneticSpring
 from magspring.physics.springs import PolynomialSpring
 from magspring.solve.batch import run_batch
 
-__all__ = ["BASELINES", "BOUND_SIGMAS", "baseline_suspensions", "bound_verdict", "compare", "optimum_load_resistance",
-           "road_level"]
+__all__ = ["BASELINES", "BOUND_SIGMAS", "METHODS", "baseline_suspensions", "bound_verdict", "check_method", "compare",
+           "compare_spectral", "optimum_load_resistance", "road_level"]
+
+METHODS: tuple[str, ...] = ("time", "spectral")
+"""How a road study is computed: time-domain runs, or the spectral fast path (equivalent linearisation)."""
+
+
+def check_method(method) -> str:
+    """``method`` if it is one of :data:`METHODS`, else an :class:`~magspring.errors.InputError` saying which are.
+
+    Parameters
+    ----------
+    method : str
+        ``"time"`` or ``"spectral"`` [-].
+
+    Returns
+    -------
+    str
+    """
+    if not isinstance(method, str) or method not in METHODS:
+        raise InputError(f"method must be one of {', '.join(repr(m) for m in METHODS)} ('time': time-domain runs, "
+                         f"'spectral': the equivalent linearisation, no runs), got {method!r}")
+    return method
 
 BOUND_SIGMAS: float = 2.0
 """A dissipation above the road bound by less than this many standard errors is consistent with it [-]."""
@@ -226,7 +247,7 @@ def _at_speed(road, speed, unit, duration):
 
 def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str | None = None,
             duration: float | None = None, settle: float = 2.0, baselines=BASELINES, gd0: float | None = None,
-            workers: int | None = None) -> pd.DataFrame:
+            workers: int | None = None, method: str = "time") -> pd.DataFrame:
     """Run the magnetic car and conventional baselines over the same road at the same speed; one row each.
 
     Parameters
@@ -250,6 +271,19 @@ def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str | No
         ISO 8608 level [m^3] for the road bound (default: from the profile, fitted if measured).
     workers : int, optional
         Threads [-].
+    method : {"time", "spectral"}, optional
+        How [-]: ``"time"`` (default): time-domain runs through the batch engine. ``"spectral"``: no runs
+        (``duration``, ``settle`` and ``workers`` do not apply); each suspension (the baselines' polynomial springs
+        included) by its Gaussian equivalent linearisation
+        (:func:`magspring.spectral.equivalent.equivalent_linearisation`) on the road's ISO 8608 level (the level of
+        the bound, :func:`road_level`), its waviness and the band the time-domain road would have (a synthetic
+        profile's ``meta["band_cycle_per_m"]``; else unbounded); a measured profile (no synthesis level) is then
+        driven through its own PSD with the linear model found on its fitted level
+        (:func:`magspring.spectral.profile_response`). Same columns where a spectral value exists; counts, events,
+        the maximum travel and the device-as-built figures are NaN; the ``_se`` columns are NaN (the spectral
+        values carry model error, not sampling error); extra columns ``valid``, ``exceedance_probability``,
+        ``mean_gap_m``, ``rms_travel_m``, ``linearisation``; ``attrs["method"]`` and ``attrs["spectral_notes"]``
+        (:func:`compare_spectral`).
 
     Returns
     -------
@@ -265,6 +299,9 @@ def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str | No
     """
     if not isinstance(car, QuarterCar):
         raise InputError(f"car must be a QuarterCar, got {type(car).__name__}")
+    check_method(method)
+    if method == "spectral":
+        return compare_spectral(car, road, speed=speed, unit=unit, baselines=baselines, gd0=gd0)
     exc, v, dur = _at_speed(road, speed, unit, duration)
     level, level_src = road_level(road, gd0)
     bound = road_bound(gd0=level, speed=v, tyre_stiffness=car.tyre_stiffness)
@@ -316,7 +353,7 @@ def compare(car: QuarterCar, road, *, speed: float | None = None, unit: str | No
                      "bound": "pi^2 k_t Gd(n0) n0^2 V (Zuo & Zhang 2013; ISO 8608 one-sided convention)",
                      "bound_sigmas": BOUND_SIGMAS, "bound_notes": _bound_notes(road),
                      "standard_error": "batch means, 20 contiguous batches of the averaging window "
-                                       "(magspring.solve.uncertainty)"})
+                                       "(magspring.solve.uncertainty)", "method": "time"})
     realised = _realised_bound(road, v, car)
     if realised is not None:
         df.attrs["road_bound_realised_W"] = realised
@@ -399,3 +436,131 @@ def optimum_load_resistance(car: QuarterCar, road, *, speed: float | None = None
         "scan": pd.DataFrame({"r_load_ohm": rs, "mean_load_power_W": scan}),
         "stephen_r_load_ohm": coil.r_coil + coil.k_t**2 / car.c_mech if car.c_mech > 0 else math.inf,
     }
+
+
+_SPECTRAL_NAN = ("max_travel_m", "tyre_liftoff_samples", "tyre_liftoff_events", "bump_stop_events",
+                 "bump_stop_first_s", "contact_time_s", "ledger_residual_rel", "demag_margin_min",
+                 "mean_friction_power_W", "mean_eddy_power_W", "coil_current_density_A_per_mm2",
+                 "coil_temperature_rise_K", "paper_comfort_band")
+
+
+def _spectral_road(road, speed, unit):
+    """(speed [m/s], profile or None, waviness, band [cycle/m] or None, synthetic?) of a road for the spectral path."""
+    from magspring.excitation.roads import RoadProfile
+
+    if isinstance(road, RoadProfile):
+        if speed is None:
+            raise InputError("give speed=... (and unit='km/h' or 'm/s') to drive a RoadProfile")
+        exc, v, _dur = _at_speed(road, speed, unit, None)
+        meta, prof = road.meta or {}, road
+    else:
+        exc, v, _dur = _at_speed(road, speed, unit, None)
+        meta, prof = exc.meta or {}, None
+    synthetic = any(meta.get(k) is not None for k in ("gd0_m3", "signal_gd0_m3", "road_gd0_m3"))
+    band = meta.get("band_cycle_per_m")
+    band = tuple(float(x) for x in band) if (synthetic and band is not None) else None
+    return v, exc, prof, float(meta.get("waviness", 2.0)), band, synthetic
+
+
+def compare_spectral(car: QuarterCar, road, *, speed: float | None = None, unit: str | None = None,
+                     baselines=BASELINES, gd0: float | None = None) -> pd.DataFrame:
+    """:func:`compare` by the spectral fast path: every suspension by its equivalent linearisation, no runs.
+
+    Each suspension (the magnetic car and :func:`baseline_suspensions`) is replaced by its Gaussian equivalent
+    linear model (Roberts & Spanos 1990, ch. 4-5; :func:`magspring.spectral.equivalent.equivalent_linearisation`)
+    on the ISO 8608 level of :func:`road_level` (the level of the road bound), the profile's waviness and, for a
+    synthetic profile, its synthesis band ``meta["band_cycle_per_m"]`` (the band the time-domain road has); a road
+    with no synthesis level (a measured profile) is linearised on its fitted level and then driven through its own
+    Welch PSD (:func:`magspring.spectral.profile_response`). A system whose equivalent linearisation fails (no mean
+    gap balances the load) falls back to the tangent linear model (``linearisation`` says which, ``valid`` is
+    False).
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The magnetic-spring quarter car [-].
+    road : RoadProfile or SampledSignal
+        Road profile (driven at ``speed``) or a road already at speed [-].
+    speed : float, optional
+        Speed (m/s unless ``unit`` says otherwise) [m/s or unit].
+    unit : {"m/s", "km/h", "mph"}, optional
+        Unit of ``speed`` [-].
+    baselines : sequence of str, optional
+        Conventional suspensions (:data:`BASELINES`) [-].
+    gd0 : float, optional
+        ISO 8608 level [m^3] (default: from the profile, fitted if measured).
+
+    Returns
+    -------
+    pandas.DataFrame
+        The columns of :func:`compare` (NaN where only the time domain gives a value; ``_se`` columns NaN), with
+        ``valid``, ``exceedance_probability``, ``mean_gap_m``, ``rms_travel_m`` and ``linearisation``;
+        ``attrs["method"] == "spectral"``.
+    """
+    import warnings
+
+    from magspring.errors import PhysicsWarning
+    from magspring.metrics.comfort import comfort_band
+    from magspring.spectral import linearise, profile_response, road_response
+    from magspring.spectral.equivalent import equivalent_linearisation
+
+    if not isinstance(car, QuarterCar):
+        raise InputError(f"car must be a QuarterCar, got {type(car).__name__}")
+    v, exc, prof, wav, band, synthetic = _spectral_road(road, speed, unit)
+    level, level_src = road_level(road, gd0)
+    bound = road_bound(gd0=level, speed=v, tyre_stiffness=car.tyre_stiffness)
+    measured = prof is not None and not synthetic and gd0 is None
+    cars = {"magnetic": car, **baseline_suspensions(car, names=baselines)}
+    rows, notes = [], []
+    for name, c in cars.items():
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", PhysicsWarning)
+            try:
+                eq = equivalent_linearisation(c, gd0=level, speed=v, waviness=wav, band=band)
+                model, s, how = eq.model, eq.summary(), "equivalent"
+            except InputError as err:
+                model, eq = linearise(c), None
+                s = road_response(model, gd0=level, speed=v, waviness=wav, band=band).summary()
+                s.update(valid=False, exceedance_probability=math.nan, mean_gap_m=float(c.equilibrium_gap))
+                how = "tangent"
+                notes.append(f"{name}: the equivalent linearisation failed ({err}); the tangent linear model at the "
+                             f"static point is used and the row is marked not valid")
+        notes += [f"{name}: {w.message}" for w in caught if issubclass(w.category, PhysicsWarning)]
+        if measured:
+            r = profile_response(model, prof, speed=v)
+            keep = {k: s[k] for k in ("valid", "exceedance_probability", "mean_gap_m") if k in s}
+            s = {**r.summary(), **keep}
+        load = s.get("mean_load_power_W", math.nan)
+        aw = s.get("a_w_m_s2", math.nan)
+        ft = s.get("rms_dynamic_tyre_force_N", math.nan)
+        static = float(c.static_tyre_load)
+        row = {"suspension": name, "spring": c.describe()["suspension"], "status": "spectral",
+               "mean_load_power_W": load, "mean_electrical_power_W": s.get("mean_electrical_power_W", math.nan),
+               "mean_dissipated_power_W": s.get("mean_total_dissipation_W", math.nan),
+               "mean_total_dissipation_W": s.get("mean_total_dissipation_W", math.nan), "road_bound_W": bound,
+               "harvested_share_of_bound": load / bound if load is not None else math.nan, "a_w_m_s2": aw,
+               "iso_comfort_band": comfort_band(aw).primary if aw is not None and math.isfinite(aw) else None,
+               "rms_dynamic_tyre_force_N": ft, "tyre_load_ratio_rms": ft / static if static > 0 else math.nan,
+               **dict.fromkeys(_SPECTRAL_NAN, math.nan), **{f"{k}_se": math.nan for k in _SE_COLUMNS},
+               "harvested_share_of_bound_se": math.nan,
+               "bound_verdict": bound_verdict(s.get("mean_total_dissipation_W"), None, bound * (1 + 1e-9)),
+               "valid": bool(s.get("valid", False)), "exceedance_probability": s.get("exceedance_probability"),
+               "mean_gap_m": s.get("mean_gap_m"), "rms_travel_m": s.get("rms_travel_m", math.nan),
+               "linearisation": how if not measured else f"{how} (fitted level), driven through the profile's PSD"}
+        row["paper_comfort_band"] = None
+        rows.append(row)
+    df = pd.DataFrame(rows).set_index("suspension")
+    df.attrs.update({"method": "spectral", "speed_m_per_s": v, "gd0_m3": level, "gd0_source": level_src,
+                     "waviness": wav, "band_cycle_per_m": band, "road": exc.name,
+                     "tyre_stiffness_N_per_m": car.tyre_stiffness, "road_bound_W": bound,
+                     "bound": "pi^2 k_t Gd(n0) n0^2 V (Zuo & Zhang 2013; ISO 8608 one-sided convention)",
+                     "bound_sigmas": BOUND_SIGMAS, "bound_notes": _bound_notes(road),
+                     "linearisation": ("equivalent (Gaussian statistical) linearisation on the fitted level, the "
+                                       "linear model driven through the profile's Welch PSD" if measured else
+                                       "equivalent (Gaussian statistical) linearisation on the ISO 8608 spectrum"),
+                     "standard_error": "none: the spectral values carry model error (the Gaussian closure, the "
+                                       "linear tyre in permanent contact), not sampling error",
+                     "spectral_notes": notes + ([] if band is not None or measured else
+                                                ["no synthesis band known: the ISO 8608 spectrum over an unbounded "
+                                                 "band (the time-domain road's band may be narrower)"])})
+    return df

@@ -204,8 +204,13 @@ class _Evaluator:
         return [self.cache[k] for k in keys]
 
     def _evaluate_new(self, keys: list[tuple]) -> None:
-        from magspring.solve.batch import run_batch
+        todo = self.prepare(keys)
+        if todo:
+            self.simulate(todo)
 
+    def prepare(self, keys: list[tuple]) -> list[_Eval]:
+        """Statics and static constraints of new designs (cached and archived); the ones that pass them, with
+        their K_t where a winding sets it (those that cannot be built get a note and are left out)."""
         R = np.array([k[0] for k in keys]) * 1e-3
         h = np.array([k[1] for k in keys]) * 1e-3
         L = np.array([k[2] for k in keys]) * 1e-3
@@ -251,19 +256,27 @@ class _Evaluator:
                 e.note = "not simulated: fails the static constraints"
             self.cache[k] = e
             self.archive.append(e)
-        if not todo:
-            return
-        points, owners = [], []
+        built = []
         for e in todo:
             try:
                 if e.winding is not None:
                     e.k_t = float(e.winding.coupling(self.spring(e.key), e.statics["static_gap_m"]))
                     if not e.k_t > 0.0:
                         raise InputError(f"the winding's K_t(y0) is {e.k_t:.4g} N/A")
-                car = self.car(e)
+                self.car(e)
             except (InputError, PhysicsError) as exc:
                 e.note = f"not simulated: {exc}"
                 continue
+            built.append(e)
+        return built
+
+    def simulate(self, todo: list[_Eval]) -> None:
+        """Run designs that passed :meth:`prepare` at every speed, one batch, and score them."""
+        from magspring.solve.batch import run_batch
+
+        points, owners = [], []
+        for e in todo:
+            car = self.car(e)
             for ex in self.exc:
                 points.append((car, ex))
             owners.append(e)
@@ -299,8 +312,6 @@ class _Evaluator:
         return st, hot, margin
 
     def _score(self, e: _Eval, results) -> None:
-        lim = self.lim
-        w = self.weights
         rows = []
         for v, r in zip(self.speeds, results, strict=True):
             s = r.summary
@@ -317,9 +328,15 @@ class _Evaluator:
                 "tyre_liftoff_samples": int(s.get("tyre_liftoff_samples") or 0),
                 "bump_stop_first_s": s.get("bump_stop_first_s"), "contact_time_s": s.get("contact_time_s"),
             })
+        self.score_rows(e, rows, all(r["status"] == "ok" for r in rows))
+
+    def score_rows(self, e: _Eval, rows: list[dict[str, Any]], ok: bool) -> None:
+        """Weighted objective and normalised constraints of design ``e`` from its per-speed rows (time-domain runs
+        or the spectral screen's figures; ``ok``: every speed completed)."""
+        lim = self.lim
+        w = self.weights
         e.per_speed = rows
         e.simulated = True
-        ok = all(r["status"] == "ok" for r in rows)
         p = np.array([r["mean_load_power_W"] for r in rows])
         pe = np.array([r["mean_electrical_power_W"] for r in rows])
         aw = np.array([r["a_w_m_s2"] for r in rows])
@@ -345,6 +362,52 @@ class _Evaluator:
         e.g = np.array([g[n] for n in self.names])
         if not ok:
             e.note = "; ".join(sorted({r["status"] for r in rows if r["status"] != "ok"}))
+
+
+def differential_evolution_search(ev: _Evaluator, lo: np.ndarray, hi: np.ndarray, integrality, *, popsize: int,
+                                  maxiter: int, tol: float, seed: int):
+    """The search of :func:`~magspring.studies.design.optimise_design`: :func:`scipy.optimize.differential_evolution`
+    over the candidate vectors of ``ev`` (seeded, ``vectorized=True``, ``updating="deferred"``: one
+    :meth:`_Evaluator.evaluate` per generation; constraints by :class:`scipy.optimize.NonlinearConstraint`).
+
+    Parameters
+    ----------
+    ev : _Evaluator
+        Scores the populations (time-domain runs, or the spectral screen's) [-].
+    lo, hi : ndarray
+        Bounds of the variables [-].
+    integrality : sequence of bool
+        Whole variables [-].
+    popsize, maxiter : int
+        Population multiplier and generations [-].
+    tol : float
+        Relative convergence tolerance [-].
+    seed : int
+        Seed [-].
+
+    Returns
+    -------
+    scipy.optimize.OptimizeResult
+    """
+    import inspect
+
+    from scipy.optimize import NonlinearConstraint, differential_evolution
+
+    def cols(x: np.ndarray) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        return x[:, None] if x.ndim == 1 else x  # (N, S)
+
+    def objective(x: np.ndarray) -> np.ndarray:
+        return np.array([-r.power for r in ev.evaluate(cols(x).T)])
+
+    def constraint(x: np.ndarray) -> np.ndarray:
+        return np.array([r.g for r in ev.evaluate(cols(x).T)]).T  # (M, S)
+
+    seed_kw = {"rng": seed} if "rng" in inspect.signature(differential_evolution).parameters else {"seed": seed}
+    return differential_evolution(
+        objective, list(zip(lo, hi, strict=True)), constraints=(NonlinearConstraint(constraint, -np.inf, 0.0),),
+        vectorized=True, updating="deferred", popsize=int(popsize), maxiter=int(maxiter), tol=float(tol),
+        polish=False, init="latinhypercube", integrality=integrality, **seed_kw)
 
 
 def _num(v) -> float:

@@ -111,6 +111,11 @@ class DesignResult:
         ``harvest_wh_per_km``, ``mass_cost_wh_per_km``, ``net_wh_per_km``, ``added_mass_kg``, ``unsprung_added_kg``,
         ``sprung_added_kg``, ``wheel_hop_Hz``, ``costs_more_than_it_harvests``, ``flag``, ``copper_source``,
         ``budget`` (every component: name, mass, side, source), ``per_speed`` and ``leaves_out``.
+    prescreen : pandas.DataFrame or None
+        ``prescreen="spectral"`` (:mod:`magspring.studies.design.prescreen`) [-]: every screened candidate (SI units
+        in the column names), its ``rank``, the spectral figures (``spectral_mean_load_power_W``, ``spectral_a_w_m_s2``,
+        ``spectral_tyre_load_ratio_rms_worst``, ``spectral_gap_margin_min_m``, ``spectral_feasible``,
+        ``spectral_valid``) and for the ``confirmed`` ones the time-domain figures (``time_*``); None otherwise.
     """
 
     feasible: bool
@@ -134,6 +139,7 @@ class DesignResult:
     demag: dict[str, Any] = field(default_factory=dict)
     coil: dict[str, Any] = field(default_factory=dict)
     energy: dict[str, Any] = field(default_factory=dict)
+    prescreen: pd.DataFrame | None = None
     _excitations: tuple = field(default=(), init=False, repr=False, compare=False)
 
     def _energy(self, key: str) -> float:
@@ -218,6 +224,8 @@ class DesignResult:
             "demagnetisation": dict(self.demag),
             "coil": dict(self.coil),
             "energy": dict(self.energy),
+            **({} if self.prescreen is None else {"prescreen_confirmed": self.prescreen[
+                self.prescreen["confirmed"]].to_dict(orient="records")}),
         }
 
     def verify(self, *, road=None, seed: int | None = None) -> dict[str, Any]:

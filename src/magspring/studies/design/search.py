@@ -14,7 +14,6 @@ constraints by :class:`scipy.optimize.NonlinearConstraint`, whole generations th
 
 from __future__ import annotations
 
-import inspect
 import math
 import time
 import warnings
@@ -32,7 +31,13 @@ from magspring.physics.masses import HOUSING_SIDES
 from magspring.physics.materials import get_grade, temperature_factor
 from magspring.studies.design.baselines import baselines as run_baselines
 from magspring.studies.design.coil import DEFAULT_COIL_CLEARANCE, WindingTechnology, check_coil, winding_text
-from magspring.studies.design.evaluate import _PPW, _Evaluator, _excitations, _road_profile
+from magspring.studies.design.evaluate import (
+    _PPW,
+    _Evaluator,
+    _excitations,
+    _road_profile,
+    differential_evolution_search,
+)
 from magspring.studies.design.feasibility import _band, feasibility
 from magspring.studies.design.grades import _grade_choices
 from magspring.studies.design.net import (
@@ -41,6 +46,7 @@ from magspring.studies.design.net import (
     check_energy_options,
     evaluations_energy,
 )
+from magspring.studies.design.prescreen import check_prescreen, spectral_prescreen
 from magspring.studies.design.results import (
     CONSTRAINTS,
     DesignResult,
@@ -114,13 +120,6 @@ _VAR_UNITS = {"radius": "[m]", "thickness": "[m]", "travel": "[m]", "k_t": "[N/A
               "c_mech": "[N s/m]", "coil_build": "[m]", "coil_length": "[-]"}
 
 
-def _de_kwargs(seed: int) -> dict[str, Any]:
-    from scipy.optimize import differential_evolution
-
-    params = inspect.signature(differential_evolution).parameters
-    return {"rng": seed} if "rng" in params else {"seed": seed}
-
-
 def optimise_design(
     mass: float,
     road="C",
@@ -159,6 +158,9 @@ def optimise_design(
     vehicle: Any = DEFAULT_VEHICLE,
     rank: str = "harvest",
     housing: str = "wheel",
+    prescreen: str | None = None,
+    confirm: int = 5,
+    screen_size: int | None = None,
 ) -> DesignResult:
     """Find the magnet geometry, coil, load and damping that harvest most on a road over a speed range.
 
@@ -311,6 +313,18 @@ def optimise_design(
         ``base``'s wheel (:attr:`~magspring.dynamics.quarter_car.QuarterCar.wheel_mass`) in every run
         (:func:`magspring.physics.masses.mass_budget`); ``"body"`` puts only the moving magnet on the wheel.
 
+    prescreen : {None, "spectral"}, optional
+        Pre-screen [-]. None (default): the differential evolution above, every candidate simulated. "spectral":
+        the same search (or a Latin hypercube of ``screen_size`` candidates) scores every candidate by its Gaussian
+        equivalent linearisation at every speed instead of runs (same objective and constraints, vectorised), ranks
+        them as the optimiser ranks and simulates the best ``confirm``; the design returned is the best *confirmed*
+        one (:mod:`magspring.studies.design.prescreen`; both figures in :attr:`DesignResult.prescreen`).
+    confirm : int, optional
+        Designs confirmed in the time domain after a spectral pre-screen [-] (default 5).
+    screen_size : int, optional
+        ``prescreen="spectral"``: screen this many Latin-hypercube candidates instead of the differential evolution
+        [-].
+
     Returns
     -------
     DesignResult
@@ -322,8 +336,6 @@ def optimise_design(
         simulation, with the size it would take), or if no evaluated design meets every constraint (the message
         names the binding constraint and the best value reached), unless ``allow_infeasible``.
     """
-    from scipy.optimize import NonlinearConstraint, differential_evolution
-
     from magspring.dynamics.quarter_car import QuarterCar
     from magspring.metrics.bound import road_bound
     from magspring.studies.compare import road_level
@@ -361,6 +373,7 @@ def optimise_design(
     aw_lim = check_positive("max_aw", max_aw, "[m/s^2]")
     check_choice("aw_measure", aw_measure, ("exposure", "worst"))
     vehicle = check_energy_options(vehicle, rank)  # before the search: a typo must not cost a search
+    prescreen, confirm, screen_size = check_prescreen(prescreen, confirm, screen_size)
     check_choice("housing", housing, HOUSING_SIDES)
     tyre_lim = check_positive("max_tyre_ratio", max_tyre_ratio, "[-]")
     tm = check_nonnegative("travel_margin", travel_margin, "[m]")
@@ -434,24 +447,14 @@ def optimise_design(
         lo, hi = np.append(lo, bnd.coil_length[0]), np.append(hi, bnd.coil_length[1])
         integrality.append(False)
 
-    def _cols(x: np.ndarray) -> np.ndarray:
-        x = np.asarray(x, dtype=float)
-        return x[:, None] if x.ndim == 1 else x  # (N, S)
-
-    def objective(x: np.ndarray) -> np.ndarray:
-        recs = ev.evaluate(_cols(x).T)
-        return np.array([-r.power for r in recs])
-
-    def constraint(x: np.ndarray) -> np.ndarray:
-        recs = ev.evaluate(_cols(x).T)
-        return np.array([r.g for r in recs]).T  # (M, S)
-
-    nlc = NonlinearConstraint(constraint, -np.inf, 0.0)
-    sol = differential_evolution(
-        objective, list(zip(lo, hi, strict=True)), constraints=(nlc,), vectorized=True, updating="deferred",
-        popsize=int(popsize), maxiter=int(maxiter), tol=float(tol), polish=False, init="latinhypercube",
-        integrality=integrality, **_de_kwargs(int(seed)),
-    )
+    screen, screen_stats = None, {}
+    if prescreen is None:
+        sol = differential_evolution_search(ev, lo, hi, integrality, popsize=int(popsize), maxiter=int(maxiter),
+                                            tol=float(tol), seed=int(seed))
+    else:
+        sol, screen, screen_stats = spectral_prescreen(ev, lo, hi, integrality, size=screen_size, confirm=confirm,
+                                                       seed=int(seed), level=level, popsize=int(popsize),
+                                                       maxiter=int(maxiter), tol=float(tol))
 
     # ---- the best design ---------------------------------------------------------------------------------------
     evals = ev.archive
@@ -496,6 +499,11 @@ def optimise_design(
            "bounds": bnd.as_dict(), "grades": [{"name": g_.name, "br20_T": g_.br20, "br_source": g_.source}
                                               for g_ in grades],
            "constraint_handling": "scipy NonlinearConstraint (Lampinen: feasible beats infeasible, then violation)"}
+    if prescreen is not None:
+        opt.update({"method": "spectral pre-screen (Latin hypercube, equivalent linearisation) + time-domain "
+                              "confirmation", "strategy": None, "popsize": None, "population": None, "maxiter": None,
+                    "tol": None, "prescreen": screen_stats, "constraint_handling": "ranked as the optimiser ranks "
+                    "(feasible by power, then infeasible by total violation); judged on the time-domain runs"})
     lim_out = {"max_aw_m_s2": aw_lim, "aw_measure": aw_measure, "max_tyre_ratio": tyre_lim,
                "travel_margin_m": tm, "bump_stop_clearance_m": clearance, "load_margin": lm,
                "max_magnet_mass_kg": mmax, "frequency_band_Hz": [band[0], band[1] if math.isfinite(band[1]) else None],
@@ -528,7 +536,7 @@ def optimise_design(
     if best is None:
         result = DesignResult(False, msg_fail, {}, {}, pd.DataFrame(), math.nan, math.nan,
                               float(np.dot(wts, bounds_w)), math.nan, {}, evals_df, runs, pareto, pd.DataFrame(),
-                              None, road_info, opt, lim_out, demag_info, {"model": coil_name})
+                              None, road_info, opt, lim_out, demag_info, {"model": coil_name}, {}, screen)
         object.__setattr__(result, "_excitations", tuple(excs))
         if not allow_infeasible:
             raise PhysicsError(msg_fail)
@@ -579,7 +587,7 @@ def optimise_design(
         msg = msg_fail
     result = DesignResult(bool(feasible), msg, params, statics, per, best.power, best.electrical, wb, best.aw, cons,
                           evals_df, runs, pareto, bl, car, road_info, opt, lim_out, demag_info, coil_info,
-                          energy[best.key].as_dict() if best.key in energy else {})
+                          energy[best.key].as_dict() if best.key in energy else {}, screen)
     object.__setattr__(result, "_excitations", tuple(excs))
     if not feasible and not allow_infeasible:
         raise PhysicsError(msg_fail)

@@ -107,8 +107,13 @@ def run_chunk(spec_data: Mapping[str, Any] | str, chunk_id: int, indices: Sequen
         key = (o.duration, o.method, o.rtol, o.output_rate, o.settle, o.max_step, o.max_steps)
         groups.setdefault(key, []).append((k, pt))
     for key, members in groups.items():
-        results = _run_group(key, [m[1] for m in members])
+        results = ([_spectral_point(m[1]) for m in members] if spec.method == "spectral"
+                   else _run_group(key, [m[1] for m in members]))
         for (k, _pt), res in zip(members, results, strict=True):
+            if isinstance(res, InputError) and spec.method == "spectral":
+                strings["status"][k] = "invalid-input"
+                strings["message"][k] = " ".join(str(res).split())
+                continue
             if isinstance(res, BaseException):
                 strings["status"][k] = "error"
                 strings["message"][k] = f"{type(res).__name__}: {' '.join(str(res).split())}"
@@ -138,6 +143,46 @@ def _derived(name: str, pt: _Point) -> float | None:
 
         return float(road_bound(gd0=pt.gd0, speed=float(speed), tyre_stiffness=float(kt)))
     return None
+
+
+def _spectral_point(pt: _Point) -> Any:
+    """``[study] method = "spectral"``: one point by its equivalent linearisation (no run), as a result-like record
+    (``summary``, ``status``, ``message``) or the exception.
+
+    A quarter car on an ISO 8608 road at constant speed: the Gaussian equivalent linearisation
+    (:func:`magspring.spectral.equivalent.equivalent_linearisation`, Roberts & Spanos 1990) on the road's level
+    ``G_d(n0)`` [m^3] and speed [m/s], waviness 2, unbounded band. Its summary uses the time-domain names:
+    ``mean_load_power_W``, ``mean_electrical_power_W``, ``mean_mechanical_power_W``, ``mean_dissipated_power_W``
+    (the total), ``a_w_m_s2``, ``rms_body_acceleration_m_s2``, ``rms_relative_velocity_m_s``,
+    ``rms_dynamic_tyre_force_N``, ``tyre_load_ratio_rms``; the other metrics stay NaN. A point whose linearisation
+    is not valid (Gaussian exceedance of the stops, contact or lift-off above the limit) keeps status ``ok`` with
+    the warning as its message.
+    """
+    import warnings
+    from types import SimpleNamespace
+
+    from magspring.dynamics.quarter_car import QuarterCar
+    from magspring.errors import PhysicsWarning
+    from magspring.spectral.equivalent import equivalent_linearisation
+
+    try:
+        if not isinstance(pt.system, QuarterCar):
+            raise InputError(f"[study] method = 'spectral' takes a quarter car on a road, got a "
+                             f"{type(pt.system).__name__}; use method = 'time'")
+        speed = (getattr(pt.excitation, "meta", {}) or {}).get("speed_m_per_s")
+        if pt.gd0 is None or speed is None or (getattr(pt.excitation, "meta", {}) or {}).get("speed_profile"):
+            raise InputError("[study] method = 'spectral' takes an ISO 8608 road (a class or gd0) at a constant "
+                             "speed; this point's road has no synthesis level or no constant speed")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", PhysicsWarning)
+            eq = equivalent_linearisation(pt.system, gd0=float(pt.gd0), speed=float(speed))
+        s = eq.summary()
+        s["mean_dissipated_power_W"] = s.get("mean_total_dissipation_W")
+        static = float(pt.system.static_tyre_load)
+        s["tyre_load_ratio_rms"] = s["rms_dynamic_tyre_force_N"] / static if static > 0 else None
+        return SimpleNamespace(summary=s, status="ok", message="; ".join(eq.warnings))
+    except Exception as exc:  # recorded per point, as the time-domain runs are
+        return exc
 
 
 def _run_group(key: tuple, points: list[_Point]) -> list[Any]:

@@ -101,6 +101,15 @@ def _calibrate(spec: SweepSpec) -> tuple[float | None, int | None]:
         except Exception:  # an invalid point: try another
             continue
         o = pt.options
+        if spec.method == "spectral":  # no runs: time the point's equivalent linearisation (twice: imports)
+            from magspring.studies.sweep.execute import _spectral_point
+
+            _spectral_point(pt)
+            t0 = time.perf_counter()
+            res = _spectral_point(pt)
+            if not isinstance(res, BaseException):
+                return time.perf_counter() - t0, int(i)
+            continue
         try:  # loads the compiled kernels, so that the timing is the point's own
             run_batch([(pt.system, pt.excitation)], min(0.05, o.duration), workers=1, method=o.method)
         except Exception:

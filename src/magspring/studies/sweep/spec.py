@@ -38,7 +38,8 @@ SPACINGS: tuple[str, ...] = ("linear", "log")
 """Spacing of a ``range`` or of sampled ``bounds``."""
 
 _TOP = ("study", "system", "excitation", "run", "parameters", "sampling")
-_STUDY_KEYS = ("name", "description", "metrics", "chunk_size")
+_STUDY_KEYS = ("name", "description", "metrics", "chunk_size", "method")
+_METHODS = ("time", "spectral")
 _LEAF_KEYS = ("values", "range", "bounds", "spacing", "name", "path")
 _RANGE_KEYS = ("start", "stop", "num", "spacing")
 _SAMPLING_KEYS = ("method", "n", "seed")
@@ -208,6 +209,11 @@ class SweepSpec:
         Summary keys to keep (:data:`METRICS`; default :data:`DEFAULT_METRICS`) [-].
     chunk_size : int, optional
         Points per chunk [-] (default: about n/64, between 1 and 1024).
+    method : {"time", "spectral"}, optional
+        ``[study] method`` [-]: time-domain runs (default) or, for a quarter car on an ISO 8608 road, the spectral
+        fast path (each point by its Gaussian equivalent linearisation on the road's level and speed,
+        :func:`magspring.spectral.equivalent.equivalent_linearisation`; the metrics that exist spectrally, NaN
+        elsewhere, no runs; see :mod:`magspring.studies.sweep.execute`). Not the ``[run] method`` (the integrator).
     description : str, optional
         Free text [-] (not part of the spec hash).
     base_dir : str, optional
@@ -232,6 +238,7 @@ class SweepSpec:
     sampling: Sampling | None = None
     metrics: tuple[str, ...] | None = None
     chunk_size: int | None = None
+    method: str = "time"
     description: str = ""
     base_dir: str | None = None
     source: str | None = None
@@ -264,6 +271,10 @@ class SweepSpec:
             raise ConfigError(f"[study] chunk_size must be an integer >= 1, got {self.chunk_size!r}")
         if not isinstance(self.description, str):
             raise ConfigError(f"[study] description must be a string, got {self.description!r}")
+        if not isinstance(self.method, str) or self.method not in _METHODS:
+            raise ConfigError(f"[study] method must be one of {', '.join(repr(m) for m in _METHODS)} ('time': "
+                              f"time-domain runs, 'spectral': the equivalent linearisation of a quarter car on an ISO "
+                              f"8608 road, no runs), got {self.method!r}")
         if self.sampling is not None and not isinstance(self.sampling, Sampling):
             raise ConfigError(f"sampling must be a Sampling, got {self.sampling!r}")
         _ = self._resolved  # static validation: keys, paths, values, ranges, metrics
@@ -343,6 +354,7 @@ class SweepSpec:
         spec = cls(name=study.get("name", default_name), system=data.get("system", {}),
                    excitation=data.get("excitation", {}), run=data.get("run", {}), parameters=params,
                    sampling=sampling, metrics=study.get("metrics"), chunk_size=study.get("chunk_size"),
+                   method=study.get("method", "time"),
                    description=study.get("description", ""), base_dir=base_dir, source=source)
         if validate:
             spec.validate()
@@ -357,6 +369,8 @@ class SweepSpec:
             study["metrics"] = list(self.metrics)
         if self.chunk_size is not None:
             study["chunk_size"] = self.chunk_size
+        if self.method != "time":  # written only when not the default: the hash of a time-domain study is unchanged
+            study["method"] = self.method
         out: dict[str, Any] = {"study": study, "system": copy.deepcopy(dict(self.system)),
                                "excitation": copy.deepcopy(dict(self.excitation))}
         if self.run:
