@@ -26,6 +26,7 @@ levitating magnet the paper intended. (The gap ``L - y`` to the missing top magn
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields, replace
 
 import numpy as np
@@ -152,6 +153,38 @@ class PaperModel:
         if resid(L) > 0:
             raise PhysicsError(f"the magnet still pushes {resid(L) + w:.6g} N > m g at the end of the travel {L} m")
         return float(optimize.brentq(resid, lo, L, xtol=1e-15, rtol=4 * np.finfo(float).eps))
+
+    def eq9_damping(self, y: float) -> float:
+        """Eq. (9)'s damping coefficient ``2 zeta m sqrt((F_top - F_bottom) / (m y))`` at the gap ``y`` [N s/m], with
+        :attr:`radicand_rule` where the radicand is negative (the paper's square root of a negative number).
+
+        Parameters
+        ----------
+        y : float
+            Gap [m], > 0 (the static gap for the ``"eq9-equilibrium"`` law and the linear model).
+
+        Raises
+        ------
+        InputError
+            If the radicand is negative at ``y`` and the rule is ``"stop"``.
+        """
+        spring = self.effective_spring
+        m = float(self.mass)
+        fb = float(spring.bottom_force(y))
+        ft = float(spring.top_force(y)) if self.magnets == 3 else 0.0
+        rad = (ft - fb) / (m * y)
+        if rad < 0.0:
+            if self.radicand_rule == "abs":
+                rad = -rad
+            elif self.radicand_rule == "zero":
+                rad = 0.0
+            else:
+                raise InputError(
+                    f"Eq. (9) radicand at the gap {y:.6g} m is negative ({rad:.6g} 1/s^2) for this model "
+                    f"(gravity_sign={self.gravity_sign}); choose radicand_rule='abs' or 'zero', or "
+                    f"damping_law='tangent'"
+                )
+        return 2.0 * self.damping.total * m * math.sqrt(rad)
 
     @classmethod
     def from_preset(cls, name: str = "paper-n52", **changes) -> PaperModel:

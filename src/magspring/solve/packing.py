@@ -202,21 +202,7 @@ def _pack_paper(m) -> PackedSystem:
         p[K.P_DLAW] = K.DAMP_EQ9
     else:
         if m.damping_law == "eq9-equilibrium":
-            fb = float(spring.bottom_force(y0))
-            ft = float(spring.top_force(y0)) if m.magnets == 3 else 0.0
-            rad = (ft - fb) / (mass * y0)
-            if rad < 0.0:
-                if m.radicand_rule == "abs":
-                    rad = -rad
-                elif m.radicand_rule == "zero":
-                    rad = 0.0
-                else:
-                    raise InputError(
-                        f"Eq. (9) radicand at the static gap is negative ({rad:.6g} 1/s^2) for this model "
-                        f"(gravity_sign={m.gravity_sign}); choose radicand_rule='abs' or 'zero', or "
-                        f"damping_law='tangent'"
-                    )
-            c = 2.0 * z * mass * math.sqrt(rad)
+            c = m.eq9_damping(y0)
         else:
             c = 2.0 * z * mass * wn
         p[K.P_DLAW] = K.DAMP_CONSTANT

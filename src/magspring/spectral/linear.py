@@ -310,23 +310,9 @@ def _paper_damping(model, y0: float, k: float) -> tuple[float, float]:
     (Eq. 9 frozen at the static gap, as the trajectory's law linearises; or the tangent law)."""
     z = model.damping.total
     share = model.damping.zeta_e / z if z > 0 else 0.0
-    m = float(model.mass)
     if model.damping_law == "tangent":
-        return 2.0 * z * math.sqrt(k * m), share
-    spring = model.effective_spring
-    fb = float(spring.bottom_force(y0))
-    ft = float(spring.top_force(y0)) if model.magnets == 3 else 0.0
-    rad = (ft - fb) / (m * y0)
-    if rad < 0.0:
-        if model.radicand_rule == "abs":
-            rad = -rad
-        elif model.radicand_rule == "zero":
-            rad = 0.0
-        else:
-            raise InputError(f"Eq. (9)'s radicand at the static gap is negative ({rad:.6g} 1/s^2): the paper model "
-                             f"has no real damping there; choose radicand_rule='abs' or 'zero', or "
-                             f"damping_law='tangent'")
-    return 2.0 * z * m * math.sqrt(rad), share
+        return 2.0 * z * math.sqrt(k * float(model.mass)), share
+    return model.eq9_damping(y0), share
 
 
 def linearise(system, *, stiffness: float | None = None, damping: float | None = None,
