@@ -104,7 +104,7 @@ def lyapunov_batch(A: np.ndarray, Q: np.ndarray) -> np.ndarray:  # pragma: no co
 # 9 inductance state (0/1). Spring ``sp``: 0 magnetic (0/1), 1 travel L, 2 static load W, 3 static gap y0,
 # 4 u_step, 5 stop (0/1), 6 clearance, 7 stop stiffness, 8 k1, 9 k2, 10 k3. Device ``dp``: 0 has tables (0/1),
 # 1 k_t row (-1: none), 2 c_eddy row, 3 friction row, 4 v_reg, 5 v_stribeck, 6 stiction ratio.
-GL_X, GL_W = np.polynomial.legendre.leggauss(8)
+GL_X, GL_W = np.polynomial.legendre.leggauss(6)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -173,16 +173,21 @@ def _spring(y, sp, f, dfdu):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
-def _pp(x, brk, coef, row):  # pragma: no cover - compiled
-    """Piecewise cubic (scipy PPoly coefficients ``coef[4, intervals, rows]``) at x, clamped to the breakpoints
-    (uniformly spaced, as a DeviceTables gap grid; the index is corrected by one where rounding puts x outside)."""
+def _locate(x, brk):  # pragma: no cover - compiled
+    """Interval of x on uniformly spaced breakpoints (a DeviceTables gap grid), clamped to them, and the offset in it
+    (the index corrected by one where rounding puts x outside)."""
     xc = min(max(x, brk[0]), brk[-1])
-    i = min(max(int((xc - brk[0]) / (brk[1] - brk[0])), 0), brk.size - 2)  # a uniform gap grid (DeviceTables)
+    i = min(max(int((xc - brk[0]) / (brk[1] - brk[0])), 0), brk.size - 2)
     if xc < brk[i]:
         i -= 1
     elif xc >= brk[i + 1] and i < brk.size - 2:
         i += 1
-    d = xc - brk[i]
+    return i, xc - brk[i]
+
+
+@numba.njit(cache=True, nogil=True)
+def _cubic(coef, i, row, d):  # pragma: no cover - compiled
+    """Piece ``i`` of a piecewise cubic (scipy PPoly coefficients ``coef[4, intervals, rows]``) at offset d."""
     return ((coef[0, i, row] * d + coef[1, i, row]) * d + coef[2, i, row]) * d + coef[3, i, row]
 
 
@@ -222,8 +227,8 @@ def _lyap_one(A, b, q):  # pragma: no cover - compiled
 @numba.njit(cache=True, nogil=True)
 def equivalent_fixed_points(q, cp, sp, f, dfdu, kinks, dp, brk, coef, k0, c0, kc0, tol, max_iter):  # pragma: no cover
     """The equivalent linearisation's fixed point at each road intensity ``q[i]`` (the loop of
-    :func:`magspring.spectral.equivalent.equivalent_linearisation`, one point at a time, with a Newton step of the
-    mean gap per iteration as :func:`magspring.spectral.batch.quarter_car_grid` takes it) [SI].
+    :func:`magspring.spectral.equivalent.equivalent_linearisation`, one point at a time in rising ``q``, each started
+    from the last converged point, with a Newton step of the mean gap per iteration) [SI].
 
     Returns ``(mu, sigma, k, c, kc, iterations, status, A, P)``: status 0 converged, 1 not converged, 2 no stable
     equivalent (non-positive stiffness), 3 no mean gap inside the travel.
@@ -231,6 +236,7 @@ def equivalent_fixed_points(q, cp, sp, f, dfdu, kinks, dp, brk, coef, k0, c0, kc
     N = q.size
     n = 5 if cp[9] > 0.5 else 4
     mu_o, sig_o, k_o, c_o, kc_o = np.empty(N), np.empty(N), np.empty(N), np.empty(N), np.empty(N)
+    k_w, c_w, kc_w, mu_w = k0, c0, kc0, sp[3]
     it_o, st_o = np.zeros(N, np.int64), np.zeros(N, np.int64)
     A_o, P_o = np.empty((N, n, n)), np.empty((N, n, n))
     cap = 8 * (17 + kinks.size + 3)
@@ -239,8 +245,15 @@ def equivalent_fixed_points(q, cp, sp, f, dfdu, kinks, dp, brk, coef, k0, c0, kc
     vk = np.array([-dp[4], 0.0, dp[4]])
     A, b = np.empty((n, n)), np.empty(n)
     L, load = sp[1], sp[2]
-    for p in range(N):
-        k, c, kc, mu = k0, c0, kc0, sp[3]
+    order = np.argsort(q)
+    warm = False
+    for p in order:
+        # each point starts from the converged state of the next smaller intensity (the grid's points lie close in
+        # q): the same fixed point, in fewer iterations
+        if warm:
+            k, c, kc, mu = k_w, c_w, kc_w, mu_w
+        else:
+            k, c, kc, mu = k0, c0, kc0, sp[3]
         _matrices(k, c, kc, cp, A, b)
         P = _lyap_one(A, b, q[p])
         sig = np.sqrt(P[0, 0] - 2 * P[0, 1] + P[1, 1])
@@ -286,13 +299,14 @@ def equivalent_fixed_points(q, cp, sp, f, dfdu, kinks, dp, brk, coef, k0, c0, kc
             if dp[0] > 0.5:
                 e_kt2, e_ce, e_fc = 0.0, 0.0, 0.0
                 for j in range(m):
+                    i, d = _locate(y[j], brk)
                     if dp[1] >= 0:
-                        v = _pp(y[j], brk, coef, int(dp[1]))
+                        v = _cubic(coef, i, int(dp[1]), d)
                         e_kt2 += w[j] * v * v
                     if dp[2] >= 0:
-                        e_ce += w[j] * _pp(y[j], brk, coef, int(dp[2]))
+                        e_ce += w[j] * _cubic(coef, i, int(dp[2]), d)
                     if dp[3] >= 0:
-                        e_fc += w[j] * _pp(y[j], brk, coef, int(dp[3]))
+                        e_fc += w[j] * _cubic(coef, i, int(dp[3]), d)
                 if dp[1] >= 0 and cp[8] > 0.5:
                     kc = np.sqrt(e_kt2)
                 c += e_ce
@@ -321,6 +335,9 @@ def equivalent_fixed_points(q, cp, sp, f, dfdu, kinks, dp, brk, coef, k0, c0, kc
             sig = np.sqrt(sig * sig + alpha * (s_new * s_new - sig * sig))
             sv = np.sqrt(sv * sv + alpha * (sv_new * sv_new - sv * sv))
         mu_o[p], sig_o[p], k_o[p], c_o[p], kc_o[p] = mu, sig, k, c, kc
+        if status == 0:
+            warm = True
+            k_w, c_w, kc_w, mu_w = k, c, kc, mu
         it_o[p], st_o[p] = it, status
         A_o[p] = A
         P_o[p] = P

@@ -19,6 +19,7 @@ It gives the same numbers as :func:`~magspring.spectral.equivalent.equivalent_li
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -30,8 +31,10 @@ from magspring.spectral.equivalent import EXCEEDANCE_LIMIT, _Laws
 __all__ = ["quarter_car_grid"]
 
 
+@lru_cache(maxsize=8)
 def _weighting_ss(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
-    """State space of the analog weighting: the cascade of its second-order sections (controllable form each)."""
+    """State space of the analog weighting: the cascade of its second-order sections (controllable form each; built
+    once per weighting, read-only)."""
     from magspring.metrics.weighting import weighting_sections
 
     A = np.zeros((0, 0))
@@ -57,7 +60,22 @@ def _weighting_ss(name: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]
         B = np.vstack([B, Bs * D])
         C = np.hstack([Ds * C, Cs])
         D = Ds * D
+    for arr in (A, B, C):
+        arr.setflags(write=False)
     return A, B, C, float(D)
+
+
+@lru_cache(maxsize=32)
+def _device_pchip(dev) -> tuple[Any, dict[str, int]]:
+    """One shape-preserving interpolant of every table of ``dev`` (K_t, c_eddy, friction: the columns in ``tab``)
+    and the column of each, built once per device tables [-]."""
+    from scipy.interpolate import PchipInterpolator
+
+    names = [name for name in ("k_t", "c_eddy", "friction") if getattr(dev, name) is not None]
+    if not names:
+        return None, {}
+    return PchipInterpolator(dev.gap, np.stack([getattr(dev, nm) for nm in names], axis=-1)), \
+        {nm: i for i, nm in enumerate(names)}
 
 
 def _lyap(A: np.ndarray, Q: np.ndarray) -> np.ndarray:
@@ -176,11 +194,7 @@ def quarter_car_grid(car, *, gd0: Any, speed: Any, equivalent: bool = True, weig
     dev = laws.device
     both, tab = None, {}
     if dev is not None:
-        from scipy.interpolate import PchipInterpolator
-
-        names = [name for name in ("k_t", "c_eddy", "friction") if getattr(dev, name) is not None]
-        both = PchipInterpolator(dev.gap, np.stack([getattr(dev, nm) for nm in names], axis=-1)) if names else None
-        tab = {nm: i for i, nm in enumerate(names)}
+        both, tab = _device_pchip(dev)
         at0 = both(np.full(1, laws.y0))[0] if both is not None else None
         if "k_t" in tab and parts.coil:
             kc[:] = float(at0[tab["k_t"]])

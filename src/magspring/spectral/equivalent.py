@@ -51,13 +51,13 @@ _ITERATION_RESOLUTION = 0.02
 EXCEEDANCE_LIMIT: float = 1e-3
 """Gaussian probability of reaching a stop, a magnet or lift-off above which the linearisation warns [-]."""
 
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(8)
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(6)
 _SPAN = 8.0  # standard deviations each side (the tails beyond hold 1.2e-15)
 _PANEL = 1.0  # panel width in standard deviations
 
 
 def _gauss(mu: float, sigma: float, kinks: tuple[float, ...] = ()) -> tuple[np.ndarray, np.ndarray]:
-    """Nodes ``y`` and weights of ``E[f(y)]`` for ``y ~ N(mu, sigma^2)`` [m, -]: 8-point Gauss-Legendre on panels
+    """Nodes ``y`` and weights of ``E[f(y)]`` for ``y ~ N(mu, sigma^2)`` [m, -]: 6-point Gauss-Legendre on panels
     of one standard deviation over ``mu +- 8 sigma``, split at the laws' kinks (end stops, travel ends) so each
     panel integrates a smooth function."""
     edges = mu + sigma * np.arange(-_SPAN, _SPAN + 0.5, _PANEL)
