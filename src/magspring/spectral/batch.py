@@ -13,7 +13,7 @@ states ``x_w`` driven by the body acceleration ``C_a x``, the joint covariance h
 X + X B') = (I (x) A + B (x) I) vec(X)``; Laub, *Matrix Analysis for Scientists and Engineers*, 2005, ch. 13.)
 
 It gives the same numbers as :func:`~magspring.spectral.equivalent.equivalent_linearisation` point by point
-(``tests/test_spectral_batch.py``), about 150 times faster per point on a grid (``benchmarks/bench_spectral.py``).
+(``tests/test_spectral_batch.py``), a few hundred times faster per point on a grid (``benchmarks/bench_spectral.py``).
 """
 
 from __future__ import annotations
