@@ -13,7 +13,9 @@ Times in the same run, on the default problem (400 kg corner, ISO class C, 30/80
 4. (``--large N``, default 4096; 0 skips) the Latin-hypercube pre-screen of N candidates.
 
 Prints both best designs (variables, power and a_w, spectral beside time domain for the confirmed ones), the wall
-times and the ratios. Not a test: nothing here asserts a time.
+times and the ratios, and (``--fresh N``, default 10) both best designs re-simulated on N fresh roads of the same class:
+a search that ranks on one road record picks its winner partly by that record's luck, and the fresh roads show what
+each design does on average. Not a test: nothing here asserts a time.
 """
 
 from __future__ import annotations
@@ -51,10 +53,28 @@ def _show(label: str, res, wall: float) -> None:
                   f"feasible {r.spectral_feasible} / {r.time_feasible}")
 
 
+def _fresh(label: str, res, seeds: range) -> None:
+    """The best design re-simulated on fresh roads of the same class (:meth:`DesignResult.verify`): the search ranks
+    on one record, so its winner's figures carry that record's luck; these do not."""
+    p, rh, aw = [], [], []
+    for s in seeds:
+        v = res.verify(seed=s)
+        p.append(v["mean_load_power_W"])
+        rh.append(v["constraints"]["road_holding"]["value"])
+        aw.append(v["constraints"]["comfort"]["value"])
+    p, rh, aw = np.array(p), np.array(rh), np.array(aw)
+    k = len(seeds)
+    lim = res.constraints["road_holding"]["limit"]
+    print(f"    {label} on {k} fresh roads: P_load {p.mean():.2f} +- {p.std(ddof=1) / np.sqrt(k):.2f} W, "
+          f"a_w {aw.mean():.3f} +- {aw.std(ddof=1) / np.sqrt(k):.3f}, road holding {rh.mean():.4f} +- "
+          f"{rh.std(ddof=1) / np.sqrt(k):.4f} (limit {lim:.4f}; violated on {int((rh > lim).sum())} of {k})")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="maxiter=3 for the default search")
     ap.add_argument("--large", type=int, default=4096, help="candidates of the large pre-screen (0: skip)")
+    ap.add_argument("--fresh", type=int, default=10, help="fresh roads to re-simulate both best designs on (0: skip)")
     a = ap.parse_args()
     kw = {"maxiter": 3} if a.quick else {}
     common = {"baselines": False}
@@ -74,7 +94,11 @@ def main() -> None:
     print(f"ratio default / spectral pre-screen (same search settings): x{t_de / t_ps:.1f}")
     dp = ps.mean_load_power_W / de.mean_load_power_W - 1.0
     print(f"best design: pre-screen {ps.mean_load_power_W:.2f} W vs default {de.mean_load_power_W:.2f} W "
-          f"({dp:+.1%}); a_w {ps.a_w_m_s2:.3f} vs {de.a_w_m_s2:.3f} m/s^2")
+          f"({dp:+.1%}); a_w {ps.a_w_m_s2:.3f} vs {de.a_w_m_s2:.3f} m/s^2 (on the search's own road record)")
+    seeds = range(11, 11 + a.fresh)
+    if a.fresh:
+        _fresh("default search's best", de, seeds)
+        _fresh("pre-screen's best", ps, seeds)
     n_de = int(de.optimiser["evaluations"])
     t0 = time.perf_counter()
     lhs = optimise_design(400.0, "C", SPEEDS, prescreen="spectral", screen_size=n_de, confirm=5, **common)
