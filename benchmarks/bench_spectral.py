@@ -12,7 +12,8 @@ guide friction, end stops), timed in the same run:
 * A, :func:`magspring.spectral.equivalent_linearisation`, one call per point, over the road's synthesis band
   (quadrature variances each iteration);
 * B, :func:`magspring.spectral.quarter_car_grid`: every point in one call, w = 2 over an unbounded band (Lyapunov
-  variances, the compiled fixed point, a_w from the car cascaded with the analog W_k).
+  variances, the compiled fixed point, a_w from the car cascaded with the analog W_k); at its default tolerance and
+  at ``tol=1e-8`` (with how far the two differ).
 
 Metrics: mean load power [W], ISO 2631-1 a_w [m/s^2], RMS travel [m], RMS dynamic tyre force [N]. The agreement
 table prints the spectral value, the time-domain value +- its standard error, the relative difference, the
@@ -83,7 +84,7 @@ def path_a(car, roads: dict, speeds):
     return out, time.perf_counter() - t0
 
 
-def path_b(car, roads: dict, speeds):
+def path_b(car, roads: dict, speeds, tol: float = 1e-10):
     cls = list(roads)
     gd = np.array([roads[c].meta["gd0_m3"] for c in cls])[:, None]
     V = np.asarray(speeds, dtype=float)[None, :]
@@ -92,7 +93,7 @@ def path_b(car, roads: dict, speeds):
         warnings.simplefilter("ignore", PhysicsWarning)
         for _ in range(5):  # the best of five: one call is ~10 ms, within the machine's timing noise
             t0 = time.perf_counter()
-            df = quarter_car_grid(car, gd0=gd, speed=V)  # every point in one call: classes x speeds
+            df = quarter_car_grid(car, gd0=gd, speed=V, tol=tol)  # every point in one call: classes x speeds
             walls.append(time.perf_counter() - t0)
     wall = min(walls)
     out = {}
@@ -154,11 +155,15 @@ def main() -> None:
     td, t_td = time_domain(car, roads, speeds, road_time)
     spec_a, t_a = path_a(car, roads, speeds)
     spec_b, t_b = path_b(car, roads, speeds)
+    spec_c, t_c = path_b(car, roads, speeds, tol=1e-8)
+    dev_c = max(abs(spec_c[k][m] / spec_b[k][m] - 1.0) for k in spec_b for m, _ in METRICS)
     table("A: equivalent_linearisation, one call per point, over the road's band, vs time domain", spec_a, td)
     table("B: quarter_car_grid, all points in one call (w = 2, unbounded band), vs time domain", spec_b, td)
     print(f"\ntime domain: {t_td:.2f} s ({t_td / n * 1e3:.0f} ms a point)")
     print(f"A: {t_a:.3f} s ({t_a / n * 1e3:.1f} ms a point): x{t_td / t_a:.0f}")
     print(f"B: {t_b * 1e3:.1f} ms, best of 5 ({t_b / n * 1e3:.2f} ms a point): x{t_td / t_b:.0f}")
+    print(f"B at tol = 1e-8 (the fixed point's relative change; default 1e-10): {t_c * 1e3:.1f} ms, best of 5: "
+          f"x{t_td / t_c:.0f}; its metrics differ from B's by at most {dev_c:.1e}")
 
 if __name__ == "__main__":
     main()
