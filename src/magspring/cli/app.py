@@ -72,6 +72,7 @@ def _register() -> None:
     from magspring.cli import sweep  # noqa: F401
     from magspring.cli import trip  # noqa: F401
     from magspring.cli import frf  # noqa: F401
+    from magspring.cli import warmup  # noqa: F401
 
 
 def main(argv: list[str] | None = None) -> int:
