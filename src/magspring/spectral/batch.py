@@ -23,7 +23,6 @@ from functools import lru_cache
 from typing import Any
 
 import numpy as np
-from scipy.special import ndtr
 
 from magspring.errors import InputError, PhysicsWarning
 from magspring.spectral.equivalent import EXCEEDANCE_LIMIT, _Laws
@@ -207,10 +206,6 @@ def quarter_car_grid(car, *, gd0: Any, speed: Any, equivalent: bool = True, weig
         P = _lyap(A, q[:, None, None] * np.einsum("bi,bj->bij", b[:, :, 0], b[:, :, 0]))
         return A, P
 
-    A, P = solve(k, c, kc)
-    sig = np.sqrt(_var(P, c_travel))
-    it = np.zeros(N, int)
-    done = np.zeros(N, bool)
     if equivalent:
         mu, sig, k, c, kc, it, status, A, P = _fixed_points(laws, parts, q, both, tab, k[0], c[0], kc[0], tol,
                                                             int(max_iter))
@@ -220,8 +215,10 @@ def quarter_car_grid(car, *, gd0: Any, speed: Any, equivalent: bool = True, weig
                              f"{g[bad[0]]:.4g} m^3, speed {v[bad[0]]:.4g} m/s): the motion is too large for this "
                              f"spring; run those points in the time domain")
         done = status == 0
-    else:
-        done[:] = True
+    else:  # the tangent: one Lyapunov solve a point
+        A, P = solve(k, c, kc)
+        sig = np.sqrt(_var(P, c_travel))
+        it, done = np.zeros(N, int), np.ones(N, bool)
     # a_w: the car cascaded with the analog weighting
     Aw, Bw, Cw, Dw = _weighting_ss(weighting)
     c_acc = A[:, 2, :]  # body acceleration row (per point)
@@ -245,14 +242,7 @@ def quarter_car_grid(car, *, gd0: Any, speed: Any, equivalent: bool = True, weig
     load = parts.r_load * var_i if parts.coil else parts.c_elec * var_rel
     tyre = np.full(N, math.inf) if parts.ct > 0 else np.zeros(N)
     ft = np.sqrt(_var(P, c_tyre)) if parts.ct == 0 else np.full(N, math.inf)
-    L = laws.travel
-    exc = np.zeros(N)
-    if laws.magnetic or laws.stop is not None:
-        exc = np.maximum(exc, ndtr(-mu / sig) + ndtr(-(L - mu) / sig))
-    if laws.stop is not None:
-        clr = float(laws.stop.clearance)
-        exc = np.maximum(exc, ndtr(-(mu - clr) / sig) + ndtr(-(L - clr - mu) / sig))
-    exc = np.maximum(exc, ndtr(-float(car.static_tyre_load) / ft))
+    exc = np.max(np.stack(list(laws.exceedance(mu, sig, ft).values())), axis=0)
     valid = done & (exc <= EXCEEDANCE_LIMIT)
     if equivalent and not valid.all():
         warnings.warn(f"{int((~valid).sum())} of {N} points are outside the equivalent linearisation's validity "

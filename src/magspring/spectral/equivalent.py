@@ -193,6 +193,23 @@ class _Laws:
             f = f + kb * np.maximum(clr - y, 0.0) - kb * np.maximum(y - (self.travel - clr), 0.0)
         return f
 
+    def exceedance(self, mu, sigma, tyre_force_std) -> dict[str, Any]:
+        """Gaussian probabilities of reaching a magnet (``"contact"``), the end stops (``"stops"``) and, on a
+        quarter car, of the tyre leaving the road (``"liftoff"``: the dynamic tyre load below minus the static load)
+        for a gap ``N(mu, sigma^2)`` [m] and a dynamic tyre load of standard deviation ``tyre_force_std`` [N];
+        scalars or arrays alike [-]."""
+        out: dict[str, Any] = {}
+        L = self.travel
+        if self.magnetic or self.stop is not None:
+            out["contact"] = ndtr(-mu / sigma) + ndtr(-(L - mu) / sigma)
+        if self.stop is not None:
+            clr = float(self.stop.clearance)
+            out["stops"] = ndtr(-(mu - clr) / sigma) + ndtr(-(L - clr - mu) / sigma)
+        if self.quarter:
+            with np.errstate(divide="ignore"):
+                out["liftoff"] = ndtr(-float(self.system.static_tyre_load) / np.asarray(tyre_force_std, float))
+        return out
+
     def tabulated(self, name: str, y: np.ndarray) -> np.ndarray | None:
         dev = self.device
         if dev is None or getattr(dev, name) is None:
@@ -304,16 +321,8 @@ def _solve(system, respond, variances, *, tol: float, max_iter: int) -> Equivale
         sigma_v = math.sqrt(sigma_v * sigma_v + alpha * (sv_new * sv_new - sigma_v * sigma_v))
     model = replace(model, name=model.name.replace("linearised", "equivalent-linearised"))
     resp = respond(model)
-    L = laws.travel
-    exc: dict[str, float] = {}
-    if laws.magnetic or laws.stop is not None:
-        exc["contact"] = float(ndtr(-mu / sigma) + ndtr(-(L - mu) / sigma))
-    if laws.stop is not None:
-        clr = float(laws.stop.clearance)
-        exc["stops"] = float(ndtr(-(mu - clr) / sigma) + ndtr(-(L - clr - mu) / sigma))
-    if laws.quarter:
-        ft = math.sqrt(resp.variance["tyre_force"])
-        exc["liftoff"] = float(ndtr(-float(system.static_tyre_load) / ft)) if ft > 0 else 0.0
+    ft = math.sqrt(resp.variance["tyre_force"]) if laws.quarter else math.nan
+    exc = {key: float(p) for key, p in laws.exceedance(mu, sigma, ft).items()}
     notes = []
     if not converged:
         notes.append(f"the fixed point did not converge in {max_iter} iterations (last relative change "
