@@ -101,3 +101,36 @@ def test_grid_of_a_duffing_suspension_equals_the_point_by_point_path():
             for key in KEYS:
                 assert df[key][i] == pytest.approx(one[key], rel=1e-8), key
     assert df["equivalent_stiffness_N_per_m"].min() > duff.suspension_stiffness  # a hardening spring stiffens
+
+
+def _stable_systems(n: int, count: int, seed: int):
+    """Random stable state matrices and their white-noise covariances (A P + P A' + b b' = 0)."""
+    from scipy.linalg import solve_continuous_lyapunov
+
+    rng = np.random.default_rng(seed)
+    A, P = [], []
+    for _ in range(count):
+        M = rng.normal(size=(n, n)) * rng.uniform(1.0, 60.0)
+        a = M - (np.max(np.linalg.eigvals(M).real) + rng.uniform(0.5, 20.0)) * np.eye(n)  # shifted stable
+        b = rng.normal(size=(n, 1))
+        A.append(a)
+        P.append(solve_continuous_lyapunov(a, -b @ b.T))
+    return np.array(A), np.array(P), rng.normal(size=(count, n))
+
+
+@pytest.mark.parametrize("name", sorted(WEIGHTINGS))
+def test_modal_weighted_variance_equals_the_kronecker_form(name):
+    """The weighting's-poles form of a_w^2 (adjoint P22, residues for P21) equals the joint covariance's Kronecker
+    solve on random stable systems (the grid's a_w against the frequency-domain quadrature is tested above)."""
+    from magspring.spectral._numba import weighted_variance_batch
+    from magspring.spectral.batch import _weighted_variance_kron, _weighting_modes
+
+    A, P, c = _stable_systems(5, 6, seed=3)
+    modes = _weighting_modes(name)
+    assert modes is not None, f"{name}: the modal form fell back to Kronecker (ill-conditioned eigenvectors)"
+    lam, gam, d = modes
+    got = weighted_variance_batch(lam, gam, A, P, c, d)
+    ref = _weighted_variance_kron(name, A, P, c)
+    np.testing.assert_allclose(got, ref, rtol=1e-9)
+    assert np.all(got > 0)
+    assert not np.allclose(got, np.einsum("bn,bnm,bm->b", c, P, c), rtol=1e-3)  # the weighting does act

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["lyapunov_batch", "sylvester_batch"]
+__all__ = ["lyapunov_batch", "sylvester_batch", "weighted_variance_batch"]
 
 
 @numba.njit(cache=True, nogil=True)
@@ -105,6 +105,96 @@ def lyapunov_batch(A: np.ndarray, Q: np.ndarray) -> np.ndarray:  # pragma: no co
 # 4 u_step, 5 stop (0/1), 6 clearance, 7 stop stiffness, 8 k1, 9 k2, 10 k3. Device ``dp``: 0 has tables (0/1),
 # 1 k_t row (-1: none), 2 c_eddy row, 3 friction row, 4 v_reg, 5 v_stribeck, 6 stiction ratio.
 GL_X, GL_W = np.polynomial.legendre.leggauss(6)
+
+@numba.njit(cache=True, nogil=True)
+def weighted_variance_batch(lam: np.ndarray, gam: np.ndarray, A: np.ndarray, P: np.ndarray, c: np.ndarray,
+                            d: float) -> np.ndarray:  # pragma: no cover - compiled
+    """Variance of a weighted output ``W(s) y``, ``y = c x``, of a stack of linear systems, by the weighting's poles
+    [-].
+
+    With the weighting ``A_w = V diag(lam) V^-1`` diagonal in its eigenvectors, the cross covariance ``P21`` of
+    ``A_w P21 + P21 A' + B_w c P = 0`` has rows ``(V^-1 P21)_i = -beta_i c P (lam_i I + A')^-1`` and the weighted
+    variance is ``d^2 c P c' + u P21 c'`` with ``u = 2 (B_w' W_o + d C_w)`` (``W_o`` the weighting's observability
+    Gramian: ``C_w P22 C_w' = trace(W_o (T + T'))``, the adjoint of the ``P22`` Lyapunov equation). So ``s = d^2 c P
+    c' - sum_i gam_i (c P) w_i`` with ``(lam_i I + A') w_i = c'`` and ``gam_i = (u V)_i beta_i`` (module
+    :mod:`magspring.spectral.batch` builds ``lam``, ``gam``).
+
+    Parameters
+    ----------
+    lam : ndarray, shape (m,), complex
+        Poles of the weighting [1/s].
+    gam : ndarray, shape (m,), complex
+        Residue weights ``(u V)_i (V^-1 B_w)_i`` [1/s^2 or the weighting's unit squared].
+    A : ndarray, shape (N, n, n)
+        State matrices [1/s].
+    P : ndarray, shape (N, n, n)
+        State covariances [SI].
+    c : ndarray, shape (N, n)
+        Output rows ``y = c x`` [SI].
+    d : float
+        Direct term of the weighting [-].
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        Weighted variances [unit of y squared].
+    """
+    N, n, _n = A.shape
+    out = np.empty(N)
+    M = np.empty((n, n), dtype=np.complex128)
+    w = np.empty(n, dtype=np.complex128)
+    cp = np.empty(n)
+    for b in range(N):
+        cpc = 0.0
+        for j in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc += c[b, k] * P[b, k, j]
+            cp[j] = acc
+            cpc += acc * c[b, j]
+        s = d * d * cpc
+        for i in range(lam.size):
+            if lam[i].imag < 0.0:
+                continue  # its conjugate's term, counted twice below
+            for r in range(n):
+                for k in range(n):
+                    M[r, k] = A[b, k, r]  # A'
+                M[r, r] += lam[i]
+                w[r] = c[b, r]
+            # Gaussian elimination with partial pivoting on the small complex system (lam_i I + A') w = c'
+            for k in range(n):
+                piv = k
+                big = abs(M[k, k])
+                for r in range(k + 1, n):
+                    if abs(M[r, k]) > big:
+                        big = abs(M[r, k])
+                        piv = r
+                if piv != k:
+                    for j in range(n):
+                        t = M[k, j]
+                        M[k, j] = M[piv, j]
+                        M[piv, j] = t
+                    t = w[k]
+                    w[k] = w[piv]
+                    w[piv] = t
+                for r in range(k + 1, n):
+                    f = M[r, k] / M[k, k]
+                    for j in range(k, n):
+                        M[r, j] -= f * M[k, j]
+                    w[r] -= f * w[k]
+            for k in range(n - 1, -1, -1):
+                acc = w[k]
+                for j in range(k + 1, n):
+                    acc -= M[k, j] * w[j]
+                w[k] = acc / M[k, k]
+            term = 0.0j
+            for j in range(n):
+                term += cp[j] * w[j]
+            term *= gam[i]
+            s -= term.real if lam[i].imag == 0.0 else 2.0 * term.real
+        out[b] = s
+    return out
+
 
 
 @numba.njit(cache=True, nogil=True)

@@ -10,7 +10,11 @@ the car with the analog W_k weighting (:func:`magspring.metrics.weighting.weight
 states ``x_w`` driven by the body acceleration ``C_a x``, the joint covariance has blocks ``A P11 + P11 A' + q b b'
 = 0``, ``A_w P21 + P21 A' + B_w C_a P11 = 0`` and ``A_w P22 + P22 A_w' + B_w C_a P12 + P21 C_a' B_w' = 0``, and
 ``a_w^2 = C_w P22 C_w'`` (W_k is strictly proper). (Lyapunov and Sylvester equations by the Kronecker form, ``vec(A
-X + X B') = (I (x) A + B (x) I) vec(X)``; Laub, *Matrix Analysis for Scientists and Engineers*, 2005, ch. 13.)
+X + X B') = (I (x) A + B (x) I) vec(X)``; Laub, *Matrix Analysis for Scientists and Engineers*, 2005, ch. 13.) The
+``P22`` solve is replaced by its adjoint (``C_w P22 C_w' = trace(W_o (T + T'))`` with the weighting's observability
+Gramian ``W_o``, computed once) and ``P21`` by the weighting's poles, one small complex solve per pole pair and point
+(:func:`magspring.spectral._numba.weighted_variance_batch`); the Kronecker form stays as the fallback for a weighting
+with nearly repeated poles and as the test's reference (equal to 1e-12).
 
 It gives the same numbers as :func:`~magspring.spectral.equivalent.equivalent_linearisation` point by point
 (``tests/test_spectral_batch.py``), a few hundred times faster per point on a grid (``benchmarks/bench_spectral.py``).
@@ -91,6 +95,60 @@ def _sylvester_w(Aw: np.ndarray, A: np.ndarray, R: np.ndarray) -> np.ndarray:
     N = A.shape[0]
     A1 = np.ascontiguousarray(np.broadcast_to(Aw, (N, *Aw.shape)))
     return sylvester_batch(A1, np.ascontiguousarray(A), np.ascontiguousarray(R))
+
+
+def _weighted_variance_kron(name: str, A: np.ndarray, P: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """Weighted variance of ``y = c x`` for every point, from the joint covariance's blocks (module docstring):
+    ``P21`` by its Sylvester equation, ``P22`` by its Lyapunov equation (both in Kronecker form) [unit of y^2]."""
+    Aw, Bw, Cw, Dw = _weighting_ss(name)
+    N, m = A.shape[0], Aw.shape[0]
+    R21 = np.einsum("i,bn,bnm->bim", Bw[:, 0], c, P)  # B_w C_a P11
+    P21 = _sylvester_w(Aw, A, R21)
+    T = np.einsum("bin,bn,j->bij", P21, c, Bw[:, 0])  # P21 C_a' B_w'
+    K22 = np.kron(Aw, np.eye(m)) + np.kron(np.eye(m), Aw)  # one matrix for every point: one LU, N right sides
+    P22 = np.linalg.solve(K22, -(T + np.swapaxes(T, 1, 2)).reshape(N, m * m).T).T.reshape(N, m, m)
+    return np.einsum("i,bij,j->b", Cw[0], P22, Cw[0]) + 2 * Dw * np.einsum("i,bin,bn->b", Cw[0], P21, c) + \
+        Dw**2 * _var(P, c)
+
+
+MODAL_CONDITION_LIMIT = 1e8
+"""Largest condition number of the weighting's eigenvector matrix for the modal a_w (:func:`_weighting_modes`);
+above it (nearly repeated poles) the Kronecker form is used."""
+
+
+@lru_cache(maxsize=8)
+def _weighting_modes(name: str) -> tuple[np.ndarray, np.ndarray, float] | None:
+    """Poles ``lam`` and residue weights ``gam`` of the weighting for
+    :func:`magspring.spectral._numba.weighted_variance_batch`, and its direct term; None when its eigenvector matrix
+    is ill-conditioned (> :data:`MODAL_CONDITION_LIMIT`).
+
+    ``A_w = V diag(lam) V^-1``; ``W_o`` solves ``A_w' W_o + W_o A_w + C_w' C_w = 0``; ``u = 2 (B_w' W_o + D_w C_w)``;
+    ``gam = (u V) * (V^-1 B_w)`` elementwise (the derivation is in that function's docstring).
+    """
+    from scipy.linalg import matrix_balance, solve_continuous_lyapunov
+
+    Aw, Bw, Cw, Dw = _weighting_ss(name)
+    Aw, (_scale, _perm) = matrix_balance(Aw, permute=False, separate=True)  # A_w D = D A_b, D = diag(scale)
+    Bw, Cw = Bw / _scale[:, None], Cw * _scale[None, :]  # the same transfer function in balanced coordinates
+    lam, V = np.linalg.eig(Aw)
+    if not np.all(np.isfinite(lam)) or np.linalg.cond(V) > MODAL_CONDITION_LIMIT:
+        return None
+    Wo = solve_continuous_lyapunov(Aw.T, -Cw.T @ Cw)
+    u = 2.0 * (Bw.T @ Wo + Dw * Cw)
+    gam = (u @ V)[0] * np.linalg.solve(V, Bw.astype(complex))[:, 0]
+    return np.ascontiguousarray(lam), np.ascontiguousarray(gam), float(Dw)
+
+
+def _weighted_variance(name: str, A: np.ndarray, P: np.ndarray, c: np.ndarray) -> np.ndarray:
+    """Variance of the weighted output ``W(s) c x`` at every point [unit of y^2]: by the weighting's poles (compiled)
+    when they are well separated, else by the Kronecker form."""
+    modes = _weighting_modes(name)
+    if modes is None:
+        return _weighted_variance_kron(name, A, P, c)
+    from magspring.spectral._numba import weighted_variance_batch
+
+    lam, gam, d = modes
+    return weighted_variance_batch(lam, gam, np.ascontiguousarray(A), np.ascontiguousarray(P), c, d)
 
 
 class _Car:
@@ -220,16 +278,8 @@ def quarter_car_grid(car, *, gd0: Any, speed: Any, equivalent: bool = True, weig
         sig = np.sqrt(_var(P, c_travel))
         it, done = np.zeros(N, int), np.ones(N, bool)
     # a_w: the car cascaded with the analog weighting
-    Aw, Bw, Cw, Dw = _weighting_ss(weighting)
-    c_acc = A[:, 2, :]  # body acceleration row (per point)
-    R21 = np.einsum("i,bn,bnm->bim", Bw[:, 0], c_acc, P)  # B_w C_a P11
-    P21 = _sylvester_w(Aw, A, R21)
-    m = Aw.shape[0]
-    T = np.einsum("bin,bn,j->bij", P21, c_acc, Bw[:, 0])  # P21 C_a' B_w'
-    K22 = np.kron(Aw, np.eye(m)) + np.kron(np.eye(m), Aw)  # one matrix for every point: one LU, N right sides
-    P22 = np.linalg.solve(K22, -(T + np.swapaxes(T, 1, 2)).reshape(N, m * m).T).T.reshape(N, m, m)
-    aw2 = np.einsum("i,bij,j->b", Cw[0], P22, Cw[0]) + 2 * Dw * np.einsum("i,bin,bn->b", Cw[0], P21, c_acc) + \
-        Dw**2 * _var(P, c_acc)
+    c_acc = np.ascontiguousarray(A[:, 2, :])  # body acceleration row (per point)
+    aw2 = _weighted_variance(weighting, A, P, c_acc)
     var_rel = _var(P, c_rel)
     if parts.ind:
         var_i = _var(P, e[4])
