@@ -3,10 +3,11 @@
 The design search (:mod:`magspring.studies.design`) needs the demagnetisation margin of every candidate of a
 generation at a few gaps. The full check (:func:`magspring.physics.demag.demagnetisation`) samples the whole
 cross-section of each magnet (~2,000 field points per magnet and gap, ~0.02 s per gap); this screen evaluates the
-same field (the same charge model, the same closed form: :func:`magspring.physics.cylinder_field.cylinder_b_field`,
-Derby & Olbert 2010) only on the axis, at both faces of each magnet, where the reverse field of these stacks peaks
-(the face centre: the magnet's own demagnetising field is largest at the face centre of a disc-like cylinder, and
-the facing magnet's field along the axis adds to it there). Per magnet ``k`` at its face centres
+same field (the same charge model: :func:`magspring.physics.cylinder_field.cylinder_b_field`, Derby & Olbert 2010,
+whose on-axis limit is elementary, :func:`_axis_bz`) only on the axis, for every spring and gap at once, at both
+faces of each magnet, where the reverse field of these stacks peaks (the face centre: the magnet's own
+demagnetising field is largest at the face centre of a disc-like cylinder, and the facing magnet's field along the
+axis adds to it there). Per magnet ``k`` at its face centres
 
 ``H_rev = -sign(M_k) [sum_j B_z,j(0, z) / mu0 - M_k]``  [A/m],  ``margin = 1 - H_rev,max / H_cj(T)``  [-],
 
@@ -24,7 +25,6 @@ import numpy as np
 
 from magspring.constants import MU_0
 from magspring.errors import InputError
-from magspring.physics.cylinder_field import cylinder_b_field
 
 __all__ = ["axis_reverse_field"]
 
@@ -68,25 +68,44 @@ def axis_reverse_field(radius, thickness, travel, gaps, *, remanence, mu0: float
     ok = np.isfinite(Y)
     if np.any(ok & ((Y < 0) | (Y > L[:, None] * (1 + 1e-12)))):
         raise InputError("every gap must lie in [0, L] [m]")
-    out = np.full((n, Y.shape[1], 3), np.nan)
-    for i in range(n):
-        cols = np.flatnonzero(ok[i])
-        if cols.size == 0:
-            continue
-        y = Y[i, cols]
-        hi, Li, m = h[i], L[i], br[i] / mu0
-        # face centres: (gap, magnet, face) -> z in the frame
-        z = np.empty((y.size, 3, 2))
-        z[:, 0, 0], z[:, 0, 1] = -hi, 0.0
-        z[:, 1, 0], z[:, 1, 1] = y, y + hi
-        z[:, 2, 0], z[:, 2, 1] = Li + hi, Li + 2.0 * hi
-        zero = np.zeros_like(z)
-        bz = cylinder_b_field(zero, z, radius=R[i], thickness=hi, magnetisation=m, z0=-hi, mu0=mu0)[1]
-        bz = bz + cylinder_b_field(zero, z, radius=R[i], thickness=hi, magnetisation=m, z0=Li + hi, mu0=mu0)[1]
-        # the moving magnet sits at z0 = y for each gap: its field at z is the field of the one at z0 = 0 at z - y
-        bz = bz + cylinder_b_field(zero, z - y[:, None, None], radius=R[i], thickness=hi, magnetisation=-m,
-                                   z0=0.0, mu0=mu0)[1]
-        mk = np.array([m, -m, m])[None, :, None]
-        h_rev = -(bz / mu0 - mk) * np.sign(mk)
-        out[i, cols, :] = h_rev.max(axis=2)
-    return out
+    m = (br / mu0)[:, None, None, None]
+    hi, Li = h[:, None, None, None], L[:, None, None, None]
+    y = np.where(ok, Y, 0.5 * L[:, None])[:, :, None, None]  # a skipped gap is computed at mid-travel, then masked
+    # face centres: (spring, gap, magnet, face) -> z in the frame
+    z = np.empty((n, Y.shape[1], 3, 2))
+    z[:, :, 0, 0], z[:, :, 0, 1] = -h[:, None], 0.0
+    z[:, :, 1, :] = y[:, :, 0, :] + np.array([0.0, 1.0]) * h[:, None, None]
+    z[:, :, 2, 0], z[:, :, 2, 1] = (L + h)[:, None], (L + 2.0 * h)[:, None]
+    Rr = R[:, None, None, None]
+    bz = _axis_bz(z, Rr, hi, m, -hi, mu0) + _axis_bz(z, Rr, hi, m, Li + hi, mu0) + _axis_bz(z, Rr, hi, -m, y, mu0)
+    mk = m * np.array([1.0, -1.0, 1.0])[None, None, :, None]
+    h_rev = (-(bz / mu0 - mk) * np.sign(mk)).max(axis=3)
+    return np.where(ok[:, :, None], h_rev, np.nan)
+
+
+def _axis_bz(z, radius, thickness, magnetisation, z0, mu0):
+    """Axial flux density [T] on the axis of a uniformly axially magnetised cylinder, in closed form.
+
+    ``B_z(0, z) = (mu0 M / 2) [(z - z0) / sqrt((z - z0)^2 + R^2) - (z - z0 - h) / sqrt((z - z0 - h)^2 + R^2)]``:
+    the field of the two charged faces (surface charge ``+-M``) on their axis (Furlani, *Permanent Magnet and
+    Electromechanical Devices*, 2001, section 4.3; the ``r -> 0`` limit of Derby & Olbert 2010, Eq. 4, which
+    :func:`magspring.physics.cylinder_field.cylinder_b_field` evaluates: the tests hold the two equal to 1e-9).
+    Inside and outside alike (B is continuous along the axis).
+
+    Parameters
+    ----------
+    z : ndarray
+        Axial positions [m].
+    radius, thickness : ndarray
+        R [m] and h [m], broadcasting with ``z``.
+    magnetisation : ndarray
+        M [A/m] along +z.
+    z0 : ndarray
+        Bottom face position [m].
+    mu0 : float
+        Permeability of free space [H/m].
+    """
+    a = z - z0
+    b = a - thickness
+    r2 = radius * radius
+    return 0.5 * mu0 * magnetisation * (a / np.sqrt(a * a + r2) - b / np.sqrt(b * b + r2))
