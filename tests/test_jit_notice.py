@@ -1,4 +1,5 @@
-"""The first run on a machine compiles the integrators: one line says so (issue 14), and only then."""
+"""The first run on a machine compiles the integrators: one line per kernel says which and how long (issues 14, 21),
+and only then."""
 
 from __future__ import annotations
 
@@ -18,7 +19,7 @@ from magspring.solve import jit
 def fresh_notice(monkeypatch):
     """As in a new process on a machine with an empty cache: the kernels are about to compile."""
     jit._reset_for_tests()
-    monkeypatch.setattr(jit, "compile_pending", lambda: True)
+    monkeypatch.setattr(jit, "compile_pending", lambda kernels=None: True)
     yield
     jit._reset_for_tests()
 
@@ -55,12 +56,17 @@ def test_a_warm_process_says_nothing(capsys):
     assert jit.COMPILE_MESSAGE not in capsys.readouterr().err
 
 
-def test_simulate_prints_the_line_once_before_compiling(fresh_notice, capsys):
+def test_simulate_names_the_one_kernel_it_compiles_once(fresh_notice, capsys):
+    from magspring.solve import kernels as K
+
     args = ["simulate", "--excitation", "sine", "--frequency", "2", "--amplitude", "1", "--duration", "0.2"]
     assert main(args) == 0
     assert main(args) == 0
     err = capsys.readouterr().err
-    assert err.count(jit.COMPILE_MESSAGE) == 1 and f"magspring: {jit.COMPILE_MESSAGE}" in err
+    line = jit.compile_message(K.entry("dp54", K.MODEL_1DOF))  # the physical model on a sine: DP5(4), 1-DOF
+    assert "integrate_dp54_1dof" in line and " s on 2 cores" in line
+    assert err.count(line) == 1 and f"magspring: {line}" in err
+    assert err.count("magspring: compiling") == 1  # only the kernel this run calls
 
 
 def test_sweep_says_it_inside_its_display(fresh_notice, tmp_path, capsys):

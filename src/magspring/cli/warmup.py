@@ -1,9 +1,10 @@
 """``magspring warmup``: compile (or load from numba's cache) every compiled kernel once, saying which and how long.
 
-A fresh install has an empty JIT cache: its first run compiles the kernels it uses, which takes minutes on a small
-machine (measured: the first ``magspring simulate`` with an empty cache, 100 s on 2 cores; 3.5 s once cached). Run
-``magspring warmup`` once after installing, e.g. in a container build, so that the first real command does not pay
-for it; with a warm cache it only loads the kernels (a few seconds).
+A fresh install has an empty JIT cache: its first run compiles the one kernel entry it uses (each integrator is
+specialised per model, :mod:`magspring.solve.kernels.entries`; 10-25 s each on 2 cores), and a study that uses
+several paths compiles each once. Run ``magspring warmup`` once after installing, e.g. in a container build, so that
+no real command pays for it: it runs one tiny case per compiled entry and says which kernels each compiled or loaded
+and how long it took; with a warm cache it only loads them (a few seconds).
 """
 
 from __future__ import annotations
@@ -30,6 +31,13 @@ def _physical_noise() -> None:
     import magspring as ms
 
     ms.simulate(ms.PhysicalModel.from_preset("paper-n52"), ms.WhiteNoise(psd=1e-3, band=200.0, seed=0), 0.05)
+
+
+def _quarter_car_sine() -> None:
+    import magspring as ms
+
+    ms.simulate(ms.QuarterCar.from_preset("medium-car"), ms.Sinusoid(frequency=2.0, displacement=0.01), 0.05,
+                method="dp54")
 
 
 def _quarter_car_road() -> None:
@@ -61,11 +69,21 @@ def _spectral_grid() -> None:
 WARMUPS: dict[str, tuple[str, Callable[[], None]]] = {
     "paper-sine": ("the paper's 1-DOF model on a sinusoid (adaptive DP5(4))", _paper_sine),
     "physical-noise": ("the physical 1-DOF model on white noise (fixed-step RK4)", _physical_noise),
+    "quarter-car-sine": ("the quarter car on a sinusoid (adaptive DP5(4), device tables)", _quarter_car_sine),
     "quarter-car-road": ("the quarter car on a road (RK4, device tables)", _quarter_car_road),
     "full-car-road": ("the full car on two tracks (the body kernels)", _full_car_road),
     "spectral-grid": ("the spectral grid's fixed point and Lyapunov solves", _spectral_grid),
 }
-"""Each compiled path, with what it covers and a tiny run that compiles it [-]."""
+"""Each compiled path, with what it covers and a tiny run that compiles it [-]; together they compile every
+specialised entry of :data:`magspring.solve.kernels.ENTRIES` and the body and spectral kernels."""
+
+
+def _kernels() -> dict:
+    """Every compiled entry a warmup covers, by name (specialised integrators, the body kernel)."""
+    from magspring.solve import kernels as K
+    from magspring.solve.kernels import body as KB
+
+    return {d.py_func.__name__: d for d in [*K.ENTRIES.values(), KB.integrate_body]}
 
 
 @app.command("warmup")
@@ -79,16 +97,23 @@ def warmup_cmd(
     from magspring.cli.info import numba_cache_status
 
     rows = []
+    kernels = _kernels()
     for key, (what, run) in WARMUPS.items():
         if not json_out:
             console.print(f"compiling or loading: {what} ...")
+        before = {n for n, d in kernels.items() if d.overloads}
         t0 = time.perf_counter()
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # tiny runs: their physics warnings are not the point
             run()
-        rows.append({"path": key, "covers": what, "seconds": round(time.perf_counter() - t0, 3)})
+        new = sorted(n for n, d in kernels.items() if d.overloads and n not in before)
+        compiled = sorted(n for n in new if sum(kernels[n].stats.cache_misses.values()))
+        rows.append({"path": key, "covers": what, "seconds": round(time.perf_counter() - t0, 3), "kernels": new,
+                     "compiled": compiled})
         if not json_out:
-            console.print(f"    done in {rows[-1]['seconds']:.1f} s")
+            how = (f"compiled {', '.join(compiled)}" if compiled else
+                   f"loaded {', '.join(new)} from the cache" if new else "nothing new")
+            console.print(f"    done in {rows[-1]['seconds']:.1f} s ({how})")
     cache = numba_cache_status()
     total = sum(r["seconds"] for r in rows)
     if json_out:

@@ -143,7 +143,8 @@ def _run_chunk(prep: list[_Prepared], duration: float, rtol: float, settle: floa
                max_steps: int) -> list[RawRun]:
     n_state = {p.psys.n for p in prep}
     meth = {p.method for p in prep}
-    assert len(n_state) == 1 and len(meth) == 1
+    models = {p.psys.model for p in prep}
+    assert len(n_state) == 1 and len(meth) == 1 and len(models) == 1
     n = prep[0].psys.n
     npts = len(prep)
     MODEL = np.array([p.psys.model for p in prep], dtype=np.int64)
@@ -164,14 +165,15 @@ def _run_chunk(prep: list[_Prepared], duration: float, rtol: float, settle: floa
     SF = np.zeros((npts, n))
     SS = np.zeros((npts, n))
     BAT = np.zeros((npts, K.NB + 1, K.NBCOL))
+    # one model per chunk (run_batch groups by it): the entry specialised for the chunk's integrator and model
+    fn = K.entry("rk4" if prep[0].method == "rk4" else "dp54", int(MODEL[0]))
     if prep[0].method == "rk4":
-        K.integrate_rk4(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, float(duration), H, DECIM, float(settle), False,
-                        np.zeros(1), np.zeros((1, 1)), ACC, INFO, SF, SS, BAT, FILT, np.zeros(0, dtype=np.int64),
-                        K.workspace(n))
+        fn(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, float(duration), H, DECIM, float(settle), False, np.zeros(1),
+           np.zeros((1, 1)), ACC, INFO, SF, SS, BAT, FILT, np.zeros(0, dtype=np.int64), K.workspace(n))
     else:
-        K.integrate_dp54(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, float(duration), float(rtol), ATOL, float(max_step),
-                         DT_OUT, float(settle), False, np.zeros(1), np.zeros((1, 1)), ACC, INFO, SF, SS, BAT, FILT,
-                         np.zeros(0, dtype=np.int64), int(max_steps), K.workspace(n))
+        fn(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, float(duration), float(rtol), ATOL, float(max_step), DT_OUT,
+           float(settle), False, np.zeros(1), np.zeros((1, 1)), ACC, INFO, SF, SS, BAT, FILT,
+           np.zeros(0, dtype=np.int64), int(max_steps), K.workspace(n))
     return [RawRun(np.zeros(0), np.zeros((0, 0)), ACC[k], INFO[k], SF[k], SS[k], 0.0, prep[k].dt_out,
                    prep[k].sos is not None, np.zeros(0, dtype=np.int64), BAT[k]) for k in range(npts)]
 
@@ -243,7 +245,7 @@ def run_batch(
     # group points that share a kernel configuration (integrator, state size), keep their order
     groups: dict[tuple, list[int]] = {}
     for i, p in enumerate(prep):
-        groups.setdefault((p.method, p.psys.n), []).append(i)
+        groups.setdefault((p.method, p.psys.n, p.psys.model), []).append(i)
     cs = chunk_size or max(1, min(64, math.ceil(len(pts) / (16 * nw))))
     # small chunks taken in turn balance the threads when the cost varies across the grid; each chunk strides
     # through its group so that neighbouring (similar-cost) points spread over the chunks

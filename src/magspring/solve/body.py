@@ -326,7 +326,7 @@ def simulate_body(car, excitations, duration: float, *, step: float | None = Non
     s_final = np.zeros_like(pk.s0)
     info = np.zeros(KB.INFO_SIZE)
     args = (pk.P, pk.TAB, pk.EX, pk.EXA, pk.EXV, pk.EXD, pk.body, pk.sx, pk.sy)
-    announce_compile()
+    announce_compile([KB.integrate_body])
     t0 = _time.perf_counter()
     KB.integrate_body(*args, pk.s0, float(h), int(nsteps), float(dur), int(decim), out_t, out_b, out_a, out_c,
                       s_final, info, *KB.body_workspace(pk.s0.size, pk.P.shape[0]))

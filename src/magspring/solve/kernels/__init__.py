@@ -14,7 +14,9 @@ One module per job: ``layout`` (codes and indices), ``forces`` (force laws, end 
 ``excitation`` (the base motion at time t), ``rhs`` (equations of motion), ``observe`` (observables and stored
 energies), ``output`` (samples, statistics, events and checks shared by the integrators), ``integrators`` (the
 adaptive Dormand-Prince 5(4), a step-for-step clone of scipy's RK45, and fixed-step RK4 with local step control,
-for one point) and ``drivers`` (the entry points over a batch of points, and their workspace). This package
+for one point), ``drivers`` (the generic entry points over a batch of points, and their workspace) and ``entries``
+(the same entry points specialised per model at compile time, :func:`entry`; the Python front calls these, so a
+run compiles only its own model's kernels). This package
 re-exports their public names, so callers keep writing ``from magspring.solve import kernels as K`` and
 ``K.P_MASS``, ``K.integrate_dp54``.
 
@@ -34,6 +36,7 @@ import hashlib
 from pathlib import Path
 
 from magspring.solve.kernels.drivers import WS_ROWS, integrate_dp54, integrate_rk4, workspace
+from magspring.solve.kernels.entries import ENTRIES, entry
 from magspring.solve.kernels.excitation import excite, excite_acc
 from magspring.solve.kernels.forces import (
     bump,
@@ -219,9 +222,9 @@ from magspring.solve.kernels.layout import (
     X_SIZE,
     X_T0,
 )
-from magspring.solve.kernels.observe import observe, stored_energy, tyre_elastic_energy
+from magspring.solve.kernels.observe import observe, observe_1dof, observe_2dof, stored_energy, tyre_elastic_energy
 from magspring.solve.kernels.output import batch_sample, init_accumulators, init_batches
-from magspring.solve.kernels.rhs import rhs, rhs_hot
+from magspring.solve.kernels.rhs import rhs, rhs_1dof, rhs_2dof, rhs_hot
 
 _HERE = Path(__file__).resolve().parent
 _STAMP = "magspring-kernel-sources.sha256"

@@ -3,7 +3,7 @@
 A rigid body (heave ``z``, pitch ``theta`` nose up, roll ``phi`` left up; :mod:`magspring.dynamics.full_car`) rides
 on ``nc`` corners, each a packed quarter car (``p`` in the ``P_*`` layout of :mod:`.layout`, its ``tab``). Each
 corner's forces, wheel and coil equations and energy rates are the quarter car's own compiled right-hand side
-(:func:`~.rhs.rhs_hot`, model 2-DOF, so :func:`~.forces.spring_force`, :func:`~.forces.bump`,
+(:func:`~.rhs.rhs_2dof`, so :func:`~.forces.spring_force`, :func:`~.forces.bump`,
 :func:`~.forces.tyre_force`, :func:`~.forces.device_terms` and :func:`~.excitation.excite`), evaluated with the body
 point above the corner ``x_s,i = z + s_x,i theta + s_y,i phi`` as its sprung mass (Wong, *Theory of Ground
 Vehicles*, 4th ed., ch. 7; Gillespie, *Fundamentals of Vehicle Dynamics*, ch. 5):
@@ -61,7 +61,7 @@ from magspring.solve.kernels.layout import (
     ST_OK,
 )
 from magspring.solve.kernels.observe import stored_energy, tyre_elastic_energy
-from magspring.solve.kernels.rhs import rhs_hot
+from magspring.solve.kernels.rhs import rhs_2dof
 
 NBODY = 6
 """Body states: z, theta, phi, and their rates [-]."""
@@ -83,7 +83,7 @@ INFO_SIZE = 8
 steps taken."""
 
 
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
 def _corner_state(s, c, p, sx, sy, q):
     """Load corner ``c``'s quarter-car state ``q`` from the car's state ``s``: the body point above the corner
     (``z + s_x theta + s_y phi`` and its rate) as the sprung mass, the corner's wheel and coil current."""
@@ -96,12 +96,12 @@ def _corner_state(s, c, p, sx, sy, q):
         q[S2_I] = s[b + C_I]
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
 def rhs_body(t, s, ds, P, TAB, EX, EXA, EXV, EXD, body, sx, sy, qs, qd, cobs):
     """Right-hand side ds/dt of the body + corners (module docstring).
 
     Each corner's forces and energy rates come from the quarter car's own right-hand side
-    (:func:`~.rhs.rhs_hot`, model 2-DOF) evaluated on the corner's quarter-car state ``qs[c]`` with the body point
+    (:func:`~.rhs.rhs_2dof`) evaluated on the corner's quarter-car state ``qs[c]`` with the body point
     above the corner as its sprung mass: the suspension force on the body is ``F_i = m_s,i (a_s - g_y)`` of its
     sprung acceleration ``a_s``, the wheel's acceleration, the coil's di/dt and the energy rates are the quarter
     car's as they are.
@@ -137,7 +137,7 @@ def rhs_body(t, s, ds, P, TAB, EX, EXA, EXV, EXD, body, sx, sy, qs, qd, cobs):
         d = qd[c]
         _corner_state(s, c, p, sx, sy, q)
         ind = p[P_IND] > 0.0
-        rhs_hot(MODEL_2DOF, t, q, d, p, TAB[c], EX[c], EXA[c], EXV[c], EXD[c])
+        rhs_2dof(MODEL_2DOF, t, q, d, p, TAB[c], EX[c], EXA[c], EXV[c], EXD[c])
         ms = p[P_MASS]
         mu = p[P_MU]
         gy = p[P_GY]
@@ -173,7 +173,7 @@ def rhs_body(t, s, ds, P, TAB, EX, EXA, EXV, EXD, body, sx, sy, qs, qd, cobs):
     ds[5] = mph / body[B_IX] if body[B_IX] > 0.0 else 0.0
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
 def stored_energy_body(t, s, P, TAB, EX, EXA, EXV, EXD, body, sx, sy, qs):
     """Stored energy of the whole car [J]: each corner's quarter-car stored energy
     (:func:`~.observe.stored_energy`: wheel kinetic and gravitational, spring, end stop, coil;
@@ -195,13 +195,13 @@ def stored_energy_body(t, s, P, TAB, EX, EXA, EXV, EXD, body, sx, sy, qs):
     return e
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
 def _gaps(s, P, sx, sy, out):
     for c in range(P.shape[0]):
         out[c] = P[c, P_Y0] + s[0] + sx[c] * s[1] + sy[c] * s[2] - s[NBODY + CS * c + C_XU]
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
 def integrate_body(P, TAB, EX, EXA, EXV, EXD, body, sx, sy, s0, h, nsteps, t_end, decim, out_t, out_b, out_a,
                    out_c, s_final, info, work, cwork, qwork, gwork):
     """Classic fixed-step RK4 (step ``h`` [s], ``nsteps`` steps, the last one shortened to end at ``t_end`` [s]) of

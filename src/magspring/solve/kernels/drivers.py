@@ -20,7 +20,7 @@ from magspring.solve.kernels.layout import NOBS
 # (``_nrt=False``), whose atomic increments and decrements on every array handed between the inlined functions
 # cost the right-hand side three to five times its arithmetic; without it they cannot allocate, so the caller
 # passes the scratch arrays.
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
 def integrate_dp54(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, t_end, rtol, ATOL, max_step, DT_OUT, settle, store,
                    out_t, out_obs, ACC, INFO, SF, SS, BAT, FILT, sel, max_steps, WS):
     """Adaptive Dormand-Prince 5(4) (the scipy RK45 clone of :func:`_dp54_point`) over a batch of points."""
@@ -30,7 +30,7 @@ def integrate_dp54(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, t_end, rtol, ATOL, max_
                     max_steps, WS)
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
 def integrate_rk4(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, t_end, H, DECIM, settle, store, out_t, out_obs, ACC, INFO,
                   SF, SS, BAT, FILT, sel, WS):
     """Fixed-step RK4 with local step control (:func:`_rk4_point`) over a batch of points."""

@@ -10,7 +10,7 @@ from numba import njit
 from magspring.solve.kernels.layout import X_AMP, X_DT, X_KIND, X_N, X_OMEGA, X_PHASE, X_T0
 
 
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
 def excite(t, ex, exa, exv, exd):
     """Excitation at time t: (acceleration [m/s^2], velocity [m/s], displacement [m]) of the base."""
     kind = int(ex[X_KIND])
@@ -54,7 +54,7 @@ def excite(t, ex, exa, exv, exd):
     return acc, vel, dis
 
 
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
 def excite_acc(t, ex, exa):
     """Base acceleration only [m/s^2] (the 1-DOF right-hand side needs nothing else)."""
     kind = int(ex[X_KIND])

@@ -100,7 +100,7 @@ MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
 def _rms_norm(x, n):
     s = 0.0
     for i in range(n):
@@ -108,7 +108,7 @@ def _rms_norm(x, n):
     return math.sqrt(s / n)
 
 
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
 def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_step, dt_out, settle,
                 store, out_t, out_obs, acc, info, s_final, s_settle, bat, filt, sel, max_steps, ws):
     """Adaptive Dormand-Prince 5(4), a step-for-step clone of scipy's RK45 (module docstring).
@@ -166,7 +166,7 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
         h1 = (0.01 / max(d1, d2)) ** (1.0 / 5.0)
     h_abs = min(100 * h0, h1, interval, max_step)
     # --- first output at t = 0
-    kout = 0
+    kout = np.int64(0)  # typed int64, not the literal 0: one compiled _record serves every call
     n_out_max = out_t.size if store else 0
     _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, kout,
             s_settle, bat, filt, sel)
@@ -339,7 +339,7 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     return status
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
 def _ulp(t):
     """``|nextafter(t, +inf) - t|`` for t >= 0 (scipy's min_step uses 10 times this)."""
     if t == 0.0:
@@ -348,7 +348,7 @@ def _ulp(t):
     return math.ldexp(1.0, e - 53)
 
 
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
 def _dense(y, Q, h, theta, out):
     x1 = theta
     x2 = x1 * theta
@@ -358,7 +358,7 @@ def _dense(y, Q, h, theta, out):
         out[i] = y[i] + h * (Q[0, i] * x1 + Q[1, i] * x2 + Q[2, i] * x3 + Q[3, i] * x4)
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
 def local_omega(model, s, p, tab):
     """Fastest local angular frequency of the linearised system at state s [rad/s] (RK4 step control).
 
@@ -372,13 +372,25 @@ def local_omega(model, s, p, tab):
     ``(R/L) / 8`` by the same rule; an underdamped coil-mass pair as its frequency).
     """
     if model == MODEL_1DOF:
-        y = p[P_Y0] + s[S1_X]
-        w = math.sqrt(spring_stiffness(y, p, tab) / p[P_MASS])
-        if p[P_FRT] > 0.0:
-            w = max(w, 0.125 * friction_slope(y, s[S1_V], p, tab) / p[P_MASS])
-        if p[P_IND] > 0.0:
-            w = max(w, coil_step_omega(_coupling(y, p, tab), p[P_RTOT], p[P_IND], 1.0 / p[P_MASS]))
-        return w
+        return local_omega_1dof(model, s, p, tab)
+    return local_omega_2dof(model, s, p, tab)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+def local_omega_1dof(model, s, p, tab):
+    """:func:`local_omega` of the 1-DOF models [rad/s] (``model`` is not read; the specialised entries bind it)."""
+    y = p[P_Y0] + s[S1_X]
+    w = math.sqrt(spring_stiffness(y, p, tab) / p[P_MASS])
+    if p[P_FRT] > 0.0:
+        w = max(w, 0.125 * friction_slope(y, s[S1_V], p, tab) / p[P_MASS])
+    if p[P_IND] > 0.0:
+        w = max(w, coil_step_omega(_coupling(y, p, tab), p[P_RTOT], p[P_IND], 1.0 / p[P_MASS]))
+    return w
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+def local_omega_2dof(model, s, p, tab):
+    """:func:`local_omega` of the 2-DOF quarter car [rad/s] (``model`` is not read)."""
     y = p[P_Y0] + s[S2_XS] - s[S2_XU]
     k = spring_stiffness(y, p, tab)
     w = max(math.sqrt((k + p[P_KTYRE]) / p[P_MU]), math.sqrt(k / p[P_MASS]))
@@ -390,7 +402,7 @@ def local_omega(model, s, p, tab):
     return w
 
 
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
 def _coupling(y, p, tab):
     """Coil coupling K_t at gap y [m]: the device table's K_t(y) when present, else the constant [N/A]."""
     if p[P_DEV] > 0.0 and p[P_KTT] > 0.0:
@@ -398,7 +410,7 @@ def _coupling(y, p, tab):
     return p[P_KT]
 
 
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
 def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, store, out_t, out_obs, acc,
                info, s_final, s_settle, bat, filt, sel, ws):
     """Classic fixed-step RK4 with step ``h`` [s]; observables every ``decim`` steps.
@@ -424,7 +436,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     nfull = int(math.floor(t_end / h * (1.0 + 1e-12)))
     rem = t_end - nfull * h
     nsteps = nfull + 1 if rem > 1e-9 * h else nfull
-    kout = 0
+    kout = np.int64(0)  # typed int64, not the literal 0: one compiled _record serves every call
     n_out_max = out_t.size if store else 0
     _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, kout,
             s_settle, bat, filt, sel)
@@ -562,7 +574,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     return status
 
 
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
 def _hermite_state(y0, f0, y1, f1, h, theta, out):
     t = theta
     t2 = t * t

@@ -75,70 +75,84 @@ from magspring.solve.kernels.layout import (
     S2_XS,
     S2_XU,
 )
-from magspring.solve.kernels.rhs import _rhs_1dof_aux, rhs
+from magspring.solve.kernels.rhs import _rhs_1dof_aux, _rhs_2dof
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
 def observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     """Fill the observable vector obs (O_* indices) at (t, s); work is a scratch array of the state size."""
+    if model == MODEL_1DOF:
+        observe_1dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
+    else:
+        observe_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+def observe_1dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
+    """:func:`observe` for the 1-DOF models (``model`` is not read; the specialised entries bind it)."""
     for k in range(NOBS):
         obs[k] = 0.0
     acc, vel, dis = excite(t, ex, exa, exv, exd)
-    if model == MODEL_1DOF:
-        fmag, rad, c = _rhs_1dof_aux(s, work, p, tab, acc)
-        m = p[P_MASS]
-        x = s[S1_X]
-        y = p[P_Y0] + x
-        v = s[S1_V]
-        arel = work[S1_V]
-        abase = -p[P_FSIGN] * acc  # the frame acceleration implied by the forcing
-        obs[O_GAP] = y
-        obs[O_VREL] = v
-        obs[O_AREL] = arel
-        obs[O_ABASE] = abase
-        obs[O_ABODY] = arel + abase
-        obs[O_EXC] = acc
-        obs[O_VBASE] = vel
-        obs[O_PELEC] = work[S1_EE]
-        obs[O_PMECH] = work[S1_EM]
-        obs[O_PEQ11] = -m * acc * vel - m * acc * v
-        obs[O_PIN] = work[S1_WIN]
-        obs[O_DAMP] = c
-        obs[O_RADIC] = rad if int(p[P_DLAW]) == DAMP_EQ9 else 0.0
-        obs[O_FMAG] = fmag
-        obs[O_ROAD] = -p[P_FSIGN] * dis
-        if int(p[P_DLAW]) == DAMP_EQ9:
-            r = rad
-            if r < 0.0:
-                r = -r if int(p[P_RULE]) == RULE_ABS else 0.0
-            wn = math.sqrt(r)
-        else:
-            wn = p[P_WN]
-        z = p[P_ZM] + p[P_ZE]
-        e13 = m * p[P_ZE] * wn * wn * wn / (4.0 * z) if z > 0.0 else 0.0
-        obs[O_PEQ13G] = e13 * y * y
-        obs[O_PEQ13D] = e13 * x * x
-        if p[P_IND] > 0.0:
-            i = s[S1_I]
-        elif p[P_RTOT] > 0.0:
-            i = _coupling(y, p, tab) * v / p[P_RTOT]
-        else:
-            i = 0.0
-        obs[O_CURRENT] = i
-        if p[P_RTOT] > 0.0:
-            obs[O_PLOAD] = i * i * p[P_RLOAD]
-            obs[O_VLOAD] = i * p[P_RLOAD]
-        else:
-            obs[O_PLOAD] = obs[O_PELEC]
-        return
-    # 2-DOF
-    rhs(model, t, s, work, p, tab, ex, exa, exv, exd)
+    fmag, rad, c = _rhs_1dof_aux(s, work, p, tab, acc)
+    m = p[P_MASS]
+    x = s[S1_X]
+    y = p[P_Y0] + x
+    v = s[S1_V]
+    arel = work[S1_V]
+    abase = -p[P_FSIGN] * acc  # the frame acceleration implied by the forcing
+    obs[O_GAP] = y
+    obs[O_VREL] = v
+    obs[O_AREL] = arel
+    obs[O_ABASE] = abase
+    obs[O_ABODY] = arel + abase
+    obs[O_EXC] = acc
+    obs[O_VBASE] = vel
+    obs[O_PELEC] = work[S1_EE]
+    obs[O_PMECH] = work[S1_EM]
+    obs[O_PEQ11] = -m * acc * vel - m * acc * v
+    obs[O_PIN] = work[S1_WIN]
+    obs[O_DAMP] = c
+    obs[O_RADIC] = rad if int(p[P_DLAW]) == DAMP_EQ9 else 0.0
+    obs[O_FMAG] = fmag
+    obs[O_ROAD] = -p[P_FSIGN] * dis
+    if int(p[P_DLAW]) == DAMP_EQ9:
+        r = rad
+        if r < 0.0:
+            r = -r if int(p[P_RULE]) == RULE_ABS else 0.0
+        wn = math.sqrt(r)
+    else:
+        wn = p[P_WN]
+    z = p[P_ZM] + p[P_ZE]
+    e13 = m * p[P_ZE] * wn * wn * wn / (4.0 * z) if z > 0.0 else 0.0
+    obs[O_PEQ13G] = e13 * y * y
+    obs[O_PEQ13D] = e13 * x * x
+    if p[P_IND] > 0.0:
+        i = s[S1_I]
+    elif p[P_RTOT] > 0.0:
+        i = _coupling(y, p, tab) * v / p[P_RTOT]
+    else:
+        i = 0.0
+    obs[O_CURRENT] = i
+    if p[P_RTOT] > 0.0:
+        obs[O_PLOAD] = i * i * p[P_RLOAD]
+        obs[O_VLOAD] = i * p[P_RLOAD]
+    else:
+        obs[O_PLOAD] = obs[O_PELEC]
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+def observe_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
+    """:func:`observe` for the 2-DOF quarter car (``model`` is not read; the specialised entries bind it)."""
+    for k in range(NOBS):
+        obs[k] = 0.0
+    acc, vel, dis = excite(t, ex, exa, exv, exd)
+    _rhs_2dof(t, s, work, p, tab, ex, exa, exv, exd)
     ms = p[P_MASS]
     xs = s[S2_XS]
     xu = s[S2_XU]
     y = p[P_Y0] + xs - xu
     v = s[S2_VS] - s[S2_VU]
-    fmag, rad = spring_force(y, p, tab)
+    fmag, _rad = spring_force(y, p, tab)
     ft, _defl, contact = tyre_force(dis, vel, xu, s[S2_VU], p)
     obs[O_GAP] = y
     obs[O_VREL] = v
@@ -179,7 +193,7 @@ def observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     obs[O_PEQ13D] = e13 * (xs - xu) * (xs - xu)
 
 
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
 def _coupling(y, p, tab):
     """Coil coupling at gap y [m]: K_t(y) from the device table, else the constant P_KT [N/A]."""
     if p[P_DEV] > 0.0 and p[P_KTT] > 0.0:
@@ -188,7 +202,7 @@ def _coupling(y, p, tab):
     return p[P_KT]
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
 def stored_energy(model, s, p, tab):
     """Stored (kinetic + spring + gravitational + inductive + bump + tyre) energy [J] at state s."""
     if model == MODEL_1DOF:
@@ -215,7 +229,7 @@ def stored_energy(model, s, p, tab):
     return e
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
 def tyre_elastic_energy(s, p, t, ex, exa, exv, exd):
     """Elastic energy stored in the tyre [J] (0 when lifted off): 0.5 k_t d^2 for deflection d > 0."""
     _acc, _vel, dis = excite(t, ex, exa, exv, exd)
