@@ -63,8 +63,9 @@ def test_simulate_names_the_one_kernel_it_compiles_once(fresh_notice, capsys):
     assert main(args) == 0
     assert main(args) == 0
     err = capsys.readouterr().err
-    line = jit.compile_message(K.entry("dp54", K.MODEL_1DOF))  # the physical model on a sine: DP5(4), 1-DOF
-    assert "integrate_dp54_1dof" in line and " s on 2 cores" in line
+    # the physical preset (device tables) on a sine: DP5(4), 1-DOF with tables
+    line = jit.compile_message(K.entry("dp54", K.MODEL_1DOF, True))
+    assert "(integrate_dp54_1dof)" in line and " s on 2 cores" in line
     assert err.count(line) == 1 and f"magspring: {line}" in err
     assert err.count("magspring: compiling") == 1  # only the kernel this run calls
 

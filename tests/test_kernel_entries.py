@@ -64,7 +64,7 @@ GENERIC = {"dp54": K.integrate_dp54, "rk4": K.integrate_rk4}
 @pytest.fixture
 def generic(monkeypatch):
     """Route every run through the generic entries (the model a runtime value), as before the specialisation."""
-    monkeypatch.setattr(K, "entry", lambda method, model: GENERIC[method])
+    monkeypatch.setattr(K, "entry", lambda method, model, device=True: GENERIC[method])
 
 
 def _same(a: ms.SimulationResult, b: ms.SimulationResult) -> None:
@@ -75,7 +75,11 @@ def _same(a: ms.SimulationResult, b: ms.SimulationResult) -> None:
         assert np.array_equal(a.signals[k], b.signals[k], equal_nan=True), k
     assert a.summary.keys() == b.summary.keys()
     for k, v in a.summary.items():
-        assert np.array_equal(np.asarray(v), np.asarray(b.summary[k]), equal_nan=True), (k, v, b.summary[k])
+        w = b.summary[k]
+        if isinstance(v, float) and isinstance(w, float):
+            assert v == w or (np.isnan(v) and np.isnan(w)), (k, v, w)
+        else:
+            assert type(v) is type(w) and v == w, (k, v, w)
     sa = {k: v for k, v in a.stats.items() if "wall" not in k}
     sb = {k: v for k, v in b.stats.items() if "wall" not in k}
     assert sa == sb
@@ -90,9 +94,9 @@ def _runs(method: str) -> list[ms.SimulationResult]:
 @pytest.mark.parametrize("method", ["dp54", "rk4"])
 def test_specialised_entries_give_the_generic_results_bit_for_bit(method, monkeypatch):
     special = _runs(method)
-    models = {int(m) for m in (K.MODEL_1DOF, K.MODEL_2DOF)}
-    assert all(K.entry(method, m).overloads for m in models)  # the runs above went through the specialised entries
-    monkeypatch.setattr(K, "entry", lambda meth, model: GENERIC[meth])
+    # the runs above went through the specialised entries, with and without device tables
+    assert all(K.entry(method, m, d).overloads for m in (K.MODEL_1DOF, K.MODEL_2DOF) for d in (False, True))
+    monkeypatch.setattr(K, "entry", lambda meth, model, device=True: GENERIC[meth])
     for (name, exc, _dur), a, b in zip(CASES, special, _runs(method), strict=True):
         try:
             _same(a, b)
@@ -103,23 +107,25 @@ def test_specialised_entries_give_the_generic_results_bit_for_bit(method, monkey
 def test_batches_through_the_specialised_entries_match_the_generic(monkeypatch):
     pts = [(SYSTEMS[name](), exc) for name, exc, _dur in CASES if not isinstance(exc, ms.WhiteNoise)]
     special = run_batch(pts, 0.5, workers=1)
-    monkeypatch.setattr(K, "entry", lambda meth, model: GENERIC[meth])
+    monkeypatch.setattr(K, "entry", lambda meth, model, device=True: GENERIC[meth])
     for a, b in zip(special, run_batch(pts, 0.5, workers=1), strict=True):
         _same(a, b)
 
 
 def test_every_specialised_entry_is_named_and_unknown_pairs_say_what_exists():
-    assert {(m, k) for m, k in K.ENTRIES} >= {(m, k) for m in ("dp54", "rk4") for k in (K.MODEL_1DOF, K.MODEL_2DOF)}
+    assert set(K.ENTRIES) >= {(m, k, d) for m in ("dp54", "rk4") for k in (K.MODEL_1DOF, K.MODEL_2DOF)
+                              for d in (False, True)}
     names = {e.py_func.__name__ for e in K.ENTRIES.values()}
-    assert {"integrate_dp54_1dof", "integrate_dp54_2dof", "integrate_rk4_1dof", "integrate_rk4_2dof"} <= names
-    with pytest.raises(ValueError, match="known: "):
+    assert {f"integrate_{m}_{k}{d}" for m in ("dp54", "rk4") for k in ("1dof", "2dof") for d in ("", "_plain")} <= names
+    assert len(names) == len(K.ENTRIES)  # one cache name per entry
+    with pytest.raises(ValueError, match=r"known \(integrator, model code\): \(.dp54., 0\)"):
         K.entry("dp54", 7)
 
 
 def test_a_fresh_cache_compiles_only_the_kernels_the_run_needs(tmp_path):
     """The smallest run (the paper model, RK4, 0.05 s) in a new process with an empty NUMBA_CACHE_DIR compiles its
-    own entry and nothing of the other integrator, the other model or the body kernels; a second process loads it
-    from the cache without compiling."""
+    own entry and nothing of the other integrator, the other model, the device tables or the body kernels; a second
+    process loads it from the cache without compiling."""
     code = textwrap.dedent("""
         import json, warnings
         warnings.simplefilter("ignore")
@@ -142,15 +148,16 @@ def test_a_fresh_cache_compiles_only_the_kernels_the_run_needs(tmp_path):
         runs.append((json.loads(proc.stdout.strip().splitlines()[-1]), proc.stderr))
     (first, err1), (second, err2) = runs
     loaded = {n for n, c in first["compiled"].items() if c}
-    assert loaded == {"integrate_rk4_1dof"}, first
-    assert first["misses"]["integrate_rk4_1dof"] >= 1  # compiled here, not found in the (empty) cache
-    assert "integrate_rk4_1dof" in err1 and "compiling" in err1  # said which kernel it compiles
+    assert loaded == {"integrate_rk4_1dof_plain"}, first
+    assert first["misses"]["integrate_rk4_1dof_plain"] >= 1  # compiled here, not found in the (empty) cache
+    assert "integrate_rk4_1dof_plain" in err1 and "compiling" in err1  # said which kernel it compiles
     # the cache index files written are those of the run's kernels only: no generic entry, no other model
     index = {f.name.split("-")[0] for f in (tmp_path / "cache").rglob("*.nbi")}
-    assert "drivers.integrate_rk4_1dof" in index
-    assert not index & {"drivers.integrate_dp54", "drivers.integrate_rk4", "drivers.integrate_dp54_1dof",
-                        "drivers.integrate_rk4_2dof", "rhs.rhs_2dof", "observe.observe_2dof", "rhs.rhs_hot",
-                        "body.integrate_body"}, index
-    assert not second["misses"]["integrate_rk4_1dof"]  # the second process loaded it from the cache
-    assert {n for n, c in second["compiled"].items() if c} == {"integrate_rk4_1dof"}
+    assert "drivers.integrate_rk4_1dof_plain" in index
+    assert not index & {"drivers.integrate_dp54", "drivers.integrate_rk4", "drivers.integrate_dp54_1dof_plain",
+                        "drivers.integrate_rk4_1dof", "drivers.integrate_rk4_2dof_plain", "rhs.rhs_2dof",
+                        "observe.observe_2dof", "rhs.rhs_hot", "body.integrate_body", "forces.device_terms",
+                        "forces.friction_force"}, index
+    assert not second["misses"]["integrate_rk4_1dof_plain"]  # the second process loaded it from the cache
+    assert {n for n, c in second["compiled"].items() if c} == {"integrate_rk4_1dof_plain"}
     assert "compiling" not in err2

@@ -143,8 +143,8 @@ def _run_chunk(prep: list[_Prepared], duration: float, rtol: float, settle: floa
                max_steps: int) -> list[RawRun]:
     n_state = {p.psys.n for p in prep}
     meth = {p.method for p in prep}
-    models = {p.psys.model for p in prep}
-    assert len(n_state) == 1 and len(meth) == 1 and len(models) == 1
+    kinds = {(p.psys.model, p.psys.p[K.P_DEV] > 0.0) for p in prep}
+    assert len(n_state) == 1 and len(meth) == 1 and len(kinds) == 1
     n = prep[0].psys.n
     npts = len(prep)
     MODEL = np.array([p.psys.model for p in prep], dtype=np.int64)
@@ -165,8 +165,8 @@ def _run_chunk(prep: list[_Prepared], duration: float, rtol: float, settle: floa
     SF = np.zeros((npts, n))
     SS = np.zeros((npts, n))
     BAT = np.zeros((npts, K.NB + 1, K.NBCOL))
-    # one model per chunk (run_batch groups by it): the entry specialised for the chunk's integrator and model
-    fn = K.entry("rk4" if prep[0].method == "rk4" else "dp54", int(MODEL[0]))
+    # one model and device kind per chunk (run_batch groups by them): the entry specialised for the chunk
+    fn = K.entry("rk4" if prep[0].method == "rk4" else "dp54", *kinds.pop())
     if prep[0].method == "rk4":
         fn(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, float(duration), H, DECIM, float(settle), False, np.zeros(1),
            np.zeros((1, 1)), ACC, INFO, SF, SS, BAT, FILT, np.zeros(0, dtype=np.int64), K.workspace(n))
@@ -242,10 +242,10 @@ def run_batch(
         raise InputError(f"workers must be >= 1, got {workers!r}")
     cache: dict = {}  # systems shared by many points (e.g. a frequency x amplitude grid) are packed once
     prep = [_prepare(p, dur, method, rt, output_rate, 1e-3, cache) for p in pts]
-    # group points that share a kernel configuration (integrator, state size), keep their order
+    # group points that share a kernel configuration (integrator, state size, model, device tables), keep their order
     groups: dict[tuple, list[int]] = {}
     for i, p in enumerate(prep):
-        groups.setdefault((p.method, p.psys.n, p.psys.model), []).append(i)
+        groups.setdefault((p.method, p.psys.n, p.psys.model, p.psys.p[K.P_DEV] > 0.0), []).append(i)
     cs = chunk_size or max(1, min(64, math.ceil(len(pts) / (16 * nw))))
     # small chunks taken in turn balance the threads when the cost varies across the grid; each chunk strides
     # through its group so that neighbouring (similar-cost) points spread over the chunks

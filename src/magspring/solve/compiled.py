@@ -1,7 +1,7 @@
 """Python front of the numba integrators: allocate buffers, run (optionally with a progress bar), unpack.
 
-Each run calls the entry specialised for its integrator and model (:func:`magspring.solve.kernels.entry`), so a
-fresh install compiles only the kernels of the runs it makes."""
+Each run calls the entry specialised for its integrator, model and device tables
+(:func:`magspring.solve.kernels.entry`), so a fresh install compiles only the kernels of the runs it makes."""
 
 from __future__ import annotations
 
@@ -187,7 +187,7 @@ def run_dp54(sys: PackedSystem, exc: PackedExcitation, duration: float, *, rtol:
             float(duration), float(rtol), np.ascontiguousarray(atol, dtype=float)[None, :], float(max_step),
             np.array([float(dt_out)]), float(settle), bool(store), out_t, out_obs, one["ACC"], one["INFO"],
             one["SF"], one["SS"], one["BAT"], one["FILT"], sel, int(max_steps), K.workspace(sys.n))
-    wall = _run(K.entry("dp54", sys.model), args, one["INFO"][0], duration, progress)
+    wall = _run(K.entry("dp54", sys.model, sys.p[K.P_DEV] > 0.0), args, one["INFO"][0], duration, progress)
     k = int(one["INFO"][0][K.I_NOUT]) if store else 0
     return RawRun(*_stored(out_t, out_obs, k), one["ACC"][0], one["INFO"][0], one["SF"][0], one["SS"][0],
                   wall, dt_out, sos is not None, sel, one["BAT"][0])
@@ -255,7 +255,7 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
             float(duration), np.array([float(h)]), np.array([int(decim)], dtype=np.int64), float(settle),
             bool(store), out_t, out_obs, one["ACC"], one["INFO"], one["SF"], one["SS"], one["BAT"], one["FILT"], sel,
             K.workspace(sys.n))
-    wall = _run(K.entry("rk4", sys.model), args, one["INFO"][0], duration, progress)
+    wall = _run(K.entry("rk4", sys.model, sys.p[K.P_DEV] > 0.0), args, one["INFO"][0], duration, progress)
     info = one["INFO"][0]
     k = int(info[K.I_NOUT]) if store else 0
     return RawRun(*_stored(out_t, out_obs, k), one["ACC"][0], info, one["SF"][0], one["SS"][0], wall,

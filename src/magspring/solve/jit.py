@@ -26,10 +26,14 @@ COMPILE_MESSAGE = "compiling the integrators a run needs, once (5-25 s each); la
 """The line printed before a study's first kernel call when some compiled entry is not cached yet."""
 
 COMPILE_SECONDS: dict[str, tuple[str, float]] = {
-    "integrate_dp54_1dof": ("the adaptive DP5(4) integrator for the 1-DOF models", 15.0),
-    "integrate_dp54_2dof": ("the adaptive DP5(4) integrator for the quarter car", 15.0),
-    "integrate_rk4_1dof": ("the fixed-step RK4 integrator for the 1-DOF models", 15.0),
-    "integrate_rk4_2dof": ("the fixed-step RK4 integrator for the quarter car", 15.0),
+    "integrate_dp54_1dof_plain": ("the adaptive DP5(4) integrator for the 1-DOF models", 12.0),
+    "integrate_dp54_1dof": ("the adaptive DP5(4) integrator for the 1-DOF models with device tables", 15.0),
+    "integrate_dp54_2dof_plain": ("the adaptive DP5(4) integrator for the quarter car", 12.0),
+    "integrate_dp54_2dof": ("the adaptive DP5(4) integrator for the quarter car with device tables", 15.0),
+    "integrate_rk4_1dof_plain": ("the fixed-step RK4 integrator for the 1-DOF models", 12.0),
+    "integrate_rk4_1dof": ("the fixed-step RK4 integrator for the 1-DOF models with device tables", 15.0),
+    "integrate_rk4_2dof_plain": ("the fixed-step RK4 integrator for the quarter car", 12.0),
+    "integrate_rk4_2dof": ("the fixed-step RK4 integrator for the quarter car with device tables", 15.0),
     "integrate_dp54": ("the generic DP5(4) integrator (every model)", 30.0),
     "integrate_rk4": ("the generic RK4 integrator (every model)", 30.0),
     "integrate_body": ("the half/full-car body integrator", 15.0),

@@ -83,7 +83,7 @@ INFO_SIZE = 8
 steps taken."""
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _corner_state(s, c, p, sx, sy, q):
     """Load corner ``c``'s quarter-car state ``q`` from the car's state ``s``: the body point above the corner
     (``z + s_x theta + s_y phi`` and its rate) as the sprung mass, the corner's wheel and coil current."""
@@ -195,7 +195,7 @@ def stored_energy_body(t, s, P, TAB, EX, EXA, EXV, EXD, body, sx, sy, qs):
     return e
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _gaps(s, P, sx, sy, out):
     for c in range(P.shape[0]):
         out[c] = P[c, P_Y0] + s[0] + sx[c] * s[1] + sy[c] * s[2] - s[NBODY + CS * c + C_XU]

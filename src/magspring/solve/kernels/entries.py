@@ -1,36 +1,44 @@
-"""Specialised entry points: one compiled kernel per (integrator, model), each compiled only when a run needs it.
+"""Specialised entry points: one compiled kernel per (integrator, model, device tables or not), compiled lazily.
 
-The generic entries of :mod:`.drivers` (``integrate_dp54``, ``integrate_rk4``) serve every model: the model is a
-runtime value, so their first call compiles the 1-DOF and the 2-DOF right-hand sides, observables and step
-controls together. The entries here are the same functions specialised at compile time: a point integrator
-(:func:`~.integrators._dp54_point`, :func:`~.integrators._rk4_point`) is re-bound, name by name, to the model's own
-right-hand side, observables and step control (``rhs``/``rhs_hot`` -> :func:`~.rhs.rhs_1dof` or
-:func:`~.rhs.rhs_2dof`, ``observe`` -> :func:`~.observe.observe_1dof` / :func:`~.observe.observe_2dof`,
-``local_omega`` -> :func:`~.integrators.local_omega_1dof` / ``_2dof``, and ``_record`` -> a ``_record`` bound to
-that ``observe``), so the other model's code is never typed nor compiled. The bodies are the generic ones, token for
-token: the arithmetic is the same, and a specialised entry gives bit-for-bit the generic entry's results (tested,
-tests/test_kernel_entries.py).
+The generic entries of :mod:`.drivers` (``integrate_dp54``, ``integrate_rk4``) serve every model: the model and the
+presence of device tables are runtime values, so their first call compiles the 1-DOF and the 2-DOF right-hand
+sides, observables, step controls and device terms together. The entries here are the same functions specialised
+at compile time. A point integrator (:func:`~.integrators._dp54_point`, :func:`~.integrators._rk4_point`) is
+re-bound, name by name (:data:`MODEL_BINDINGS`), to the model's own right-hand side (``rhs_hot`` ->
+:func:`~.rhs.rhs_1dof` / :func:`~.rhs.rhs_2dof`, inlined; ``rhs`` -> :func:`~.rhs.rhs_1dof_call` /
+``rhs_2dof_call``, called), observables (``observe`` -> :func:`~.observe.observe_1dof` / ``observe_2dof``) and
+step control (``local_omega`` -> :func:`~.integrators.local_omega_1dof` / ``_2dof``); without device tables also
+``device_terms`` and ``friction_slope`` -> stubs returning NaN (every call of those is behind a ``p[P_DEV]`` or
+``p[P_FRT]`` test that is false without tables, so they are never called, and a misrouted system would end
+``nonfinite``, not silently wrong). Every kernel that reaches a re-bound name is copied in turn (``_record`` ->
+``_record_1dof``, ``_rhs_1dof_aux`` -> ``_rhs_1dof_aux_1dof_plain``, ...): the other model's code and the unused
+device code are never typed nor compiled. The bodies are the generic ones, token for token, so a specialised entry
+gives bit-for-bit the generic entry's results (tested, tests/test_kernel_entries.py).
 
-How the binding works (:func:`specialise`): a new Python function is made from the generic one's code object with
-a copy of its module's globals in which the bound names are replaced, under its own name (e.g.
-``_dp54_point_1dof``). It is a plain module-level function (no closure) defined in the generic function's source
-file, so numba caches it there under its own name (``integrators._dp54_point_1dof-<line>.py311.nbi``) and the
-package's digest (:func:`magspring.solve.kernels._drop_stale_cache`) covers it with every other kernel file.
+How a copy is made (:func:`specialise`): a new Python function from the generic one's code object, with a copy of
+its module's globals in which the re-bound names are replaced, under its own name (e.g. ``_dp54_point_1dof``). It
+is a plain module-level function (no closure) defined in the generic function's source file, so numba caches it
+there under its own name (``integrators._dp54_point_1dof-<line>.py311.nbi``) and the package's digest
+(:func:`magspring.solve.kernels._drop_stale_cache`) covers it with every other kernel file.
 
 Adding an integrator: a point integrator with ``_dp54_point``'s argument convention (``model`` first, then ``p, tab,
 ex, exa, exv, exd, s0, t_end, rtol, atol, max_step, dt_out, settle, store, out_t, out_obs, acc, info, s_final,
-s_settle, bat, filt, sel, max_steps, ws``) that reaches the model only through the names of :data:`MODEL_BINDINGS`
-(``rhs``, ``rhs_hot``, ``_record``, ``local_omega``, ``observe``; other names such as ``_event_value`` stay
-generic) becomes one more pair of entries with ``register_point("dop853", _dop853_point)``: the batch loop is the
-DP5(4) driver's (:func:`~.drivers.integrate_dp54`) with its point integrator re-bound.
+s_settle, bat, filt, sel, max_steps, ws``) that reaches the model through the names of :data:`MODEL_BINDINGS`
+(``rhs``, ``rhs_hot``, ``observe``, ``local_omega``, or kernels that use them such as ``_record``) becomes one more
+set of entries with ``register_point("dop853", _dop853_point)``: the batch loop is the DP5(4) driver's
+(:func:`~.drivers.integrate_dp54`) with its point integrator re-bound.
 """
 
 from __future__ import annotations
 
+import math
 import types
 from collections.abc import Callable
 
-from magspring.solve.kernels import drivers, integrators, observe, output, rhs
+from numba import njit
+from numba.core.dispatcher import Dispatcher
+
+from magspring.solve.kernels import drivers, integrators, observe, rhs
 from magspring.solve.kernels.layout import MODEL_1DOF, MODEL_2DOF
 
 __all__ = ["ENTRIES", "MODEL_BINDINGS", "MODEL_NAMES", "entry", "register_point", "specialise"]
@@ -39,29 +47,22 @@ MODEL_NAMES = {MODEL_1DOF: "1dof", MODEL_2DOF: "2dof"}
 """Suffix of each model's specialised kernels [-]."""
 
 
-def specialise(kernel, name: str, bind: dict[str, Callable]):
-    """A copy of the numba kernel ``kernel`` under the name ``name`` whose globals ``bind`` are replaced.
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _no_device_terms(y, v, p, tab):
+    """Stand-in for :func:`~.forces.device_terms` in the entries without device tables (never called there)."""
+    return math.nan, math.nan, math.nan
 
-    Parameters
-    ----------
-    kernel : numba.core.registry.CPUDispatcher
-        The generic kernel (an ``@njit`` function) [-].
-    name : str
-        Name (and qualified name) of the copy [-]; numba caches it under this name beside the generic one.
-    bind : dict
-        Global name -> replacement (another kernel with the same signature) [-]; names the kernel does not use
-        are ignored.
 
-    Returns
-    -------
-    numba.core.registry.CPUDispatcher
-        Compiled lazily, with the generic kernel's options (``cache``, ``nogil``, ``_nrt``, ``forceinline``).
-    """
-    from numba import njit
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _no_friction_slope(y, v, p, tab):
+    """Stand-in for :func:`~.forces.friction_slope` in the entries without device tables (never called there)."""
+    return math.nan
 
+
+def _copy(kernel, name: str, repl: dict):
     f = kernel.py_func
     g = dict(f.__globals__)
-    g.update({k: v for k, v in bind.items() if k in f.__code__.co_names})
+    g.update(repl)
     code = f.__code__.replace(co_name=name)
     if hasattr(code, "co_qualname"):  # Python >= 3.11
         code = code.replace(co_qualname=name)
@@ -72,53 +73,98 @@ def specialise(kernel, name: str, bind: dict[str, Callable]):
     return njit(cache=type(kernel._cache).__name__ != "NullCache", **opts)(fn)
 
 
-def _model_bindings(model: int) -> dict[str, Callable]:
+def specialise(kernel, suffix: str, bind: dict[str, Callable], _memo: dict | None = None):
+    """A copy of the numba kernel ``kernel`` whose globals ``bind`` are replaced, and so, recursively, every kernel
+    it calls that reaches one of them; kernels that reach none are shared, not copied.
+
+    Parameters
+    ----------
+    kernel : numba.core.dispatcher.Dispatcher
+        The generic kernel (an ``@njit`` function) [-].
+    suffix : str
+        Appended to the name of every copy (``_record`` -> ``_record_<suffix>``) [-]; numba caches each copy under
+        its name beside the generic one.
+    bind : dict
+        Global name -> replacement (a kernel with the same signature, itself specialised in turn) [-].
+
+    Returns
+    -------
+    numba.core.dispatcher.Dispatcher
+        ``kernel`` itself when nothing it reaches is re-bound, else the copy; compiled lazily with the generic
+        kernel's options (``cache``, ``nogil``, ``_nrt``, ``forceinline``).
+    """
+    memo = {} if _memo is None else _memo
+    if id(kernel) in memo:
+        return memo[id(kernel)]
+    memo[id(kernel)] = kernel  # no kernel calls itself; guards the recursion all the same
+    f = kernel.py_func
+    repl = {}
+    for n in f.__code__.co_names:
+        v = bind.get(n, f.__globals__.get(n))
+        if isinstance(v, Dispatcher):
+            sv = specialise(v, suffix, bind, memo)
+            if sv is not f.__globals__.get(n):
+                repl[n] = sv
+    out = _copy(kernel, f"{f.__name__}_{suffix}", repl) if repl else kernel
+    memo[id(kernel)] = out
+    return out
+
+
+def _bindings(model: int, device: bool) -> dict[str, Callable]:
     sfx = MODEL_NAMES[model]
-    rhs_m = getattr(rhs, f"rhs_{sfx}")
-    observe_m = getattr(observe, f"observe_{sfx}")
-    return {
-        "rhs": rhs_m,
-        "rhs_hot": rhs_m,
-        "observe": observe_m,
+    b = {
+        "rhs": getattr(rhs, f"rhs_{sfx}_call"),
+        "rhs_hot": getattr(rhs, f"rhs_{sfx}"),
+        "observe": getattr(observe, f"observe_{sfx}"),
         "local_omega": getattr(integrators, f"local_omega_{sfx}"),
-        "_record": specialise(output._record, f"_record_{sfx}", {"observe": observe_m}),
     }
+    if not device:
+        b.update({"device_terms": _no_device_terms, "friction_slope": _no_friction_slope})
+    return b
 
 
-MODEL_BINDINGS: dict[int, dict[str, Callable]] = {m: _model_bindings(m) for m in MODEL_NAMES}
-"""Per model: the global names a point integrator reaches the model through, and their specialised kernels [-]."""
+MODEL_BINDINGS: dict[tuple[int, bool], dict[str, Callable]] = {
+    (m, d): _bindings(m, d) for m in MODEL_NAMES for d in (False, True)}
+"""Per (model, device tables): the global names re-bound in the specialised kernels, and their replacements [-]."""
 
-ENTRIES: dict[tuple[str, int], Callable] = {}
-"""(integrator, model) -> its specialised compiled entry (batch loop over points) [-]."""
+ENTRIES: dict[tuple[str, int, bool], Callable] = {}
+"""(integrator, model code, device tables) -> its specialised compiled entry (batch loop over points) [-]."""
 
-_DRIVERS = {"dp54": drivers.integrate_dp54, "rk4": drivers.integrate_rk4}
+
+def _suffix(model: int, device: bool) -> str:
+    return MODEL_NAMES[model] + ("" if device else "_plain")
+
+
+_MEMOS: dict[str, dict] = {}  # suffix -> {id(generic kernel): its copy}: one copy per kernel, shared by the entries
 
 
 def register_point(method: str, point, driver=None) -> None:
-    """Make one specialised entry per model for the point integrator ``point`` and list them in :data:`ENTRIES`.
+    """Make the specialised entries of the point integrator ``point`` (one per model, with and without device
+    tables) and list them in :data:`ENTRIES`.
 
     Parameters
     ----------
     method : str
-        Integrator name, e.g. ``"dp54"`` [-]; the entries are named ``integrate_<method>_<model>``.
-    point : numba.core.registry.CPUDispatcher
+        Integrator name, e.g. ``"dp54"`` [-]; the entries are named ``integrate_<method>_<model>[_plain]``.
+    point : numba.core.dispatcher.Dispatcher
         The generic point integrator (``_dp54_point``'s argument convention unless ``driver`` is given) [-].
-    driver : numba.core.registry.CPUDispatcher, optional
-        Generic batch loop whose global ``_dp54_point`` (or ``_rk4_point``) is re-bound to the specialised point
-        [-] (default: the DP5(4) driver, :func:`~.drivers.integrate_dp54`).
+    driver : numba.core.dispatcher.Dispatcher, optional
+        Generic batch loop whose global ``_dp54_point`` (or ``_rk4_point``) is re-bound to ``point`` [-] (default:
+        the DP5(4) driver, :func:`~.drivers.integrate_dp54`).
     """
     driver = drivers.integrate_dp54 if driver is None else driver
     loop_name = next(n for n in ("_dp54_point", "_rk4_point") if n in driver.py_func.__code__.co_names)
-    for model, sfx in MODEL_NAMES.items():
-        pt = specialise(point, f"{point.py_func.__name__}_{sfx}", MODEL_BINDINGS[model])
-        ENTRIES[(method, model)] = specialise(driver, f"integrate_{method}_{sfx}", {loop_name: pt})
+    for (model, device), bind in MODEL_BINDINGS.items():
+        sfx = _suffix(model, device)
+        pt = specialise(point, sfx, bind, _MEMOS.setdefault(sfx, {}))
+        ENTRIES[(method, model, device)] = _copy(driver, f"integrate_{method}_{sfx}", {loop_name: pt})
 
 
 register_point("dp54", integrators._dp54_point, drivers.integrate_dp54)
 register_point("rk4", integrators._rk4_point, drivers.integrate_rk4)
 
 
-def entry(method: str, model: int):
+def entry(method: str, model: int, device: bool = True):
     """The specialised compiled entry of integrator ``method`` for packed model code ``model``.
 
     Parameters
@@ -127,6 +173,9 @@ def entry(method: str, model: int):
         ``"dp54"`` or ``"rk4"`` (or a registered integrator) [-].
     model : int
         Packed model code, :data:`~.layout.MODEL_1DOF` or :data:`~.layout.MODEL_2DOF` [-].
+    device : bool, optional
+        Whether the packed system has device tables (``p[P_DEV] > 0``) [-]; the entry with them serves every
+        system, the one without (the default of plain systems) compiles less.
 
     Returns
     -------
@@ -139,8 +188,8 @@ def entry(method: str, model: int):
         For an unknown (method, model) pair, naming the known ones.
     """
     try:
-        return ENTRIES[(method, int(model))]
+        return ENTRIES[(method, int(model), bool(device))]
     except KeyError:
-        known = ", ".join(f"({m!r}, {k})" for m, k in ENTRIES)
-        raise ValueError(f"no specialised kernel for integrator {method!r} and model code {model!r}; known: "
-                         f"{known}") from None
+        known = ", ".join(sorted({f"({m!r}, {k})" for m, k, _d in ENTRIES}))
+        raise ValueError(f"no specialised kernel for integrator {method!r} and model code {model!r}; known "
+                         f"(integrator, model code): {known}") from None

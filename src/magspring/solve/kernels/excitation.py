@@ -54,7 +54,7 @@ def excite(t, ex, exa, exv, exd):
     return acc, vel, dis
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def excite_acc(t, ex, exa):
     """Base acceleration only [m/s^2] (the 1-DOF right-hand side needs nothing else)."""
     kind = int(ex[X_KIND])

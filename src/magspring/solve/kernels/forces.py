@@ -56,7 +56,7 @@ from magspring.solve.kernels.layout import (
 )
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _panel(g, du, n):
     """Table panel of gap g [m]: u = sqrt(g) [m^0.5], panel index i and local coordinate t in [0, 1] (the last
     panel is extended beyond the table; negative gaps clamp to contact)."""
@@ -70,13 +70,13 @@ def _panel(g, du, n):
     return u, i, x - i
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _ntab(p, tab):
     """Nodes of the force table: ``tab``'s width, unless device rows widened it (then P_NTAB)."""
     return int(p[P_NTAB]) if p[P_NTAB] > 0.0 else tab.shape[1]
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def pair_force(g, p, tab):
     """Repulsive pair force [N] at gap g [m] for the law in p."""
     law = int(p[P_LAW])
@@ -98,7 +98,7 @@ def pair_force(g, p, tab):
                 + 1.0 / ((g + h1 + h2) * (g + h1 + h2)))
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def pair_force_gradient(g, p, tab):
     """dF/dg of the pair force [N/m] (negative for repulsion)."""
     law = int(p[P_LAW])
@@ -120,7 +120,7 @@ def pair_force_gradient(g, p, tab):
     return -2.0 * k * (1.0 / g**3 - 1.0 / (g + h1) ** 3 - 1.0 / (g + h2) ** 3 + 1.0 / (g + h1 + h2) ** 3)
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def spring_stiffness(y, p, tab):
     """Tangent stiffness -dF/dy of the suspension spring at gap y [N/m] (magnitude; end stops included)."""
     if int(p[P_LAW]) == LAW_POLY:
@@ -139,7 +139,7 @@ def spring_stiffness(y, p, tab):
     return k
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def pair_integral(g, p, tab):
     """An antiderivative Phi(g) of the pair force [J] (table: Int_0^g F; dipole laws: closed form)."""
     law = int(p[P_LAW])
@@ -182,7 +182,7 @@ def spring_force(y, p, tab):
     return fb - ft, rad
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def spring_potential(y, p, tab):
     """Potential energy of the spring force [J] (up to a constant)."""
     if int(p[P_LAW]) == LAW_POLY:
@@ -195,7 +195,7 @@ def spring_potential(y, p, tab):
     return -pair_integral(y, p, tab) - pair_integral(L - y, p, tab)
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def bump(y, v, p):
     """Bump-stop force on the moving part (positive up) [N], penetration [m] and penetration rate [m/s]."""
     kb = p[P_KB]
@@ -220,7 +220,7 @@ def bump(y, v, p):
     return 0.0, 0.0, 0.0
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def damping(y, rad, p):
     """Total damping coefficient [N s/m] and its electrical share [-] (Eq. 9 or constant)."""
     if int(p[P_DLAW]) == DAMP_EQ9:
@@ -235,7 +235,7 @@ def damping(y, rad, p):
     return c, share
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def tyre_force(z_road, v_road, xu, vu, p):
     """Tyre force on the wheel (positive up, static load included) [N], deflection [m], contact flag [-].
 
@@ -255,7 +255,7 @@ def tyre_force(z_road, v_road, xu, vu, p):
     return p[P_KTYRE] * defl + p[P_CTYRE] * rate, defl, 1.0
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _device_panel(y, p):
     """Panel index i and local coordinate t in [0, 1] of gap y [m] on the device grid (clamped to its ends)."""
     x = (y - p[P_DG0]) * p[P_DIDY]
@@ -268,7 +268,7 @@ def _device_panel(y, p):
     return i, x - i
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _device_value(tab, row, i, t):
     """Cubic Hermite interpolant of device row ``row`` (values; row + 1: slopes times the spacing) on panel i at t.
 
@@ -281,7 +281,7 @@ def _device_value(tab, row, i, t):
     return f0 + (tab[row, i + 1] - f0) * t * t * (3.0 - 2.0 * t) + t * (t - 1.0) * (d0 * (t - 1.0) + d1 * t)
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _tanh(x):
     """tanh(x) as ``sign(x) (1 - e) / (1 + e)`` with ``e = exp(-2|x|)`` (within 2e-16 of libm's tanh and half its
     cost), and +-1 without any call where tanh is +-1 in double precision (|x| >= 20: 1 - tanh < 1e-17)."""
@@ -294,7 +294,7 @@ def _tanh(x):
     return t if x >= 0.0 else -t
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def friction_force(fc, v, p):
     """Smoothed Coulomb-Stribeck friction on the moving part [N] for Coulomb amplitude fc [N] at relative speed v
     [m/s]: ``-fc [1 + (s - 1) exp(-(v/v_s)^2)] tanh(v/v_reg)`` (magspring.physics.device).
@@ -325,7 +325,7 @@ def device_terms(y, v, p, tab):
     return kt, ce, ff
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def friction_slope(y, v, p, tab):
     """An upper bound of |dF_f/dv| [N s/m] at (y [m], v [m/s]): the friction's viscous rate, for the RK4 step
     control (it is ``s F_c / v_reg`` at v = 0 and vanishes once the contact slides)."""

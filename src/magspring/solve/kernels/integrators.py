@@ -100,7 +100,7 @@ MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _rms_norm(x, n):
     s = 0.0
     for i in range(n):
@@ -108,7 +108,8 @@ def _rms_norm(x, n):
     return math.sqrt(s / n)
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True,
+      inline="always")
 def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_step, dt_out, settle,
                 store, out_t, out_obs, acc, info, s_final, s_settle, bat, filt, sel, max_steps, ws):
     """Adaptive Dormand-Prince 5(4), a step-for-step clone of scipy's RK45 (module docstring).
@@ -339,7 +340,7 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     return status
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _ulp(t):
     """``|nextafter(t, +inf) - t|`` for t >= 0 (scipy's min_step uses 10 times this)."""
     if t == 0.0:
@@ -348,7 +349,7 @@ def _ulp(t):
     return math.ldexp(1.0, e - 53)
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _dense(y, Q, h, theta, out):
     x1 = theta
     x2 = x1 * theta
@@ -358,7 +359,7 @@ def _dense(y, Q, h, theta, out):
         out[i] = y[i] + h * (Q[0, i] * x1 + Q[1, i] * x2 + Q[2, i] * x3 + Q[3, i] * x4)
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def local_omega(model, s, p, tab):
     """Fastest local angular frequency of the linearised system at state s [rad/s] (RK4 step control).
 
@@ -376,7 +377,7 @@ def local_omega(model, s, p, tab):
     return local_omega_2dof(model, s, p, tab)
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def local_omega_1dof(model, s, p, tab):
     """:func:`local_omega` of the 1-DOF models [rad/s] (``model`` is not read; the specialised entries bind it)."""
     y = p[P_Y0] + s[S1_X]
@@ -388,7 +389,7 @@ def local_omega_1dof(model, s, p, tab):
     return w
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def local_omega_2dof(model, s, p, tab):
     """:func:`local_omega` of the 2-DOF quarter car [rad/s] (``model`` is not read)."""
     y = p[P_Y0] + s[S2_XS] - s[S2_XU]
@@ -402,7 +403,7 @@ def local_omega_2dof(model, s, p, tab):
     return w
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _coupling(y, p, tab):
     """Coil coupling K_t at gap y [m]: the device table's K_t(y) when present, else the constant [N/A]."""
     if p[P_DEV] > 0.0 and p[P_KTT] > 0.0:
@@ -410,7 +411,8 @@ def _coupling(y, p, tab):
     return p[P_KT]
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True,
+      inline="always")
 def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, store, out_t, out_obs, acc,
                info, s_final, s_settle, bat, filt, sel, ws):
     """Classic fixed-step RK4 with step ``h`` [s]; observables every ``decim`` steps.
@@ -574,7 +576,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     return status
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _hermite_state(y0, f0, y1, f1, h, theta, out):
     t = theta
     t2 = t * t

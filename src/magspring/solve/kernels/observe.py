@@ -87,7 +87,7 @@ def observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
         observe_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def observe_1dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     """:func:`observe` for the 1-DOF models (``model`` is not read; the specialised entries bind it)."""
     for k in range(NOBS):
@@ -140,7 +140,7 @@ def observe_1dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
         obs[O_PLOAD] = obs[O_PELEC]
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def observe_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     """:func:`observe` for the 2-DOF quarter car (``model`` is not read; the specialised entries bind it)."""
     for k in range(NOBS):
@@ -193,7 +193,7 @@ def observe_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     obs[O_PEQ13D] = e13 * (xs - xu) * (xs - xu)
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _coupling(y, p, tab):
     """Coil coupling at gap y [m]: K_t(y) from the device table, else the constant P_KT [N/A]."""
     if p[P_DEV] > 0.0 and p[P_KTT] > 0.0:

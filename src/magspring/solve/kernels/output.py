@@ -52,21 +52,21 @@ from magspring.solve.kernels.layout import (
 from magspring.solve.kernels.observe import observe
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _gap(model, s, p):
     if model == MODEL_1DOF:
         return p[P_Y0] + s[S1_X]
     return p[P_Y0] + s[S2_XS] - s[S2_XU]
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _relvel(model, s):
     if model == MODEL_1DOF:
         return s[S1_V]
     return s[S2_VS] - s[S2_VU]
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _event_value(model, s, p, tab, which):
     """Event functions: which=0 gap (bottom contact at 0), 1 L - gap (top), 2 Eq. 9 radicand."""
     y = _gap(model, s, p)
@@ -78,7 +78,7 @@ def _event_value(model, s, p, tab, which):
     return rad
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _accumulate(obs, acc, t, settle):
     if t < settle:
         return 0
@@ -139,7 +139,7 @@ def init_batches(bat, settle, t_end):
     bat[nb, 2] = -1.0
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _weight(x, filt):
     """One sample through the weighting filter: rows [b0, b1, b2, a0, a1, a2, z0, z1] (DF-II transposed)."""
     for j in range(filt.shape[0]):
@@ -150,7 +150,7 @@ def _weight(x, filt):
     return x
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, k,
             s_settle, bat, filt, sel):
     observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
@@ -187,7 +187,7 @@ def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, stor
         info[I_NOUT] = k + 1
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _check_finite(s, n):
     for i in range(n):
         if not math.isfinite(s[i]):
@@ -195,7 +195,7 @@ def _check_finite(s, n):
     return True
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _bump_check(model, s, p, t, info):
     if p[P_KB] > 0.0 and info[I_BUMP_T] < 0.0:
         y = _gap(model, s, p)
@@ -203,7 +203,7 @@ def _bump_check(model, s, p, t, info):
             info[I_BUMP_T] = t
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def init_accumulators(acc, info):
     for k in range(NOBS):
         acc[0, k] = 0.0

@@ -55,7 +55,7 @@ from magspring.solve.kernels.layout import (
 )
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def rhs_hot(model, t, s, ds, p, tab, ex, exa, exv, exd):
     """Right-hand side of the 1-DOF (paper Eq. 10 / physical) or 2-DOF quarter-car equations, inlined by LLVM
     (``forceinline``) at the one call site of each integrator's stage loop; :func:`rhs` is the called version."""
@@ -65,31 +65,44 @@ def rhs_hot(model, t, s, ds, p, tab, ex, exa, exv, exd):
         _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd)
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def rhs(model, t, s, ds, p, tab, ex, exa, exv, exd):
     """Right-hand side of the 1-DOF (paper Eq. 10 / physical) or 2-DOF quarter-car equations (ds = ds/dt)."""
     rhs_hot(model, t, s, ds, p, tab, ex, exa, exv, exd)
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def rhs_1dof(model, t, s, ds, p, tab, ex, exa, exv, exd):
     """The 1-DOF right-hand side alone, with the signature of :func:`rhs` (``model`` is not read): the
     specialised entry points (:mod:`~magspring.solve.kernels.entries`) bind it in place of ``rhs``/``rhs_hot``."""
     _rhs_1dof(t, s, ds, p, tab, ex, exa)
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def rhs_2dof(model, t, s, ds, p, tab, ex, exa, exv, exd):
     """The 2-DOF quarter-car right-hand side alone, with the signature of :func:`rhs` (``model`` is not read)."""
     _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd)
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def rhs_1dof_call(model, t, s, ds, p, tab, ex, exa, exv, exd):
+    """:func:`rhs_1dof` as a called function (not inlined): bound in place of ``rhs`` at the integrators' cold call
+    sites (initial step, event location), as :func:`rhs` is to :func:`rhs_hot`."""
+    rhs_1dof(model, t, s, ds, p, tab, ex, exa, exv, exd)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def rhs_2dof_call(model, t, s, ds, p, tab, ex, exa, exv, exd):
+    """:func:`rhs_2dof` as a called function (not inlined), bound in place of ``rhs``."""
+    rhs_2dof(model, t, s, ds, p, tab, ex, exa, exv, exd)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _rhs_1dof(t, s, ds, p, tab, ex, exa):
     _rhs_1dof_aux(s, ds, p, tab, excite_acc(t, ex, exa))
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _rhs_1dof_aux(s, ds, p, tab, a_exc):
     """1-DOF right-hand side for the excitation acceleration a_exc [m/s^2] (as it enters the equation, before
     the sign P_FSIGN); returns (net magnetic force [N], Eq. 9 radicand [1/s^2], damping [N s/m])."""
@@ -137,7 +150,7 @@ def _rhs_1dof_aux(s, ds, p, tab, a_exc):
     return fmag, rad, c
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd):
     ms = p[P_MASS]
     mu = p[P_MU]
