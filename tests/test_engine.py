@@ -327,13 +327,14 @@ def test_jit_cache_is_reused_by_a_second_process(tmp_path):
         "from magspring.solve import kernels as K\n"
         "r = ms.simulate(ms.PhysicalModel.from_preset('bench'), ms.Sinusoid(frequency=2, amplitude=1), 0.5)\n"
         "r2 = ms.simulate(ms.PhysicalModel.from_preset('bench'), ms.WhiteNoise(psd=1, band=20, seed=1), 0.5)\n"
-        "st = {n: (sum(f.stats.cache_hits.values()), sum(f.stats.cache_misses.values()))\n"
-        "      for n, f in (('dp54', K.integrate_dp54), ('rk4', K.integrate_rk4))}\n"
+        "st = {f.py_func.__name__: (sum(f.stats.cache_hits.values()), sum(f.stats.cache_misses.values()))\n"
+        "      for f in K.ENTRIES.values() if f.overloads}\n"
         "print(json.dumps(st))\n"
     )
     for _ in range(2):  # the first run may populate the cache; the second must hit it
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=600)
     stats = json.loads(out.stdout.strip().splitlines()[-1])
+    assert len(stats) == 2, stats  # the specialised DP5(4) and RK4 entries of the 1-DOF model
     for name, (hits, misses) in stats.items():
         assert hits >= 1 and misses == 0, (name, hits, misses)
 

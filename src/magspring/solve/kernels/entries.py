@@ -86,6 +86,9 @@ def specialise(kernel, suffix: str, bind: dict[str, Callable], _memo: dict | Non
         its name beside the generic one.
     bind : dict
         Global name -> replacement (a kernel with the same signature, itself specialised in turn) [-].
+    _memo : dict, optional
+        id(generic kernel) -> its copy, shared by the calls that use the same ``suffix`` and ``bind`` so that each
+        kernel is copied once [-].
 
     Returns
     -------
