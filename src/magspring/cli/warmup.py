@@ -27,6 +27,27 @@ def _paper_sine() -> None:
     ms.simulate(ms.PaperModel.from_preset("paper-n52"), ms.Sinusoid(amplitude=10.0, frequency=10.0), 0.05)
 
 
+def _physical_sine() -> None:
+    import magspring as ms
+
+    ms.simulate(ms.PhysicalModel.from_preset("paper-n52"), ms.Sinusoid(amplitude=10.0, frequency=10.0), 0.05)
+
+
+def _paper_noise() -> None:
+    import magspring as ms
+
+    ms.simulate(ms.PaperModel.from_preset("paper-n52", radicand_rule="abs"), ms.WhiteNoise(psd=1e-3, band=200.0,
+                                                                                          seed=0), 0.05)
+
+
+def _plain_quarter_car() -> None:
+    import magspring as ms
+
+    car = ms.QuarterCar.from_preset("medium-car", device=None)
+    ms.simulate(car, ms.Sinusoid(frequency=2.0, displacement=0.01), 0.05, method="dp54")
+    ms.simulate(car, ms.Sinusoid(frequency=2.0, displacement=0.01), 0.05, method="rk4")
+
+
 def _physical_noise() -> None:
     import magspring as ms
 
@@ -68,7 +89,10 @@ def _spectral_grid() -> None:
 
 WARMUPS: dict[str, tuple[str, Callable[[], None]]] = {
     "paper-sine": ("the paper's 1-DOF model on a sinusoid (adaptive DP5(4))", _paper_sine),
-    "physical-noise": ("the physical 1-DOF model on white noise (fixed-step RK4)", _physical_noise),
+    "paper-noise": ("the paper's 1-DOF model on white noise (fixed-step RK4)", _paper_noise),
+    "physical-sine": ("the physical 1-DOF model on a sinusoid (adaptive DP5(4), device tables)", _physical_sine),
+    "physical-noise": ("the physical 1-DOF model on white noise (fixed-step RK4, device tables)", _physical_noise),
+    "plain-quarter-car": ("the quarter car without device tables (DP5(4) and RK4)", _plain_quarter_car),
     "quarter-car-sine": ("the quarter car on a sinusoid (adaptive DP5(4), device tables)", _quarter_car_sine),
     "quarter-car-road": ("the quarter car on a road (RK4, device tables)", _quarter_car_road),
     "full-car-road": ("the full car on two tracks (the body kernels)", _full_car_road),
@@ -98,6 +122,7 @@ def warmup_cmd(
 
     rows = []
     kernels = _kernels()
+    preloaded = sorted(n for n, d in kernels.items() if d.overloads)  # already in this process (not listed below)
     for key, (what, run) in WARMUPS.items():
         if not json_out:
             console.print(f"compiling or loading: {what} ...")
@@ -117,7 +142,7 @@ def warmup_cmd(
     cache = numba_cache_status()
     total = sum(r["seconds"] for r in rows)
     if json_out:
-        print_json({"paths": rows, "total_s": round(total, 3), "numba_cache": cache})
+        print_json({"paths": rows, "total_s": round(total, 3), "numba_cache": cache, "preloaded": preloaded})
         return
     console.print(f"all compiled paths ready in {total:.1f} s; numba cache: {cache.get('cache_dir')} "
                   f"({cache.get('cached_index_files')} kernel index files)")
