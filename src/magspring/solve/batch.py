@@ -244,33 +244,39 @@ def run_batch(
     groups: dict[tuple, list[int]] = {}
     for i, p in enumerate(prep):
         groups.setdefault((p.method, p.psys.n), []).append(i)
-    cs = chunk_size or max(1, min(64, math.ceil(len(pts) / (16 * nw))))
+    # ~48 chunks per worker: the last chunk to finish leaves the other threads idle for at most ~1/48 of the run
+    cs = chunk_size or max(1, min(64, math.ceil(len(pts) / (48 * nw))))
     # small chunks taken in turn balance the threads when the cost varies across the grid; each chunk strides
     # through its group so that neighbouring (similar-cost) points spread over the chunks
     tasks = []
     for idx in groups.values():
         nch = math.ceil(len(idx) / cs)
         tasks.extend(idx[c::nch] for c in range(nch))
-    raws: list[RawRun | None] = [None] * len(pts)
+    out: list[SimulationResult | None] = [None] * len(pts)
     done = 0
 
-    def work(ix: list[int]):
-        return ix, _run_chunk([prep[i] for i in ix], dur, rt, st, max_step, max_steps)
-
-    with ThreadPoolExecutor(max_workers=nw) as pool:
-        for ix, chunk in pool.map(work, tasks):
-            for i, r in zip(ix, chunk, strict=True):
-                raws[i] = r
-            done += len(ix)
-            if on_chunk is not None:
-                on_chunk(done, len(pts))
-    out = []
-    for p, pr, raw in zip(pts, prep, raws, strict=True):
+    def result(i: int, raw: RawRun) -> SimulationResult:
+        pr = prep[i]
         info = {"wk_filter": pr.note, "batched": True}
         if pr.method == "rk4":
             info.update({"step_s": pr.h, "output_decimation": pr.decim})
         else:
             info.update({"rtol": rt})
-        out.append(build_result(p.system, pr.psys, pr.pexc, raw, pr.method, dur, st, pr.dt_out, info,
-                                near_contact=nc))
-    return out
+        return build_result(pts[i].system, pr.psys, pr.pexc, raw, pr.method, dur, st, pr.dt_out, info,
+                            near_contact=nc)
+
+    def work(ix: list[int]):
+        # the results are assembled in the worker, right after its compiled call: this Python work (which holds
+        # the GIL) then overlaps the other threads' compiled loops (which release it) instead of running alone
+        # after all of them (on the Fig. 5 grid it is ~15 % of the CPU time, which capped 2 threads at ~1.7x)
+        raws = _run_chunk([prep[i] for i in ix], dur, rt, st, max_step, max_steps)
+        return ix, [result(i, raw) for i, raw in zip(ix, raws, strict=True)]
+
+    with ThreadPoolExecutor(max_workers=nw) as pool:
+        for ix, chunk in pool.map(work, tasks):
+            for i, r in zip(ix, chunk, strict=True):
+                out[i] = r
+            done += len(ix)
+            if on_chunk is not None:
+                on_chunk(done, len(pts))
+    return out  # type: ignore[return-value]  # every slot is filled: each point is in exactly one task
