@@ -80,14 +80,16 @@ def _optional(name: str):
 
 
 def _rounds(contenders: dict, rounds: int) -> dict[str, tuple[float, float]]:
-    """Min and median wall time [s] of each contender, ``rounds`` interleaved rounds after one warm call each."""
+    """Min and median wall time [s] of each contender, ``rounds`` interleaved rounds after one warm call each (the
+    order rotates from round to round, so that no contender always follows the same one)."""
     for fn in contenders.values():
         fn()
     times: dict[str, list[float]] = {k: [] for k in contenders}
-    for _ in range(rounds):
-        for k, fn in contenders.items():
+    keys = list(contenders)
+    for r in range(rounds):
+        for k in keys[r % len(keys):] + keys[: r % len(keys)]:
             t = time.perf_counter()
-            fn()
+            contenders[k]()
             times[k].append(time.perf_counter() - t)
     return {k: (min(v), statistics.median(v)) for k, v in times.items()}
 
@@ -175,10 +177,12 @@ def rhs_scaled(t, u_, du_, d_):
         du[i] /= sc[i]
 
 
-@njit(cache=True)
-def _rhs_cost_loop(model, T, S, p, tab, ex, exa, exv, exd, count):
-    """``count`` evaluations of the compiled right-hand side, cycling through the states S (rows) at times T."""
-    ds = np.zeros(S.shape[1])
+@njit(cache=True, _nrt=False)
+def _rhs_cost_loop(model, T, S, p, tab, ex, exa, exv, exd, ds, count):
+    """``count`` evaluations of the compiled right-hand side, cycling through the states S (rows) at times T.
+
+    Compiled as the integrators are, without numba's reference-counting runtime (its atomic increments on every
+    array view would triple the cost), ``ds`` passed in."""
     acc = 0.0
     j = 0
     for _ in range(count):
@@ -194,7 +198,8 @@ def limit_loop(pk: Packed, T: np.ndarray, S: np.ndarray, count: int):
     """A callable that makes ``count`` right-hand-side evaluations in a tight compiled loop over the run's states S
     (rows) at times T: its time is the limit (count = the run's DP5(4) evaluations), timed with the contenders."""
     ps, pe = pk.psys, pk.pexc
-    args = (ps.model, np.ascontiguousarray(T), np.ascontiguousarray(S), ps.p, ps.tab, pe.ex, pe.exa, pe.exv, pe.exd)
+    args = (ps.model, np.ascontiguousarray(T), np.ascontiguousarray(S), ps.p, ps.tab, pe.ex, pe.exa, pe.exv, pe.exd,
+            np.zeros(ps.n))
     _rhs_cost_loop(*args, 1)
     return lambda: _rhs_cost_loop(*args, count)
 
@@ -547,20 +552,23 @@ def grid_case(n: int, rounds: int, peers: dict, scipy_points: int) -> None:
             return out.copy(), good.copy()
 
         # agreement: the mean electrical power of magspring's ok points, relative; the rtol matched as for one run
-        # (the loosest whose deviation from magspring's dp54 at rtol 1e-10 is no larger than magspring's own)
+        # (the loosest whose median and largest deviation from magspring's dp54 at rtol 1e-10 are no larger than
+        # magspring's own)
         tight = run_batch(pts, dur, method="dp54", **{**kw, "rtol": 1e-10})
         p_ref = np.array([r.summary["mean_electrical_power_W"] if r.status == "ok" else np.nan for r in tight])
         sel = ok & np.isfinite(p_ref) & (np.abs(p_ref) > 0)
-        dev_ms = float(np.nanmedian(np.abs(p_ms[sel] - p_ref[sel]) / np.abs(p_ref[sel])))
+        d_ms = np.abs(p_ms[sel] - p_ref[sel]) / np.abs(p_ref[sel])
+        dev_ms, max_ms = float(np.median(d_ms)), float(np.max(d_ms))
         chosen = None
         for rt in LADDER[LADDER <= rtol * 100 * (1 + 1e-9)][:8]:
             pw, gd = nb_grid(rt)
             d = np.abs(pw[sel] - p_ref[sel]) / np.abs(p_ref[sel])
-            if np.all(gd[sel]) and float(np.median(d)) <= dev_ms:
+            if np.all(gd[sel]) and float(np.median(d)) <= dev_ms and float(np.max(d)) <= max_ms:
                 chosen = (float(rt), float(np.median(d)), float(np.max(d)))
                 break
-        print(f"    agreement (mean electrical power, relative, against magspring dp54 at rtol 1e-10, ok points): "
-              f"magspring auto median {dev_ms:.1e}" + ("" if chosen is None else
+        print(f"    agreement (mean electrical power, relative, against magspring dp54 at rtol 1e-10, ok points; "
+              f"a peer's median and max must not exceed magspring's): magspring auto median {dev_ms:.1e} max "
+              f"{max_ms:.1e}" + ("" if chosen is None else
                                                       f"; numbalsoda DOP853 median {chosen[1]:.1e} max "
                                                       f"{chosen[2]:.1e} at rtol {chosen[0]:.1e}"))
         if chosen is None:
