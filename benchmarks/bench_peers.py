@@ -527,7 +527,12 @@ def grid_case(n: int, rounds: int, peers: dict, scipy_points: int) -> None:
     threads = min(2, numba.config.NUMBA_NUM_THREADS)
     numba.set_num_threads(threads)
     kw = {"rtol": rtol, "output_rate": rate, "settle": settle, "workers": threads}
-    res = {m: run_batch(pts, dur, method=m, **kw) for m in _methods()}
+    res = {}
+    for m in _methods():
+        try:
+            res[m] = run_batch(pts, dur, method=m, **kw)
+        except ms.InputError as exc:
+            print(f"  [magspring {m}: {exc}; skipped on the grid]")
     ok = np.array([r.status == "ok" for r in res["auto"]])
     p_ms = np.array([r.summary["mean_electrical_power_W"] if r.status == "ok" else np.nan for r in res["auto"]])
     nfev = sum(r.stats["function_evaluations"] for r in res["dp54"])

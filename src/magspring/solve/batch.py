@@ -92,6 +92,8 @@ def _prepare(pt: BatchPoint, duration: float, method: str, rtol: float, output_r
     m = method if method != "auto" else ("dp54" if isinstance(pt.excitation, Sinusoid) else "rk4")
     if m == "reference":
         raise InputError("method='reference' is not available in batches; use simulate(..., method='reference')")
+    if m not in ("dp54", "rk4"):  # a method simulate() has but the batch kernels do not: refuse, never substitute
+        raise InputError(f"method={m!r} is not available in batches yet; use method='dp54' or 'rk4' (or 'auto')")
     f_exc = float(pt.excitation.frequency) if isinstance(pt.excitation, Sinusoid) else 0.0
     f_n = float(psys.p[K.P_WN]) / (2 * math.pi)
     f_fast = float(psys.meta.get("fastest_frequency_Hz", f_n))
