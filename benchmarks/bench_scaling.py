@@ -82,6 +82,7 @@ def batch(n: int, rounds: int, ref: str | None) -> None:
     same = all(a.status == b.status and repr(a.summary) == repr(b.summary) for a, b in zip(one, two, strict=True))
     print(f"  {n}x{n} points ({o.method}, rtol {o.rtol:g}, {o.duration:g} s each); 2-thread results identical to "
           f"1-thread: {same}; {_load()}")
+    _amdahl(pairs, o.duration, kw)
     variants = {w: (lambda w=w: run_batch(pairs, o.duration, workers=w, **kw)) for w in (1, 2)}
     old = _batch_of(ref) if ref else None
     if old is not None:
@@ -90,6 +91,33 @@ def batch(n: int, rounds: int, ref: str | None) -> None:
     _report("run_batch", times)
     if old is not None:
         _report(f"run_batch of {ref}", {w: times[(ref, w)] for w in (1, 2)})
+
+
+def _amdahl(pairs, duration: float, kw: dict) -> None:
+    """The serial share of a 1-thread run_batch in CPU time (robust to other processes): the points' preparation
+    runs before the threads start; everything else (compiled loops, stacking, the results) runs in them."""
+    from magspring.solve import batch as B
+
+    prep_cpu = [0.0]
+    orig = B._prepare
+
+    def timed(*a, **k):
+        c = time.thread_time()
+        try:
+            return orig(*a, **k)
+        finally:
+            prep_cpu[0] += time.thread_time() - c
+
+    B._prepare = timed
+    try:
+        c = time.process_time()
+        run_batch(pairs, duration, workers=1, **kw)
+        total = time.process_time() - c
+    finally:
+        B._prepare = orig
+    serial = prep_cpu[0] / total
+    print(f"  serial share (CPU): the points' preparation {prep_cpu[0]:.3f} s of {total:.3f} s = {serial:.1%}; "
+          f"Amdahl bound for 2 threads on an idle machine {1.0 / (serial + (1.0 - serial) / 2.0):.2f}x")
 
 
 def _batch_of(ref: str):
