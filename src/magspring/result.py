@@ -190,7 +190,7 @@ class SimulationResult:
     system : object
         The system that was simulated [-].
     method : str
-        Integrator used (``"dp54"``, ``"rk4"``, ``"reference"``) [-].
+        Integrator used (``"dp54"``, ``"dop853"``, ``"rk4"``, ``"reference"``) [-].
     stats : dict
         Integrator statistics (steps, rejected steps, function evaluations) [-].
     meta : dict

@@ -22,7 +22,8 @@ _FORCE_LAW_NOTES = {
     "paper": "the paper's Eq. (1) as printed, with +2/(y+h)^2",
 }
 _METHOD_NOTES = {
-    "auto": "dp54 for sinusoids, rk4 for sampled inputs (noise, roads)",
+    "auto": "dop853 for sinusoids on smooth systems at rtol <= 1e-6, else dp54; rk4 for sampled inputs (noise, roads)",
+    "dop853": "compiled adaptive DOP853 (Hairer), order 8 with a 7th-order dense output and PI step control",
     "dp54": "compiled adaptive Dormand-Prince 5(4), a step-for-step clone of scipy's RK45",
     "rk4": "compiled fixed-step RK4 on the input's sample grid (subdivided to resolve the fastest mode)",
     "reference": "scipy.integrate.solve_ivp(method='RK45') with a Python right-hand side (slow; the check)",

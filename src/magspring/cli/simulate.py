@@ -450,7 +450,7 @@ def simulate_cmd(
     repeat: Annotated[bool, typer.Option("--repeat", help="loop a road profile shorter than the run")] = False,
     load_resistance: Annotated[Optional[str], typer.Option(help="coil load resistance, e.g. 4ohm")] = None,  # noqa: UP045
     duration: Annotated[Optional[str], typer.Option(help=_DUR_HELP)] = None,  # noqa: UP045
-    method: Annotated[Optional[str], typer.Option(help="integrator: auto, dp54, rk4, reference (scipy RK45)")] = None,  # noqa: UP045
+    method: Annotated[Optional[str], typer.Option(help="integrator: auto, dp54, dop853, rk4, reference")] = None,  # noqa: UP045
     rtol: Annotated[Optional[float], typer.Option(help="relative tolerance of the adaptive integrators")] = None,  # noqa: UP045
     output_rate: Annotated[Optional[str], typer.Option(help="output sample rate, e.g. 1000Hz")] = None,  # noqa: UP045
     settle: Annotated[Optional[str], typer.Option(help="start of the averaging window, e.g. 5s (default 0)")] = None,  # noqa: UP045

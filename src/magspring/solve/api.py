@@ -15,18 +15,24 @@ from magspring.result import SIGNALS, SimulationResult
 from magspring.solve import kernels as K
 from magspring.solve.assemble import _NAMES, build_result
 from magspring.solve.compiled import run_dp54, run_rk4
+from magspring.solve.compiled_dop import run_dop853
 from magspring.solve.packing import (
     initial_state,
     pack_excitation,
     pack_system,
 )
 
-__all__ = ["MAX_RUN_WORK", "MAX_STORED_BYTES", "METHODS", "MIN_STEPS_PER_PERIOD", "NEAR_CONTACT_GAP",
-           "check_run_size", "simulate"]
+__all__ = ["AUTO_DOP853_RTOL", "MAX_RUN_WORK", "MAX_STORED_BYTES", "METHODS", "MIN_STEPS_PER_PERIOD",
+           "NEAR_CONTACT_GAP", "auto_method", "check_run_size", "simulate"]
 
-METHODS: tuple[str, ...] = ("auto", "dp54", "rk4", "reference")
-"""Integrators: ``auto`` (DP5(4) for smooth inputs, RK4 for sampled ones), ``dp54`` (compiled scipy-RK45
-clone), ``rk4`` (compiled fixed step), ``reference`` (scipy solve_ivp RK45 with a Python right-hand side)."""
+METHODS: tuple[str, ...] = ("auto", "dp54", "dop853", "rk4", "reference")
+"""Integrators: ``auto`` (:func:`auto_method`: DOP853 or DP5(4) for sinusoids, RK4 for sampled inputs), ``dp54``
+(compiled scipy-RK45 clone, the verification mode), ``dop853`` (compiled DOP853 of Hairer, order 8 with a
+7th-order dense output), ``rk4`` (compiled fixed step), ``reference`` (scipy solve_ivp RK45 with a Python
+right-hand side)."""
+
+AUTO_DOP853_RTOL: float = 1e-6
+"""Loosest rtol [-] at which ``method="auto"`` picks DOP853 for a sinusoid on a smooth system (:func:`auto_method`)."""
 
 
 def simulate(
@@ -57,8 +63,8 @@ def simulate(
         Base motion (see :mod:`magspring.excitation.signals`); a road at speed is a SampledSignal. [-]
     duration : float
         Simulated time [s], > 0.
-    method : {"auto", "dp54", "rk4", "reference"}, optional
-        Integrator (:data:`METHODS`) [-].
+    method : {"auto", "dp54", "dop853", "rk4", "reference"}, optional
+        Integrator (:data:`METHODS`; ``"auto"`` chooses by :func:`auto_method`) [-].
     rtol : float, optional
         Relative tolerance of the adaptive integrators [-] (default 1e-8).
     atol : float or array_like, optional
@@ -146,7 +152,7 @@ def simulate(
         excitation.samples_for(dur)  # refuses a noise record too large to synthesise, before allocating it
     sample_dt = _sample_interval(excitation)
     if method == "auto":
-        method = "dp54" if isinstance(excitation, Sinusoid) else "rk4"
+        method = auto_method(excitation, psys, rt)
     f_exc = float(excitation.frequency) if isinstance(excitation, Sinusoid) else 0.0
     f_n = float(psys.p[K.P_WN]) / (2 * math.pi)
     f_fast = float(psys.meta.get("fastest_frequency_Hz", f_n))
@@ -183,6 +189,11 @@ def simulate(
         solver_info: dict[str, Any] = {"step_s": h, "output_decimation": decim,
                                        "steps_per_sample": (round(pexc.sample_dt / h) if pexc.sample_dt else None),
                                        "local_substeps": int(raw.info[K.I_SUBSTEPS])}
+    elif method == "dop853":
+        sos, wk_note = _wk_filter(out_rate)
+        raw = run_dop853(psys, pexc, dur, rtol=rt, atol=atol_vec, max_step=float(max_step), dt_out=dt_out,
+                         settle=st, store=store, max_steps=int(max_steps), progress=progress, sos=sos, sel=sel)
+        solver_info = {"rtol": rt, "atol": atol_vec.tolist(), "solver": "compiled DOP853 (Hairer's dop853)"}
     elif method == "dp54":
         sos, wk_note = _wk_filter(out_rate)
         raw = run_dp54(psys, pexc, dur, rtol=rt, atol=atol_vec, max_step=float(max_step), dt_out=dt_out,
@@ -197,6 +208,52 @@ def simulate(
         solver_info = {"rtol": rt, "atol": atol_vec.tolist(), "solver": "scipy.integrate.solve_ivp RK45"}
     solver_info["wk_filter"] = wk_note
     return build_result(system, psys, pexc, raw, method, dur, st, dt_out, solver_info, near_contact=nc)
+
+
+def auto_method(excitation: Excitation, psys, rtol: float) -> str:
+    """The integrator ``method="auto"`` runs: ``"dop853"``, ``"dp54"`` or ``"rk4"``.
+
+    * Sampled inputs (noise, roads, a sinusoid combined with a record) -> ``"rk4"`` at the sample rate: the input is
+      piecewise linear between samples, so a high order buys nothing and the fixed grid steps on its kinks.
+    * A pure :class:`~magspring.excitation.signals.Sinusoid` on a smooth system at ``rtol <=``
+      :data:`AUTO_DOP853_RTOL` (1e-6) -> ``"dop853"``; otherwise ``"dp54"``.
+
+    Smooth means a closed-form force law (the paper's Eq. 1, the dipole law, the polynomial baseline) with no device
+    tables, no end stops (their force is piecewise) and no friction. The tabulated exact force (the physical
+    default, which also carries device tables and friction) is a cubic spline in ``sqrt(gap)`` whose higher
+    derivatives jump at the nodes: DOP853 then rejects about a third of its steps and needs more evaluations than
+    DP5(4) (20 s at 10 Hz / 10 m/s^2, rtol 1e-6: 74,976 against 53,432; scipy's DOP853 73,241), so those runs keep
+    DP5(4).
+
+    The threshold, measured on the paper model (Eq. 10, 20 s at 10 Hz / 10 m/s^2; error = largest gap error on the
+    output samples against rtol 1e-13): DP5(4) at rtol 1e-4, 1e-5, 1e-6, 1e-8 needs 9,656, 16,718, 26,288, 49,346
+    evaluations for errors 4.8e-7, 4.4e-8, 4.9e-9, 5.3e-11 m; DOP853 at the same rtol 9,460, 12,471, 15,285,
+    27,546 for 8.3e-7, 4.7e-8, 9.4e-9, 7.1e-11 m (its 7th-order dense output included: 3 more evaluations on every
+    step that holds an output sample). At 1e-4 DOP853 needs as many evaluations for 1.7x the error; at about equal
+    error 0.75x at 1e-5, 0.79x at 1e-6 (its rtol 1e-7: 20,790 for 7.8e-10 m) and 0.73x at 1e-8 (its 1e-9: 36,247
+    for 5.6e-12 m); at the same rtol 0.58x and 0.56x for up to twice DP5(4)'s error (DP5(4) propagates its
+    5th-order solution under a 4th-order error estimate, so it lands further inside its tolerance). The rule
+    switches at 1e-6, a decade inside the crossover; benchmarks/bench_dop853.py measures evaluations, times and errors.
+
+    Parameters
+    ----------
+    excitation : Excitation
+        The base motion [-].
+    psys : PackedSystem
+        The packed system (:func:`magspring.solve.packing.pack_system`) [-].
+    rtol : float
+        Relative tolerance of the run [-].
+
+    Returns
+    -------
+    str
+    """
+    if not isinstance(excitation, Sinusoid):
+        return "rk4"
+    p = psys.p
+    smooth = (int(p[K.P_LAW]) in (K.LAW_PAPER, K.LAW_DIPOLE, K.LAW_POLY) and p[K.P_DEV] <= 0.0
+              and p[K.P_KB] <= 0.0 and p[K.P_FRT] <= 0.0)
+    return "dop853" if smooth and rtol <= AUTO_DOP853_RTOL else "dp54"
 
 
 MIN_OUTPUT_RATE = 256.0
@@ -275,7 +332,8 @@ MIN_STEPS_PER_PERIOD: int = 10
 """Fewest integration steps per period of the fastest motion [-] that the work estimate of the adaptive methods
 assumes (the DP5(4) engine takes about 35 at the default rtol, so the estimate is a lower bound)."""
 
-_NOMINAL_RATE = {"dp54": 1e6, "rk4": 1e6, "reference": 2e4}  # steps or samples per second, for the message only
+# steps or samples per second, for the message only
+_NOMINAL_RATE = {"dp54": 1e6, "dop853": 1e6, "rk4": 1e6, "reference": 2e4}
 
 
 def check_run_size(duration: float, dt_out: float, method: str, *, h: float | None = None,
@@ -289,7 +347,7 @@ def check_run_size(duration: float, dt_out: float, method: str, *, h: float | No
         Simulated time [s].
     dt_out : float
         Output (and metric) sample interval [s].
-    method : {"dp54", "rk4", "reference"}
+    method : {"dp54", "dop853", "rk4", "reference"}
         Integrator [-].
     h : float, optional
         RK4 step [s] (required for ``"rk4"``).

@@ -1,0 +1,78 @@
+"""Python front of the compiled DOP853 integrator (:mod:`magspring.solve.kernels.dop853`): allocate, run, unpack."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from magspring.solve import kernels as K
+from magspring.solve.compiled import RawRun, _buffers, _one_point, _run, _sel, _stored
+from magspring.solve.jit import _cached, _default_write, announce_compile
+from magspring.solve.packing import PackedExcitation, PackedSystem
+
+__all__ = ["run_dop853"]
+
+_announced = False
+
+
+def _announce_dop853(disp) -> None:
+    """Say once per process that the DOP853 entry is about to compile (it has a cache of its own)."""
+    global _announced
+    announce_compile()
+    if not _announced and not _cached(disp):
+        _announced = True
+        _default_write("compiling the DOP853 integrator once, a few minutes; later runs start in ~1 s")
+
+
+def run_dop853(sys: PackedSystem, exc: PackedExcitation, duration: float, *, rtol: float, atol: np.ndarray,
+               max_step: float, dt_out: float, settle: float, store: bool, max_steps: int,
+               progress: bool = False, sos: np.ndarray | None = None, sel: np.ndarray | None = None) -> RawRun:
+    """Run the adaptive DOP853 kernel (Hairer's dop853: order 8, 7th-order dense output, PI step control).
+
+    Parameters
+    ----------
+    sys : PackedSystem
+        The packed system [-].
+    exc : PackedExcitation
+        The packed excitation [-].
+    duration : float
+        End time [s].
+    rtol : float
+        Relative tolerance [-].
+    atol : numpy.ndarray
+        Absolute tolerance per state component, in each component's SI unit [-].
+    max_step : float
+        Largest step [s].
+    dt_out : float
+        Output (and averaging) interval [s].
+    settle : float
+        Start of the averaging window [s].
+    store : bool
+        Store the trajectories [-].
+    max_steps : int
+        Step limit [-].
+    progress : bool, optional
+        Show a progress bar for runs longer than half a second [-].
+    sos : numpy.ndarray, optional
+        ISO 2631 Wk weighting filter sections at ``1/dt_out`` [-] (None: not computed).
+    sel : numpy.ndarray, optional
+        Indices of the observables to store [-] (default: all).
+
+    Returns
+    -------
+    RawRun
+    """
+    from magspring.solve.kernels.dop853_entry import integrate_dop853, workspace_dop853
+
+    sel = _sel(sel)
+    n_out = int(np.floor(duration / dt_out + 1e-9)) + 1
+    out_t, out_obs, acc, info, s_final, s_settle = _buffers(store, n_out, sys.n, sel.size)
+    one = _one_point(sys, exc, acc, info, s_final, s_settle, sos)
+    args = (one["MODEL"], one["P"], one["TAB"], one["EX"], one["EXA"], one["EXV"], one["EXD"], one["S0"],
+            float(duration), float(rtol), np.ascontiguousarray(atol, dtype=float)[None, :], float(max_step),
+            np.array([float(dt_out)]), float(settle), bool(store), out_t, out_obs, one["ACC"], one["INFO"],
+            one["SF"], one["SS"], one["BAT"], one["FILT"], sel, int(max_steps), workspace_dop853(sys.n))
+    _announce_dop853(integrate_dop853)
+    wall = _run(integrate_dop853, args, one["INFO"][0], duration, progress)
+    k = int(one["INFO"][0][K.I_NOUT]) if store else 0
+    return RawRun(*_stored(out_t, out_obs, k), one["ACC"][0], one["INFO"][0], one["SF"][0], one["SS"][0],
+                  wall, dt_out, sos is not None, sel, one["BAT"][0])
