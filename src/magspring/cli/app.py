@@ -60,19 +60,25 @@ EXIT_PHYSICS = 3
 EXIT_SOLVER = 4
 
 
-def _register() -> None:
-    # import for side effects: each module adds its commands to ``app``
-    from magspring.cli import road  # noqa: F401, I001
-    from magspring.cli import spring  # noqa: F401
-    from magspring.cli import simulate  # noqa: F401
-    from magspring.cli import info  # noqa: F401
-    from magspring.cli import reproduce  # noqa: F401
-    from magspring.cli import design  # noqa: F401
-    from magspring.cli import compare  # noqa: F401
-    from magspring.cli import sweep  # noqa: F401
-    from magspring.cli import trip  # noqa: F401
-    from magspring.cli import frf  # noqa: F401
-    from magspring.cli import warmup  # noqa: F401
+COMMAND_MODULES: dict[str, str] = {
+    "road": "road", "spring": "spring", "force": "spring", "simulate": "simulate", "info": "info",
+    "reproduce": "reproduce", "design": "design", "compare": "compare", "sweep": "sweep", "trip": "trip",
+    "frf": "frf", "warmup": "warmup",
+}
+"""The module of :mod:`magspring.cli` that defines each command (importing it registers the command on ``app``),
+in the order of ``magspring --help``."""
+
+
+def _register(args: list[str] | None = None) -> None:
+    """Import the command modules (each adds its commands to ``app``): only the one that defines the command named
+    first in ``args`` (a run pays for its own command's imports, ~1 s instead of ~4 s), else all of them (the
+    help listing, an unknown command's suggestions)."""
+    import importlib
+
+    first = next((a for a in args or [] if not a.startswith("-")), None)
+    mods = [COMMAND_MODULES[first]] if first in COMMAND_MODULES else list(dict.fromkeys(COMMAND_MODULES.values()))
+    for mod in mods:
+        importlib.import_module(f"magspring.cli.{mod}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -83,7 +89,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         with warnings.catch_warnings():
             warnings.showwarning = _show_warning  # one line per warning, no source path or code line
-            _register()  # inside the try: a Ctrl-C while the commands import is "interrupted", not a traceback
+            _register(args)  # inside the try: a Ctrl-C while the commands import is "interrupted", not a traceback
             cmd = typer.main.get_command(app)
             rv = cmd.main(args=args, prog_name="magspring", standalone_mode=False)
     except _ABORT:  # click turns a Ctrl-C inside a command into Abort
