@@ -82,9 +82,11 @@ def batch(n: int, rounds: int, ref: str | None) -> None:
     same = all(a.status == b.status and repr(a.summary) == repr(b.summary) for a, b in zip(one, two, strict=True))
     print(f"  {n}x{n} points ({o.method}, rtol {o.rtol:g}, {o.duration:g} s each); 2-thread results identical to "
           f"1-thread: {same}; {_load()}")
-    _amdahl(pairs, o.duration, kw)
     variants = {w: (lambda w=w: run_batch(pairs, o.duration, workers=w, **kw)) for w in (1, 2)}
     old = _batch_of(ref) if ref else None
+    _amdahl("run_batch", run_batch, pairs, o.duration, kw)
+    if old is not None:
+        _amdahl(f"run_batch of {ref}", old, pairs, o.duration, kw)
     if old is not None:
         variants.update({(ref, w): (lambda w=w: old(pairs, o.duration, workers=w, **kw)) for w in (1, 2)})
     times = _interleaved(variants, rounds)
@@ -93,31 +95,16 @@ def batch(n: int, rounds: int, ref: str | None) -> None:
         _report(f"run_batch of {ref}", {w: times[(ref, w)] for w in (1, 2)})
 
 
-def _amdahl(pairs, duration: float, kw: dict) -> None:
-    """The serial share of a 1-thread run_batch in CPU time (robust to other processes): the points' preparation
-    runs before the threads start; everything else (compiled loops, stacking, the results) runs in them."""
-    from magspring.solve import batch as B
-
-    prep_cpu = [0.0]
-    orig = B._prepare
-
-    def timed(*a, **k):
-        c = time.thread_time()
-        try:
-            return orig(*a, **k)
-        finally:
-            prep_cpu[0] += time.thread_time() - c
-
-    B._prepare = timed
-    try:
-        c = time.process_time()
-        run_batch(pairs, duration, workers=1, **kw)
-        total = time.process_time() - c
-    finally:
-        B._prepare = orig
-    serial = prep_cpu[0] / total
-    print(f"  serial share (CPU): the points' preparation {prep_cpu[0]:.3f} s of {total:.3f} s = {serial:.1%}; "
-          f"Amdahl bound for 2 threads on an idle machine {1.0 / (serial + (1.0 - serial) / 2.0):.2f}x")
+def _amdahl(label: str, fn, pairs, duration: float, kw: dict) -> None:
+    """The serial share of a 1-thread run in CPU time (robust to other processes): the CPU time of the calling
+    thread (which prepares the points and waits for the pool; in main's run_batch it also assembles every result
+    afterwards) over the process's; the threads of the pool run everything else."""
+    c, m = time.process_time(), time.thread_time()
+    fn(pairs, duration, workers=1, **kw)
+    serial, total = time.thread_time() - m, time.process_time() - c
+    share = serial / total
+    print(f"  {label}: serial share (CPU of the calling thread) {serial:.3f} s of {total:.3f} s = {share:.1%}; "
+          f"Amdahl bound for 2 threads on an idle machine {1.0 / (share + (1.0 - share) / 2.0):.2f}x")
 
 
 def _batch_of(ref: str):
