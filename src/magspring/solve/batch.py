@@ -270,7 +270,8 @@ def run_batch(
     def work(ix: list[int]):
         # the results are assembled in the worker, right after its compiled call: this Python work (which holds
         # the GIL) then overlaps the other threads' compiled loops (which release it) instead of running alone
-        # after all of them (on the Fig. 5 grid it is ~15 % of the CPU time, which capped 2 threads at ~1.7x)
+        # after all of them (on the Fig. 5 grid the calling thread's serial share of the CPU time fell from 8.8 %
+        # to 1.5 %: an Amdahl bound of 1.97x for 2 threads instead of 1.84x; benchmarks/bench_scaling.py)
         raws = _run_chunk([prep[i] for i in ix], dur, rt, st, max_step, max_steps)
         return ix, [result(i, raw) for i, raw in zip(ix, raws, strict=True)]
 
