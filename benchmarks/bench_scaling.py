@@ -10,23 +10,27 @@ Run:  python benchmarks/bench_scaling.py [--n 50] [--rounds 5] [--only batch,swe
 Each round runs every variant once, in turn (>= 5 rounds, min and median). Printed: wall times, the speed-up
 t(1 thread) / t(2 threads) (the target is >= 1.8 on an idle 2-core machine), the process CPU time of each variant
 (if the 2-thread CPU time is close to the 1-thread one, the work itself did not grow and a low speed-up is the
-machine's load) and the load average (``os.getloadavg``) before and after. The threaded results are checked to be
-identical to the 1-thread ones before anything is timed. Not a test: nothing asserts a time.
+machine's load), a control (a compiled GIL-free loop on 1 and 2 threads, in the same rounds: how much parallelism
+the machine gave at that moment) and the load average (``os.getloadavg``) before and after. The threaded results
+are checked to be identical to the 1-thread ones before anything is timed. Not a test: nothing asserts a time.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import statistics
 import subprocess
 import sys
+import threading
 import time
 import types
 from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 import magspring as ms
 from magspring.solve.batch import run_batch
@@ -63,6 +67,32 @@ def _interleaved(variants: dict, rounds: int) -> dict:
     return {k: (min(wall[k]), statistics.median(wall[k]), min(cpu[k])) for k in variants}
 
 
+@njit(nogil=True, cache=True)
+def _spin(n):
+    a = 0.0
+    for i in range(n):
+        a += math.sqrt(i + 1.0)
+    return a
+
+
+def _control(seconds: float = 0.5):
+    """The machine's parallelism now: a compiled GIL-free loop of ``seconds`` on 1 thread, or two on 2 threads (the
+    2-thread variant does twice the work; its "speed-up" is 2 x t1 / t2, 2.0 on an idle 2-core machine)."""
+    _spin(10)
+    t = time.perf_counter()
+    _spin(10_000_000)
+    n = int(10_000_000 * seconds / (time.perf_counter() - t))
+
+    def run(w):
+        th = [threading.Thread(target=_spin, args=(n,)) for _ in range(w)]
+        for x in th:
+            x.start()
+        for x in th:
+            x.join()
+
+    return run
+
+
 def _report(label: str, times: dict) -> None:
     (w1, m1, c1), (w2, m2, c2) = times[1], times[2]
     print(f"  {label}: 1 thread min {w1:.3f} s (median {m1:.3f}, CPU {c1:.3f} s); 2 threads min {w2:.3f} s "
@@ -83,6 +113,8 @@ def batch(n: int, rounds: int, ref: str | None) -> None:
     print(f"  {n}x{n} points ({o.method}, rtol {o.rtol:g}, {o.duration:g} s each); 2-thread results identical to "
           f"1-thread: {same}; {_load()}")
     variants = {w: (lambda w=w: run_batch(pairs, o.duration, workers=w, **kw)) for w in (1, 2)}
+    ctl = _control()
+    variants.update({("control", w): (lambda w=w: ctl(w)) for w in (1, 2)})
     old = _batch_of(ref) if ref else None
     _amdahl("run_batch", run_batch, pairs, o.duration, kw)
     if old is not None:
@@ -91,6 +123,11 @@ def batch(n: int, rounds: int, ref: str | None) -> None:
         variants.update({(ref, w): (lambda w=w: old(pairs, o.duration, workers=w, **kw)) for w in (1, 2)})
     times = _interleaved(variants, rounds)
     _report("run_batch", times)
+    c1, c2 = times[("control", 1)][0], times[("control", 2)][0]
+    w1, w2 = times[1][0], times[2][0]
+    print(f"  control (a compiled GIL-free loop, twice the work on 2 threads): 2 threads did {2 * c1 / c2:.2f}x the "
+          f"work per second of 1 thread, in the same rounds; run_batch's speed-up over the control's "
+          f"{(w1 / w2) / (2 * c1 / c2) * 2:.2f} / 2 (2.0 = as parallel as the machine allowed)")
     if old is not None:
         _report(f"run_batch of {ref}", {w: times[(ref, w)] for w in (1, 2)})
 
