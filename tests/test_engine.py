@@ -345,7 +345,7 @@ def test_paper_two_magnet_system_of_eq2_as_printed_has_no_equilibrium():
     y0 = m.equilibrium_gap
     f = float(ms.magnet_force(y0, radius=0.12, thickness=0.12, model="paper", mu0=1.26e-6))
     assert f == pytest.approx(400.0 * 9.80665, rel=1e-10)
-    a = ms.simulate(m, ms.Sinusoid(frequency=2.0, amplitude=1.0), 3.0)
+    a = ms.simulate(m, ms.Sinusoid(frequency=2.0, amplitude=1.0), 3.0, method="dp54")  # the scipy-RK45 clone
     b = ms.simulate(m, ms.Sinusoid(frequency=2.0, amplitude=1.0), 3.0, method="reference")
     assert a.stats["function_evaluations"] == b.stats["function_evaluations"]
     assert a.summary["eq9_radicand_negative_fraction"] == 1.0  # Eq. 6 as printed: F_mag < 0 everywhere

@@ -23,7 +23,15 @@ __all__ = ["WARMUPS", "warmup_cmd"]
 def _paper_sine() -> None:
     import magspring as ms
 
-    ms.simulate(ms.PaperModel.from_preset("paper-n52"), ms.Sinusoid(amplitude=10.0, frequency=10.0), 0.05)
+    ms.simulate(ms.PaperModel.from_preset("paper-n52"), ms.Sinusoid(amplitude=10.0, frequency=10.0), 0.05,
+                method="dp54")
+
+
+def _paper_sine_dop853() -> None:
+    import magspring as ms
+
+    ms.simulate(ms.PaperModel.from_preset("paper-n52"), ms.Sinusoid(amplitude=10.0, frequency=10.0), 0.05,
+                method="dop853")
 
 
 def _physical_noise() -> None:
@@ -60,6 +68,8 @@ def _spectral_grid() -> None:
 
 WARMUPS: dict[str, tuple[str, Callable[[], None]]] = {
     "paper-sine": ("the paper's 1-DOF model on a sinusoid (adaptive DP5(4))", _paper_sine),
+    "paper-sine-dop853": ("the paper's 1-DOF model on a sinusoid (adaptive DOP853, method='auto' at rtol <= 1e-6)",
+                          _paper_sine_dop853),
     "physical-noise": ("the physical 1-DOF model on white noise (fixed-step RK4)", _physical_noise),
     "quarter-car-road": ("the quarter car on a road (RK4, device tables)", _quarter_car_road),
     "full-car-road": ("the full car on two tracks (the body kernels)", _full_car_road),

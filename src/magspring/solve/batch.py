@@ -30,6 +30,7 @@ from magspring.solve.api import (
     _rk4_grid,
     _sample_interval,
     _wk_filter,
+    auto_method,
     check_run_size,
 )
 from magspring.solve.assemble import build_result
@@ -89,7 +90,7 @@ def _prepare(pt: BatchPoint, duration: float, method: str, rtol: float, output_r
     if isinstance(pt.excitation, WhiteNoise):
         pt.excitation.samples_for(duration)  # refuses a noise record too large to synthesise, before allocating
     sample_dt = _sample_interval(pt.excitation)
-    m = method if method != "auto" else ("dp54" if isinstance(pt.excitation, Sinusoid) else "rk4")
+    m = method if method != "auto" else auto_method(pt.excitation, psys, rtol)
     if m == "reference":
         raise InputError("method='reference' is not available in batches; use simulate(..., method='reference')")
     f_exc = float(pt.excitation.frequency) if isinstance(pt.excitation, Sinusoid) else 0.0
@@ -168,6 +169,12 @@ def _run_chunk(prep: list[_Prepared], duration: float, rtol: float, settle: floa
         K.integrate_rk4(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, float(duration), H, DECIM, float(settle), False,
                         np.zeros(1), np.zeros((1, 1)), ACC, INFO, SF, SS, BAT, FILT, np.zeros(0, dtype=np.int64),
                         K.workspace(n))
+    elif prep[0].method == "dop853":
+        from magspring.solve.kernels.dop853_entry import integrate_dop853, workspace_dop853
+
+        integrate_dop853(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, float(duration), float(rtol), ATOL, float(max_step),
+                         DT_OUT, float(settle), False, np.zeros(1), np.zeros((1, 1)), ACC, INFO, SF, SS, BAT, FILT,
+                         np.zeros(0, dtype=np.int64), int(max_steps), workspace_dop853(n))
     else:
         K.integrate_dp54(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, float(duration), float(rtol), ATOL, float(max_step),
                          DT_OUT, float(settle), False, np.zeros(1), np.zeros((1, 1)), ACC, INFO, SF, SS, BAT, FILT,
@@ -199,8 +206,9 @@ def run_batch(
         The parameter points [-].
     duration : float
         Simulated time of every point [s].
-    method : {"auto", "dp54", "rk4"}, optional
-        Integrator (as :func:`magspring.simulate`; no "reference" in batches) [-].
+    method : {"auto", "dp54", "dop853", "rk4"}, optional
+        Integrator (as :func:`magspring.simulate`, ``"auto"`` by :func:`magspring.solve.api.auto_method`; no
+        "reference" in batches) [-].
     rtol : float, optional
         Relative tolerance [-] (absolute tolerances as simulate's defaults).
     output_rate : float, optional

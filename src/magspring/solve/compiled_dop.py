@@ -65,14 +65,15 @@ def run_dop853(sys: PackedSystem, exc: PackedExcitation, duration: float, *, rto
 
     sel = _sel(sel)
     n_out = int(np.floor(duration / dt_out + 1e-9)) + 1
-    out_t, out_obs, acc, info, s_final, s_settle = _buffers(store, n_out, sys.n, sel.size)
-    one = _one_point(sys, exc, acc, info, s_final, s_settle, sos)
-    args = (one["MODEL"], one["P"], one["TAB"], one["EX"], one["EXA"], one["EXV"], one["EXD"], one["S0"],
-            float(duration), float(rtol), np.ascontiguousarray(atol, dtype=float)[None, :], float(max_step),
-            np.array([float(dt_out)]), float(settle), bool(store), out_t, out_obs, one["ACC"], one["INFO"],
-            one["SF"], one["SS"], one["BAT"], one["FILT"], sel, int(max_steps), workspace_dop853(sys.n))
+    out_t, out_obs, *blank = _buffers(store, n_out, sys.n, sel.size)
+    one = _one_point(sys, exc, *blank, sos)
+    point = [one[key] for key in ("MODEL", "P", "TAB", "EX", "EXA", "EXV", "EXD", "S0")]
+    results = [one[key] for key in ("ACC", "INFO", "SF", "SS", "BAT", "FILT")]
+    tol = np.ascontiguousarray(atol, dtype=float)[None, :]
+    args = (*point, float(duration), float(rtol), tol, float(max_step), np.array([float(dt_out)]), float(settle),
+            bool(store), out_t, out_obs, *results, sel, int(max_steps), workspace_dop853(sys.n))
     _announce_dop853(integrate_dop853)
     wall = _run(integrate_dop853, args, one["INFO"][0], duration, progress)
-    k = int(one["INFO"][0][K.I_NOUT]) if store else 0
-    return RawRun(*_stored(out_t, out_obs, k), one["ACC"][0], one["INFO"][0], one["SF"][0], one["SS"][0],
-                  wall, dt_out, sos is not None, sel, one["BAT"][0])
+    acc, info, s_final, s_settle, batches = (r[0] for r in results[:5])
+    time, obs = _stored(out_t, out_obs, int(info[K.I_NOUT]) if store else 0)
+    return RawRun(time, obs, acc, info, s_final, s_settle, wall, dt_out, sos is not None, sel, batches)

@@ -298,6 +298,41 @@ def _dense8(y, R, theta, out):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _first_event(model, y, ynew, R, p, tab, rule_stop, ytmp):
+    """The earliest terminal event in the step: (kind, theta) with kind 0 bottom contact, 1 top contact, 2 Eq. 9
+    radicand, located on the dense output by bisection to round-off (theta in (0, 1]); (-1, 2.0) when no event
+    function is <= 0 at the step's end (no bisection then)."""
+    kind = -1
+    first = 2.0
+    for which in range(3 if rule_stop else 2):
+        if _event_value(model, ynew, p, tab, which) > 0.0:
+            continue
+        lo, hi = 0.0, 1.0
+        while hi - lo >= 1e-16:  # at most ~54 halvings
+            mid = 0.5 * (lo + hi)
+            _dense8(y, R, mid, ytmp)
+            if _event_value(model, ytmp, p, tab, which) > 0.0:
+                lo = mid
+            else:
+                hi = mid
+        if hi < first:
+            first, kind = hi, which
+    return kind, first
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _stop_at_event(model, y, R, kind, theta, t_event, info):
+    """Move y onto the event's state (dense output at theta), record its time, speed and side; returns the status."""
+    _dense8(y, R, theta, y)  # y[i] is read before it is overwritten, component by component
+    info[I_EVENT_T] = t_event
+    info[I_EVENT_V] = _relvel(model, y)
+    if kind == 2:
+        return ST_RADICAND
+    info[I_EVENT_SIDE] = 1.0 if kind == 1 else -1.0
+    return ST_CONTACT
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_step, dt_out, settle,
                   store, out_t, out_obs, acc, info, s_final, s_settle, bat, filt, sel, max_steps, ws):
     """Adaptive DOP853 (module docstring) for one point, with the argument convention of ``_dp54_point``.
@@ -351,18 +386,15 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
     else:
         h1 = (0.01 / der12) ** (1.0 / 8.0)
     h = min(100.0 * h, h1, max_step, t_end)
-    # --- first output at t = 0
-    kout = 0
-    n_out_max = out_t.size if store else 0
-    _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, kout,
-            s_settle, bat, filt, sel)
-    kout += 1
-    status = ST_OK
     rule_stop = int(p[P_DLAW]) == DAMP_EQ9 and int(p[P_RULE]) == RULE_STOP
-    nstep = 0
-    nrej = 0
-    facold = 1e-4
+    status, nstep, nrej = ST_OK, 0, 0
+    facold = 1e-4  # error of the last accepted step (PI controller)
     rejected = False
+    # --- first output at t = 0
+    n_out_max = out_t.size if store else 0
+    _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, 0,
+            s_settle, bat, filt, sel)
+    kout = 1
     t_last_out = t_end + 1e-9 * dt_out
     while t < t_end:
         if nstep >= max_steps:
@@ -397,12 +429,9 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
             elif st == 13:
                 # an output sample in (t, t_new], or an event function <= 0 at the step's end: dense output needed
                 dense = kout * dt_out <= min(t_new + 1e-9 * dt_out, t_last_out) and (not store or kout < n_out_max)
-                for which in range(3):
-                    if which == 2 and not rule_stop:
-                        continue
+                for which in range(3 if rule_stop else 2):
                     if _event_value(model, ynew, p, tab, which) <= 0.0:
                         dense = True
-                        break
                 if not dense:
                     break
                 tst = t + _stage_input(st, y, K, h, ystage) * h
@@ -437,24 +466,7 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
         if dense:
             _dense_coefficients(y, ynew, K, h, R)
             # --- events on [t, t_new], located on the dense output
-            for which in range(3):
-                if which == 2 and not rule_stop:
-                    continue
-                if _event_value(model, ynew, p, tab, which) <= 0.0:
-                    lo = 0.0
-                    hi = 1.0
-                    for _it in range(80):
-                        mid = 0.5 * (lo + hi)
-                        _dense8(y, R, mid, ytmp)
-                        if _event_value(model, ytmp, p, tab, which) <= 0.0:
-                            hi = mid
-                        else:
-                            lo = mid
-                        if hi - lo < 1e-16:
-                            break
-                    if hi < ev_theta:
-                        ev_theta = hi
-                        ev_kind = which
+            ev_kind, ev_theta = _first_event(model, y, ynew, R, p, tab, rule_stop, ytmp)
             if ev_kind >= 0:
                 t_stop = t + ev_theta * h
             # --- outputs in (t, t_stop]
@@ -472,17 +484,8 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
                         info, kout, s_settle, bat, filt, sel)
                 kout += 1
         if ev_kind >= 0:
-            _dense8(y, R, ev_theta, ytmp)
-            for i in range(n):
-                y[i] = ytmp[i]
             t = t_stop
-            info[I_EVENT_T] = t
-            info[I_EVENT_V] = _relvel(model, y)
-            if ev_kind == 2:
-                status = ST_RADICAND
-            else:
-                status = ST_CONTACT
-                info[I_EVENT_SIDE] = -1.0 if ev_kind == 0 else 1.0
+            status = _stop_at_event(model, y, R, ev_kind, ev_theta, t, info)
             break
         for i in range(n):
             y[i] = ynew[i]
@@ -493,11 +496,8 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
         if not _check_finite(y, n):
             status = ST_NONFINITE
             break
-    info[I_STATUS] = status
-    info[I_T] = t
-    info[I_NSTEP] = nstep
-    info[I_NREJ] = nrej
-    info[I_NFEV] = nfev
+    info[I_NFEV], info[I_NREJ], info[I_NSTEP] = nfev, nrej, nstep
+    info[I_T], info[I_STATUS] = t, status
     for i in range(n):
         s_final[i] = y[i]
     return status

@@ -146,7 +146,8 @@ def _resolve(spec: SweepSpec) -> _Resolved:
             raise ConfigError(f"unknown key {k!r} in [run]{suggest(k, _RUN_KEYS)}; valid keys for a sweep: "
                               f"{', '.join(_RUN_KEYS)}")
     if spec.run.get("method") == "reference":
-        raise ConfigError("[run] method = \"reference\" (scipy) is not available in sweeps; use auto, dp54 or rk4")
+        raise ConfigError("[run] method = \"reference\" (scipy) is not available in sweeps; use auto, dp54, dop853 "
+                          "or rk4")
     ctx = Context(None, Path(spec.base_dir) if spec.base_dir else None)
     axes: list[_Axis] = []
     seen_paths: dict[tuple, str] = {}
