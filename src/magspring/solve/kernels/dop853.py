@@ -308,8 +308,10 @@ def _first_event(model, y, ynew, R, p, tab, rule_stop, ytmp):
         if _event_value(model, ynew, p, tab, which) > 0.0:
             continue
         lo, hi = 0.0, 1.0
-        while hi - lo >= 1e-16:  # at most ~54 halvings
+        for _it in range(64):  # halvings down to adjacent doubles (~54 from [0, 1])
             mid = 0.5 * (lo + hi)
+            if mid <= lo or mid >= hi:
+                break
             _dense8(y, R, mid, ytmp)
             if _event_value(model, ytmp, p, tab, which) > 0.0:
                 lo = mid
@@ -366,7 +368,7 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
         sk = atol[i] + abs(y[i]) * rtol
         dnf += (K[0, i] / sk) ** 2
         dny += (y[i] / sk) ** 2
-    if dnf <= 1e-10 or dny <= 1e-10:
+    if not (dnf > 1e-10 and dny > 1e-10):  # (also when either is NaN)
         h = 1e-6
     else:
         h = 0.01 * math.sqrt(dny / dnf)
@@ -381,7 +383,7 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
         der2 += ((work[i] - K[0, i]) / sk) ** 2
     der2 = math.sqrt(der2) / h
     der12 = max(abs(der2), math.sqrt(dnf))
-    if der12 <= 1e-15:
+    if not der12 > 1e-15:  # (also NaN: a non-finite derivative at the Euler step)
         h1 = max(1e-6, abs(h) * 1e-3)
     else:
         h1 = (0.01 / der12) ** (1.0 / 8.0)
@@ -404,7 +406,7 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
             h = max_step
         if t + 1.01 * h >= t_end:  # dop853: stretch (or cut) the step to end exactly at t_end
             h = min(t_end - t, max_step)
-        if h < 10.0 * _ulp(t):
+        if not h >= 10.0 * _ulp(t):  # too small, or NaN
             status = ST_STEP
             break
         t_new = t + h
