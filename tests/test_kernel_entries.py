@@ -20,6 +20,7 @@ import magspring as ms
 from magspring.physics.device import DeviceTables
 from magspring.solve import kernels as K
 from magspring.solve.batch import run_batch
+from magspring.solve.kernels.dop853_entry import integrate_dop853
 
 PM = ms.PhysicalModel.from_preset("paper-n52", transducer="ratio")
 L = PM.suspension_travel
@@ -58,7 +59,7 @@ CASES = [
     ("quarter-car-plain", ROAD, 1.0), ("quarter-car-plain", BUMPY, 1.0),
     ("quarter-car-device", ROAD, 1.0), ("quarter-car-tables", BUMPY, 1.0),
 ]
-GENERIC = {"dp54": K.integrate_dp54, "rk4": K.integrate_rk4}
+GENERIC = {"dp54": K.integrate_dp54, "rk4": K.integrate_rk4, "dop853": integrate_dop853}
 
 
 @pytest.fixture
@@ -91,7 +92,7 @@ def _runs(method: str) -> list[ms.SimulationResult]:
     return [ms.simulate(SYSTEMS[name](), exc, dur, method=method) for name, exc, dur in CASES]
 
 
-@pytest.mark.parametrize("method", ["dp54", "rk4"])
+@pytest.mark.parametrize("method", ["dp54", "rk4", "dop853"])
 def test_specialised_entries_give_the_generic_results_bit_for_bit(method, monkeypatch):
     special = _runs(method)
     # the runs above went through the specialised entries, with and without device tables

@@ -24,7 +24,19 @@ __all__ = ["WARMUPS", "warmup_cmd"]
 def _paper_sine() -> None:
     import magspring as ms
 
-    ms.simulate(ms.PaperModel.from_preset("paper-n52"), ms.Sinusoid(amplitude=10.0, frequency=10.0), 0.05)
+    ms.simulate(ms.PaperModel.from_preset("paper-n52"), ms.Sinusoid(amplitude=10.0, frequency=10.0), 0.05,
+                method="dp54")
+
+
+def _dop853() -> None:
+    import magspring as ms
+
+    sine = ms.Sinusoid(amplitude=10.0, frequency=10.0)
+    ms.simulate(ms.PaperModel.from_preset("paper-n52"), sine, 0.05, method="dop853")
+    ms.simulate(ms.PhysicalModel.from_preset("paper-n52"), sine, 0.05, method="dop853")
+    road = ms.Sinusoid(frequency=2.0, displacement=0.01)
+    ms.simulate(ms.QuarterCar.from_preset("medium-car", device=None), road, 0.05, method="dop853")
+    ms.simulate(ms.QuarterCar.from_preset("medium-car"), road, 0.05, method="dop853")
 
 
 def _physical_sine() -> None:
@@ -94,6 +106,8 @@ WARMUPS: dict[str, tuple[str, Callable[[], None]]] = {
     "physical-noise": ("the physical 1-DOF model on white noise (fixed-step RK4, device tables)", _physical_noise),
     "plain-quarter-car": ("the quarter car without device tables (DP5(4) and RK4)", _plain_quarter_car),
     "quarter-car-sine": ("the quarter car on a sinusoid (adaptive DP5(4), device tables)", _quarter_car_sine),
+    "dop853": ("the adaptive DOP853 on the paper, physical and quarter-car models (method='auto' picks it for "
+               "smooth systems on a sinusoid at rtol <= 1e-6)", _dop853),
     "quarter-car-road": ("the quarter car on a road (RK4, device tables)", _quarter_car_road),
     "full-car-road": ("the full car on two tracks (the body kernels)", _full_car_road),
     "spectral-grid": ("the spectral grid's fixed point and Lyapunov solves", _spectral_grid),

@@ -30,10 +30,12 @@ from magspring.solve.api import (
     _rk4_grid,
     _sample_interval,
     _wk_filter,
+    auto_method,
     check_run_size,
 )
 from magspring.solve.assemble import build_result
 from magspring.solve.compiled import RawRun, weighting_rows
+from magspring.solve.kernels.dop853_entry import workspace_dop853
 from magspring.solve.packing import (
     PackedExcitation,
     PackedSystem,
@@ -89,11 +91,12 @@ def _prepare(pt: BatchPoint, duration: float, method: str, rtol: float, output_r
     if isinstance(pt.excitation, WhiteNoise):
         pt.excitation.samples_for(duration)  # refuses a noise record too large to synthesise, before allocating
     sample_dt = _sample_interval(pt.excitation)
-    m = method if method != "auto" else ("dp54" if isinstance(pt.excitation, Sinusoid) else "rk4")
+    m = method if method != "auto" else auto_method(pt.excitation, psys, rtol)
     if m == "reference":
         raise InputError("method='reference' is not available in batches; use simulate(..., method='reference')")
-    if m not in ("dp54", "rk4"):  # a method simulate() has but the batch kernels do not: refuse, never substitute
-        raise InputError(f"method={m!r} is not available in batches yet; use method='dp54' or 'rk4' (or 'auto')")
+    if m not in ("dp54", "dop853", "rk4"):  # a method simulate() has but the batch kernels do not: refuse it
+        raise InputError(f"method={m!r} is not available in batches yet; use method='dp54', 'dop853' or 'rk4' (or "
+                         f"'auto')")
     f_exc = float(pt.excitation.frequency) if isinstance(pt.excitation, Sinusoid) else 0.0
     f_n = float(psys.p[K.P_WN]) / (2 * math.pi)
     f_fast = float(psys.meta.get("fastest_frequency_Hz", f_n))
@@ -168,14 +171,15 @@ def _run_chunk(prep: list[_Prepared], duration: float, rtol: float, settle: floa
     SS = np.zeros((npts, n))
     BAT = np.zeros((npts, K.NB + 1, K.NBCOL))
     # one model and device kind per chunk (run_batch groups by them): the entry specialised for the chunk
-    fn = K.entry("rk4" if prep[0].method == "rk4" else "dp54", *kinds.pop())
+    fn = K.entry(prep[0].method, *kinds.pop())
     if prep[0].method == "rk4":
         fn(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, float(duration), H, DECIM, float(settle), False, np.zeros(1),
            np.zeros((1, 1)), ACC, INFO, SF, SS, BAT, FILT, np.zeros(0, dtype=np.int64), K.workspace(n))
     else:
         fn(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, float(duration), float(rtol), ATOL, float(max_step), DT_OUT,
            float(settle), False, np.zeros(1), np.zeros((1, 1)), ACC, INFO, SF, SS, BAT, FILT,
-           np.zeros(0, dtype=np.int64), int(max_steps), K.workspace(n))
+           np.zeros(0, dtype=np.int64), int(max_steps),
+           workspace_dop853(n) if prep[0].method == "dop853" else K.workspace(n))
     return [RawRun(np.zeros(0), np.zeros((0, 0)), ACC[k], INFO[k], SF[k], SS[k], 0.0, prep[k].dt_out,
                    prep[k].sos is not None, np.zeros(0, dtype=np.int64), BAT[k]) for k in range(npts)]
 
@@ -203,8 +207,9 @@ def run_batch(
         The parameter points [-].
     duration : float
         Simulated time of every point [s].
-    method : {"auto", "dp54", "rk4"}, optional
-        Integrator (as :func:`magspring.simulate`; no "reference" in batches) [-].
+    method : {"auto", "dp54", "dop853", "rk4"}, optional
+        Integrator (as :func:`magspring.simulate`, ``"auto"`` by :func:`magspring.solve.api.auto_method`; no
+        "reference" in batches) [-].
     rtol : float, optional
         Relative tolerance [-] (absolute tolerances as simulate's defaults).
     output_rate : float, optional

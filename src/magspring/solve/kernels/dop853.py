@@ -160,7 +160,7 @@ D711, D712, D713, D714, D715, D716 = 0.10409964950896230045147246184e3, 0.298402
     -0.14972683625798562581422125276e3
 
 
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _stage_input(st, y, K, h, out):
     """State at which stage ``st`` (0-based: K[st] is Hairer's k_{st+1}) is evaluated, into ``out``; returns its node
     c. Stages 1-11 are the step's, 13-15 the dense output's (12, the FSAL stage, is evaluated at y_new)."""
@@ -230,7 +230,7 @@ def _stage_input(st, y, K, h, out):
     return C16
 
 
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _solution_and_error(y, K, h, atol, rtol, ynew):
     """The 8th-order solution ``y_new`` and the scaled error norm ``err`` of the step (module docstring); inf when
     y_new or the error is not finite."""
@@ -256,7 +256,7 @@ def _solution_and_error(y, K, h, atol, rtol, ynew):
     return abs(h) * e5 / math.sqrt(den * n)
 
 
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _dense_coefficients(y, ynew, K, h, R):
     """The continuous extension's coefficients R[0..6] (Hairer's rcont2..rcont8; rcont1 is y itself)."""
     for i in range(y.size):
@@ -287,7 +287,7 @@ def _dense_coefficients(y, ynew, K, h, R):
                        + D713 * k13 + D714 * k14 + D715 * k15 + D716 * k16)
 
 
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _dense8(y, R, theta, out):
     """The 7th-order continuous extension at ``t + theta h`` (Hairer's contd8), into ``out``."""
     s = theta
@@ -295,6 +295,43 @@ def _dense8(y, R, theta, out):
     for i in range(y.size):
         out[i] = y[i] + s * (R[0, i] + s1 * (R[1, i] + s * (R[2, i] + s1 * (R[3, i] + s * (
             R[4, i] + s1 * (R[5, i] + s * R[6, i]))))))
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _first_event(model, y, ynew, R, p, tab, rule_stop, ytmp):
+    """The earliest terminal event in the step: (kind, theta) with kind 0 bottom contact, 1 top contact, 2 Eq. 9
+    radicand, located on the dense output by bisection to round-off (theta in (0, 1]); (-1, 2.0) when no event
+    function is <= 0 at the step's end (no bisection then)."""
+    kind = -1
+    first = 2.0
+    for which in range(3 if rule_stop else 2):
+        if _event_value(model, ynew, p, tab, which) > 0.0:
+            continue
+        lo, hi = 0.0, 1.0
+        for _it in range(64):  # halvings down to adjacent doubles (~54 from [0, 1])
+            mid = 0.5 * (lo + hi)
+            if mid <= lo or mid >= hi:
+                break
+            _dense8(y, R, mid, ytmp)
+            if _event_value(model, ytmp, p, tab, which) > 0.0:
+                lo = mid
+            else:
+                hi = mid
+        if hi < first:
+            first, kind = hi, which
+    return kind, first
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _stop_at_event(model, y, R, kind, theta, t_event, info):
+    """Move y onto the event's state (dense output at theta), record its time, speed and side; returns the status."""
+    _dense8(y, R, theta, y)  # y[i] is read before it is overwritten, component by component
+    info[I_EVENT_T] = t_event
+    info[I_EVENT_V] = _relvel(model, y)
+    if kind == 2:
+        return ST_RADICAND
+    info[I_EVENT_SIDE] = 1.0 if kind == 1 else -1.0
+    return ST_CONTACT
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
@@ -331,7 +368,7 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
         sk = atol[i] + abs(y[i]) * rtol
         dnf += (K[0, i] / sk) ** 2
         dny += (y[i] / sk) ** 2
-    if dnf <= 1e-10 or dny <= 1e-10:
+    if not (dnf > 1e-10 and dny > 1e-10):  # (also when either is NaN)
         h = 1e-6
     else:
         h = 0.01 * math.sqrt(dny / dnf)
@@ -346,23 +383,20 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
         der2 += ((work[i] - K[0, i]) / sk) ** 2
     der2 = math.sqrt(der2) / h
     der12 = max(abs(der2), math.sqrt(dnf))
-    if der12 <= 1e-15:
+    if not der12 > 1e-15:  # (also NaN: a non-finite derivative at the Euler step)
         h1 = max(1e-6, abs(h) * 1e-3)
     else:
         h1 = (0.01 / der12) ** (1.0 / 8.0)
     h = min(100.0 * h, h1, max_step, t_end)
-    # --- first output at t = 0
-    kout = 0
-    n_out_max = out_t.size if store else 0
-    _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, kout,
-            s_settle, bat, filt, sel)
-    kout += 1
-    status = ST_OK
     rule_stop = int(p[P_DLAW]) == DAMP_EQ9 and int(p[P_RULE]) == RULE_STOP
-    nstep = 0
-    nrej = 0
-    facold = 1e-4
+    status, nstep, nrej = ST_OK, 0, 0
+    facold = 1e-4  # error of the last accepted step (PI controller)
     rejected = False
+    # --- first output at t = 0
+    n_out_max = out_t.size if store else 0
+    _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, 0,
+            s_settle, bat, filt, sel)
+    kout = 1
     t_last_out = t_end + 1e-9 * dt_out
     while t < t_end:
         if nstep >= max_steps:
@@ -372,7 +406,7 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
             h = max_step
         if t + 1.01 * h >= t_end:  # dop853: stretch (or cut) the step to end exactly at t_end
             h = min(t_end - t, max_step)
-        if h < 10.0 * _ulp(t):
+        if not h >= 10.0 * _ulp(t):  # too small, or NaN
             status = ST_STEP
             break
         t_new = t + h
@@ -397,12 +431,9 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
             elif st == 13:
                 # an output sample in (t, t_new], or an event function <= 0 at the step's end: dense output needed
                 dense = kout * dt_out <= min(t_new + 1e-9 * dt_out, t_last_out) and (not store or kout < n_out_max)
-                for which in range(3):
-                    if which == 2 and not rule_stop:
-                        continue
+                for which in range(3 if rule_stop else 2):
                     if _event_value(model, ynew, p, tab, which) <= 0.0:
                         dense = True
-                        break
                 if not dense:
                     break
                 tst = t + _stage_input(st, y, K, h, ystage) * h
@@ -437,24 +468,7 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
         if dense:
             _dense_coefficients(y, ynew, K, h, R)
             # --- events on [t, t_new], located on the dense output
-            for which in range(3):
-                if which == 2 and not rule_stop:
-                    continue
-                if _event_value(model, ynew, p, tab, which) <= 0.0:
-                    lo = 0.0
-                    hi = 1.0
-                    for _it in range(80):
-                        mid = 0.5 * (lo + hi)
-                        _dense8(y, R, mid, ytmp)
-                        if _event_value(model, ytmp, p, tab, which) <= 0.0:
-                            hi = mid
-                        else:
-                            lo = mid
-                        if hi - lo < 1e-16:
-                            break
-                    if hi < ev_theta:
-                        ev_theta = hi
-                        ev_kind = which
+            ev_kind, ev_theta = _first_event(model, y, ynew, R, p, tab, rule_stop, ytmp)
             if ev_kind >= 0:
                 t_stop = t + ev_theta * h
             # --- outputs in (t, t_stop]
@@ -472,17 +486,8 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
                         info, kout, s_settle, bat, filt, sel)
                 kout += 1
         if ev_kind >= 0:
-            _dense8(y, R, ev_theta, ytmp)
-            for i in range(n):
-                y[i] = ytmp[i]
             t = t_stop
-            info[I_EVENT_T] = t
-            info[I_EVENT_V] = _relvel(model, y)
-            if ev_kind == 2:
-                status = ST_RADICAND
-            else:
-                status = ST_CONTACT
-                info[I_EVENT_SIDE] = -1.0 if ev_kind == 0 else 1.0
+            status = _stop_at_event(model, y, R, ev_kind, ev_theta, t, info)
             break
         for i in range(n):
             y[i] = ynew[i]
@@ -493,11 +498,8 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
         if not _check_finite(y, n):
             status = ST_NONFINITE
             break
-    info[I_STATUS] = status
-    info[I_T] = t
-    info[I_NSTEP] = nstep
-    info[I_NREJ] = nrej
-    info[I_NFEV] = nfev
+    info[I_NFEV], info[I_NREJ], info[I_NSTEP] = nfev, nrej, nstep
+    info[I_T], info[I_STATUS] = t, status
     for i in range(n):
         s_final[i] = y[i]
     return status

@@ -38,7 +38,7 @@ from collections.abc import Callable
 from numba import njit
 from numba.core.dispatcher import Dispatcher
 
-from magspring.solve.kernels import drivers, integrators, observe, rhs
+from magspring.solve.kernels import dop853, drivers, integrators, observe, rhs
 from magspring.solve.kernels.layout import MODEL_1DOF, MODEL_2DOF
 
 __all__ = ["ENTRIES", "MODEL_BINDINGS", "MODEL_NAMES", "entry", "register_point", "specialise"]
@@ -165,6 +165,7 @@ def register_point(method: str, point, driver=None) -> None:
 
 register_point("dp54", integrators._dp54_point, drivers.integrate_dp54)
 register_point("rk4", integrators._rk4_point, drivers.integrate_rk4)
+register_point("dop853", dop853._dop853_point)  # the DP5(4) driver's loop, its workspace from workspace_dop853
 
 
 def entry(method: str, model: int, device: bool = True):
