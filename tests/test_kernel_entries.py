@@ -114,12 +114,13 @@ def test_batches_through_the_specialised_entries_match_the_generic(monkeypatch):
 
 
 def test_every_specialised_entry_is_named_and_unknown_pairs_say_what_exists():
-    assert set(K.ENTRIES) >= {(m, k, d) for m in ("dp54", "rk4") for k in (K.MODEL_1DOF, K.MODEL_2DOF)
+    assert set(K.ENTRIES) >= {(m, k, d) for m in ("dp54", "rk4", "dop853") for k in (K.MODEL_1DOF, K.MODEL_2DOF)
                               for d in (False, True)}
     names = {e.py_func.__name__ for e in K.ENTRIES.values()}
-    assert {f"integrate_{m}_{k}{d}" for m in ("dp54", "rk4") for k in ("1dof", "2dof") for d in ("", "_plain")} <= names
+    assert {f"integrate_{m}_{k}{d}" for m in ("dp54", "rk4", "dop853") for k in ("1dof", "2dof")
+            for d in ("", "_plain")} <= names
     assert len(names) == len(K.ENTRIES)  # one cache name per entry
-    with pytest.raises(ValueError, match=r"known \(integrator, model code\): \(.dp54., 0\)"):
+    with pytest.raises(ValueError, match=r"known \(integrator, model code\): .*\(.dp54., 0\)"):
         K.entry("dp54", 7)
 
 
