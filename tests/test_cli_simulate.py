@@ -230,7 +230,7 @@ def test_info(capsys):
     for p in rep["presets"]:
         assert p["source"] == preset_source(p["name"])
     assert {f["name"] for f in rep["force_laws"]} == {"exact", "dipole", "paper"}
-    assert [m["name"] for m in rep["integrators"]] == ["auto", "dp54", "rk4", "reference"]
+    assert [m["name"] for m in rep["integrators"]] == ["auto", "dp54", "dop853", "rk4", "reference"]
     assert isinstance(rep["numba_cache"]["writable"], bool) and rep["numba_cache"]["cache_dir"]
     assert main(["info"]) == 0
     out = capsys.readouterr().out

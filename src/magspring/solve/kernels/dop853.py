@@ -3,7 +3,7 @@
 The method is Hairer's ``dop853`` (E. Hairer, S. P. Norsett, G. Wanner, *Solving Ordinary Differential Equations I*,
 2nd ed., Springer 1993, Sec. II.5 and II.10, and the authors' Fortran/C code ``dop853``): twelve stages per step
 (the first is the previous step's last, FSAL), the 8th-order solution with the combined 5th/3rd-order error
-estimate
+estimate::
 
     err = |h| E5^2 / sqrt(E5^2 + 0.01 E3^2) / sqrt(n),  E5^2 = sum (e5_i / sk_i)^2,  E3^2 = sum (e3_i / sk_i)^2,
     sk_i = atol_i + rtol max(|y_i|, |y_new,i|),
