@@ -49,6 +49,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from numba import carray, cfunc, njit, types
+from peers_jax import rhs_call
 from scipy.integrate import solve_ivp
 
 import magspring as ms
@@ -210,7 +211,7 @@ def reference(pk: Packed, t_eval: np.ndarray) -> np.ndarray:
 
     def f(t, s):
         ds = np.zeros_like(s)
-        K.rhs(ps.model, t, s, ds, ps.p, ps.tab, pe.ex, pe.exa, pe.exv, pe.exd)
+        rhs_call(ps.model, t, s, ds, ps.p, ps.tab, pe.ex, pe.exa, pe.exv, pe.exd)
         return ds
 
     sol = solve_ivp(f, (0.0, pk.duration), ps.s0.copy(), method="DOP853", t_eval=t_eval, rtol=1e-12,

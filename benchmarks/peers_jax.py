@@ -1,4 +1,5 @@
-"""diffrax peer of benchmarks/bench_peers.py: magspring's 1-DOF equations written in jax, Dopri5 and Dopri8.
+"""diffrax peer of benchmarks/bench_peers.py: magspring's 1-DOF equations written in jax, Dopri5 and Dopri8; and
+the compiled right-hand side callable from Python (rhs_call), which both scripts use.
 
 Imported only when diffrax is installed (``pip install -e '.[bench]'``). ``pk`` is a ``bench_peers.Packed`` run.
 """
@@ -6,8 +7,16 @@ Imported only when diffrax is installed (``pip install -e '.[bench]'``). ``pk`` 
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from magspring.solve import kernels as K
+
+
+@njit(cache=False)
+def rhs_call(model, t, s, ds, p, tab, ex, exa, exv, exd):  # pragma: no cover - compiled
+    """The compiled right-hand side callable from Python: the kernels themselves have no CPython wrapper (they are
+    only called from compiled code; calling one from Python crashes the interpreter)."""
+    K.rhs(model, t, s, ds, p, tab, ex, exa, exv, exd)
 
 
 def _jax_rhs(pk, jnp):
@@ -124,7 +133,7 @@ class Diffrax:
         for j in range(0, S_check.shape[0], max(1, S_check.shape[0] // 50)):
             s = S_check[j]
             ds = np.zeros(pk.n)
-            K.rhs(ps.model, float(t_eval[j]), s, ds, ps.p, ps.tab, pe.ex, pe.exa, pe.exv, pe.exd)
+            rhs_call(ps.model, float(t_eval[j]), s, ds, ps.p, ps.tab, pe.ex, pe.exa, pe.exv, pe.exd)
             dj = np.asarray(fj(float(t_eval[j]), jnp.asarray(s / pk.scales), None)) * pk.scales
             worst = max(worst, float(np.max(np.abs(dj - ds) / (np.abs(ds) + 1e-12 * pk.scales))))
         if worst > 1e-9:
