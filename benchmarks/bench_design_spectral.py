@@ -45,6 +45,8 @@ def _show(label: str, res, wall: float) -> None:
         print(f"    screen: {st['unique_candidates']} candidates, {st['screened']} pass the statics, "
               f"{st['spectral_feasible']} feasible spectrally; spectral search "
               f"{st['spectral_s']:.2f} s, time-domain confirmation {st['time_domain_s']:.2f} s")
+        print(f"    calibration of the screen (time-domain bound / spectral, mean over the confirmed): "
+              f"{st.get('calibration')}, {st.get('confirmation_rounds')} confirmation round(s)")
         conf = res.prescreen[res.prescreen["confirmed"]]
         for _, r in conf.iterrows():
             print(f"    rank {r['rank']:4d}: R,h,L = {r.radius_m * 1e3:.0f},{r.thickness_m * 1e3:.0f},"
@@ -53,7 +55,7 @@ def _show(label: str, res, wall: float) -> None:
                   f"feasible {r.spectral_feasible} / {r.time_feasible}")
 
 
-def _fresh(label: str, res, seeds: range) -> None:
+def _fresh(label: str, res, seeds: range) -> np.ndarray:
     """The best design re-simulated on fresh roads of the same class (:meth:`DesignResult.verify`): the search ranks
     on one record, so its winner's figures carry that record's luck; these do not."""
     p, rh, aw = [], [], []
@@ -68,6 +70,7 @@ def _fresh(label: str, res, seeds: range) -> None:
     print(f"    {label} on {k} fresh roads: P_load {p.mean():.2f} +- {p.std(ddof=1) / np.sqrt(k):.2f} W, "
           f"a_w {aw.mean():.3f} +- {aw.std(ddof=1) / np.sqrt(k):.3f}, road holding {rh.mean():.4f} +- "
           f"{rh.std(ddof=1) / np.sqrt(k):.4f} (limit {lim:.4f}; violated on {int((rh > lim).sum())} of {k})")
+    return p
 
 
 def main() -> None:
@@ -96,9 +99,19 @@ def main() -> None:
     print(f"best design: pre-screen {ps.mean_load_power_W:.2f} W vs default {de.mean_load_power_W:.2f} W "
           f"({dp:+.1%}); a_w {ps.a_w_m_s2:.3f} vs {de.a_w_m_s2:.3f} m/s^2 (on the search's own road record)")
     seeds = range(11, 11 + a.fresh)
+    tol_w = 2.0 * np.hypot(de.mean_load_power_W_se, ps.mean_load_power_W_se)
+    print(f"the searches' tolerance: the record's standard error of the objective, default "
+          f"{de.mean_load_power_W_se:.2f} W, pre-screen {ps.mean_load_power_W_se:.2f} W;"
+          f" two designs closer than 2 x their combined SE = "
+          f"{tol_w:.2f} W cannot be told apart on the search's record")
     if a.fresh:
-        _fresh("default search's best", de, seeds)
-        _fresh("pre-screen's best", ps, seeds)
+        p_de = _fresh("default search's best", de, seeds)
+        p_ps = _fresh("pre-screen's best", ps, seeds)
+        d = p_ps - p_de  # paired: the same fresh roads
+        dm, dse = float(d.mean()), float(d.std(ddof=1) / np.sqrt(d.size))
+        same = abs(dm) <= tol_w
+        print(f"pre-screen's best - default's best on the same {d.size} fresh roads: {dm:+.2f} +- {dse:.2f} W "
+              f"({dm / p_de.mean():+.1%}); {'within' if same else 'OUTSIDE'} the searches' tolerance ({tol_w:.2f} W)")
     n_de = int(de.optimiser["evaluations"])
     t0 = time.perf_counter()
     lhs = optimise_design(400.0, "C", SPEEDS, prescreen="spectral", screen_size=n_de, confirm=5, **common)

@@ -26,7 +26,10 @@ from magspring.studies.design import (
 )
 
 KMH = 1 / 3.6
-TINY = dict(speeds=(50 * KMH, 100 * KMH), duration=5.0, settle=1.0, popsize=3, maxiter=2, seed=3)
+TINY = dict(speeds=(50 * KMH, 100 * KMH), duration=5.0, settle=1.0, popsize=3, maxiter=2, seed=3,
+            confidence=0.5)
+# 5 s records: the search judges the record's estimates themselves (confidence=0.5); the confidence bound is
+# tested in tests/test_design_confidence.py
 
 
 @pytest.fixture(scope="module")
@@ -377,6 +380,7 @@ def test_cli_design_json_and_files(capsys, tmp_path):
 
     out = tmp_path / "d"
     args = ["design", "--mass", "400", "--road", "C", "--speeds", "50km/h,100km/h", "--duration", "5s",
+            "--confidence", "0.5",
             "--maxiter", "2", "--popsize", "3", "--seed", "3", "--out", str(out), "--json"]
     assert main(args) == 0
     rep = json.loads(capsys.readouterr().out)

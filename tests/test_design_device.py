@@ -17,7 +17,10 @@ from magspring.physics.spring import MagneticSpring
 from magspring.studies.design import CONSTRAINTS, optimise_design
 
 KMH = 1 / 3.6
-TINY = dict(speeds=(50 * KMH, 100 * KMH), duration=5.0, settle=1.0, popsize=3, maxiter=2, seed=3, baselines=False)
+TINY = dict(speeds=(50 * KMH, 100 * KMH), duration=5.0, settle=1.0, popsize=3, maxiter=2, seed=3,
+            baselines=False, confidence=0.5)
+# 5 s records: the search judges the record's estimates themselves (confidence=0.5); the confidence bound is
+# tested in tests/test_design_confidence.py
 
 
 # ---------------------------------------------------------------------------------------------------------------------

@@ -32,7 +32,10 @@ from magspring.vehicle import (
 )
 
 KMH = 1 / 3.6
-TINY = dict(speeds=(50 * KMH, 100 * KMH), duration=5.0, settle=1.0, popsize=3, maxiter=2, seed=3, baselines=False)
+TINY = dict(speeds=(50 * KMH, 100 * KMH), duration=5.0, settle=1.0, popsize=3, maxiter=2, seed=3,
+            baselines=False, confidence=0.5)
+# 5 s records: the search judges the record's estimates themselves (confidence=0.5); the confidence bound is
+# tested in tests/test_design_confidence.py
 WH_PER_KM = 1000.0 / 3600.0  # J/m -> Wh/km
 
 
@@ -267,6 +270,7 @@ def test_design_energy_is_a_frozen_record(paper_spring):
 # magspring design
 # ---------------------------------------------------------------------------------------------------------------------
 CLI = ["design", "--mass", "400", "--road", "C", "--speeds", "50km/h,100km/h", "--duration", "5s", "--maxiter", "2",
+       "--confidence", "0.5",
        "--popsize", "3", "--seed", "3"]
 
 

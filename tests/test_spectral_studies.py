@@ -125,12 +125,18 @@ def test_vectorised_equivalent_linearisation_matches_the_library_one():
 def test_design_prescreen_confirms_n_designs_and_reports_both_figures():
     from magspring.studies.design import optimise_design
 
-    kw = {"speeds": (80 / 3.6,), "duration": 6.0, "baselines": False, "vehicle": None, "seed": 2}
+    kw = {"speeds": (80 / 3.6,), "duration": 6.0, "baselines": False, "vehicle": None, "seed": 2, "confidence": 0.5}
     res = optimise_design(400.0, "C", prescreen="spectral", screen_size=150, confirm=3, **kw)
     tab = res.prescreen
     conf = tab[tab["confirmed"]]
-    assert len(conf) == 3 and list(conf["rank"]) == [1, 2, 3]
-    assert res.optimiser["runs"] == 3 and len(res.evaluations) == 3  # only the confirmed ones are simulated
+    st = res.optimiser["prescreen"]
+    rounds = st["confirmation_rounds"]
+    assert rounds in (1, 2) and len(conf) == 3 * rounds
+    assert res.optimiser["runs"] == 3 * rounds and len(res.evaluations) == 3 * rounds  # only the confirmed run
+    # the last round confirmed the best of the final (calibrated) ranking among those not confirmed before it
+    last = tab[tab["confirmation_round"] == rounds]
+    rest = tab[tab["screened"] & (tab["confirmation_round"] != 1)] if rounds == 2 else tab[tab["screened"]]
+    assert sorted(last["rank"]) == sorted(rest.sort_values("rank")["rank"].iloc[:3])
     for col in ("spectral_mean_load_power_W", "time_mean_load_power_W", "spectral_a_w_m_s2", "time_a_w_m_s2"):
         assert np.isfinite(conf[col]).all(), col
     assert tab.loc[~tab["confirmed"], "time_mean_load_power_W"].isna().all()
@@ -165,14 +171,15 @@ def test_cli_compare_spectral_through_the_entry_point(capsys):
 
 def test_cli_design_spectral_prints_both_figures(capsys):
     assert main(["design", "--mass", "400", "--speeds", "80km/h", "--duration", "6s", "--max-aw", "3",
-                 "--spectral", "--screen-size", "120", "--confirm", "2"]) == 0
+                 "--spectral", "--screen-size", "120", "--confirm", "2", "--confidence", "0.5"]) == 0
     out = capsys.readouterr().out
     assert "spectral pre-screen" in out and "load W spectral" in out and "load W time" in out
     assert main(["design", "--mass", "400", "--speeds", "80km/h", "--duration", "6s", "--max-aw", "3",
-                 "--spectral", "--screen-size", "120", "--confirm", "2", "--json"]) == 0
+                 "--spectral", "--screen-size", "120", "--confirm", "2", "--confidence", "0.5", "--json"]) == 0
     rep = json.loads(capsys.readouterr().out)
-    assert len(rep["prescreen_confirmed"]) == 2
-    assert rep["optimiser"]["prescreen"]["confirmed"] == 2 and rep["optimiser"]["runs"] == 2
+    n = 2 * rep["optimiser"]["prescreen"]["confirmation_rounds"]
+    assert len(rep["prescreen_confirmed"]) == n
+    assert rep["optimiser"]["prescreen"]["confirmed"] == n and rep["optimiser"]["runs"] == n
     for row in rep["prescreen_confirmed"]:
         assert row["spectral_mean_load_power_W"] > 0 and row["time_mean_load_power_W"] > 0
 

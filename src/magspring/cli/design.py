@@ -189,7 +189,8 @@ def design_cmd(
     rank: Annotated[str, typer.Option(help="which feasible design to return: harvest (most power, the objective) or net (most net Wh/km on --vehicle)")] = "harvest",  # noqa: E501
     housing: Annotated[str, typer.Option(help="where each design's housing, fixed magnets and coil sit: wheel (the paper's arrangement) or body (only the moving magnet on the wheel)")] = "wheel",  # noqa: E501
     spectral: Annotated[bool, typer.Option("--spectral", help="spectral pre-screen: the same search scores every design by its equivalent linearisation instead of time-domain runs (seconds), then the best --confirm are simulated; prints both figures")] = False,  # noqa: E501
-    confirm: Annotated[int, typer.Option(help="with --spectral: designs confirmed in the time domain")] = 5,
+    confirm: Annotated[int, typer.Option(help="with --spectral: designs confirmed in the time domain per round (at most two rounds)")] = 5,  # noqa: E501
+    confidence: Annotated[float, typer.Option(help="one-sided confidence with which comfort and road holding must hold for the road, given one record's statistical error (0.5: judge the record's estimates themselves)")] = 0.95,  # noqa: E501
     screen_size: Annotated[Optional[int], typer.Option(help="with --spectral: screen this many Latin-hypercube designs instead of the optimiser's search")] = None,  # noqa: UP045, E501
 ) -> None:
     """Size a magnetic-spring suspension for a corner and optimise it for a road and a speed range.
@@ -261,6 +262,7 @@ def design_cmd(
         load_margin=load_margin, max_magnet_mass=mmax, frequency=band, bounds=bounds,
         base=_base_car(unsprung_mass, tyre_stiffness), duration=q(duration, "time"), seed=seed, popsize=popsize,
         maxiter=maxiter, allow_infeasible=True, coil=coil, demag=demag, vehicle=veh, rank=rank, housing=housing,
+        confidence=confidence,
         **({"prescreen": "spectral", "confirm": confirm, "screen_size": screen_size} if spectral else {}),
     )
     written = write_design(res, out) if out is not None else {}
@@ -383,7 +385,9 @@ def _print_design(res, written: dict[str, str], wall: float) -> None:
         *_winding_rows(res.coil),
         ("damping c_e, c_m (ratio)", f"{p['c_elec_N_s_per_m']:.0f}, {p['c_mech_N_s_per_m']:.0f} N s/m "
                                      f"(zeta = {s['damping_ratio']:.3f})"),
-        ("harvested (load) power", fmt(res.mean_load_power_W, "W")),
+        ("harvested (load) power", fmt(res.mean_load_power_W, "W")
+         + (f" +- {fmt(res.mean_load_power_W_se, 'W')} (1 SE of the record)"
+            if math.isfinite(res.mean_load_power_W_se) else "")),
         ("electrical power c_e v^2", fmt(res.mean_electrical_power_W, "W")),
         ("road bound (Zuo & Zhang)", f"{fmt(res.road_bound_W, 'W')} ({res.mean_load_power_W / res.road_bound_W:.0%} "
                                      f"harvested)"),
@@ -396,12 +400,16 @@ def _print_design(res, written: dict[str, str], wall: float) -> None:
     rows += [("written", v) for v in written.values()]
     print_table("magspring design", rows)
     t = Table(show_header=True, header_style="bold", title="constraints")
-    for c in ("constraint", "value", "limit", "margin", "ok"):
+    conf = res.limits.get("confidence")
+    bound_col = f"{conf:.0%} bound" if conf is not None else "bound"
+    for c in ("constraint", "value", bound_col, "limit", "margin", "ok"):
         t.add_column(c, justify="left" if c == "constraint" else "right")
     for name, c in res.constraints.items():
-        t.add_row(name, fmt(c["value"], c["unit"] if c["unit"] != "-" else "", 4),
-                  fmt(c["limit"], c["unit"] if c["unit"] != "-" else "", 4), fmt(c["margin"], "", 3),
-                  "yes" if c["satisfied"] else "NO")
+        u = c["unit"] if c["unit"] != "-" else ""
+        t.add_row(name, fmt(c["value"], u, 4) + (f" +- {fmt(c['standard_error'], '', 2)}" if "standard_error" in c
+                                                 else ""),
+                  fmt(c["upper_confidence_bound"], u, 4) if "upper_confidence_bound" in c else "",
+                  fmt(c["limit"], u, 4), fmt(c["margin"], "", 3), "yes" if c["satisfied"] else "NO")
     console.print(t)
     t = Table(show_header=True, header_style="bold", title="per speed")
     for c in ("km/h", "weight", "load W", "bound W", "share", "a_w", "tyre ratio", "gap margin m", "status"):

@@ -104,8 +104,11 @@ class MagneticSpring:
         temperature_factor(self.material.alpha_br, self.temperature)  # unknown grade / bad temperature: InputError
         for name in ("radius", "thickness", "travel", "fixed_radius", "fixed_thickness"):
             warn_if_implausible(name, getattr(self, name), "length")  # 120 for 120 mm: warn, still accept
-        # validate the combination once (e.g. the paper law refuses unequal magnets)
-        magnet_force(1.0, **self._kw)
+        # validate the combination once (e.g. the paper law refuses unequal magnets); equal magnets under the exact
+        # law are always a valid combination once the fields above are (a design search builds thousands)
+        if self.model != "exact" or any(getattr(self, n) is not None for n in ("fixed_radius", "fixed_thickness",
+                                                                             "fixed_remanence")):
+            magnet_force(1.0, **self._kw)
 
     @cached_property
     def _kw(self) -> dict:

@@ -65,10 +65,16 @@ class _Eval:
     aw_worst: float = math.inf
     tyre_worst: float = math.inf
     gap_margin: float = -math.inf
+    power_se: float = 0.0  # standard error of the weighted load power on the record [W] (0: none, e.g. spectral)
+    aw_se: float = 0.0  # standard error of ``aw`` [m/s^2]
+    tyre_se: float = 0.0  # standard error of the binding speed's tyre-load ratio [-]
+    aw_bound: float = math.inf  # the comfort constraint's value: (aw x calibration) + z x aw_se [m/s^2]
+    tyre_bound: float = math.inf  # the road-holding constraint's value, likewise, worst over the speeds [-]
     g: np.ndarray = field(default_factory=lambda: np.zeros(0))
     note: str = ""
     winding: Any = None  # the candidate's Winding (coil="winding"), else None
     budget: Any = None  # (MassBudget, copper source) of the candidate once it is built as a car
+    quarter_car: Any = None  # the candidate as a QuarterCar, once built (:meth:`_Evaluator.car`)
     copper: dict[str, float] = field(default_factory=dict)  # worst current density [A/m^2], coil temperature [C]
 
     @property
@@ -85,7 +91,11 @@ class _Eval:
                "a_w_exposure_m_s2": self.aw_exposure if self.simulated else np.nan,
                "a_w_worst_m_s2": self.aw_worst if self.simulated else np.nan,
                "tyre_load_ratio_rms_worst": self.tyre_worst if self.simulated else np.nan,
-               "gap_margin_min_m": self.gap_margin if self.simulated else np.nan, "feasible": self.feasible}
+               "gap_margin_min_m": self.gap_margin if self.simulated else np.nan,
+               "mean_load_power_W_se": self.power_se if self.simulated else np.nan,
+               "a_w_m_s2_se": self.aw_se if self.simulated else np.nan,
+               "tyre_load_ratio_rms_worst_se": self.tyre_se if self.simulated else np.nan,
+               "feasible": self.feasible}
         w = self.winding
         if w is not None:
             out.update({"coil_radial_build_m": float(w.outer_radius - w.inner_radius), "coil_length_m": w.length,
@@ -186,14 +196,17 @@ class _Evaluator:
         and its device's unsprung parts on the base car's wheel (:attr:`QuarterCar.wheel_mass`)."""
         from magspring.physics.transducer import Coil
 
+        if e.quarter_car is not None:
+            return e.quarter_car
         coil = Coil(k_t=e.k_t, r_coil=e.r_coil, r_load=e.r_load, inductance=0.0)
         sp = self.spring(e.key)
         budget, _src = self.budget(e)
         # the constant-K_t technology has no device tables (not the template's: its K_t(y) is another coil's)
         kw = {"device": None} if e.winding is None else {"device": self.winding.device(e.winding, sp)}
-        return replace(self.base, suspension_spring=sp, sprung_mass=self.mass, c_mech=e.c_mech,
-                       coil=coil, c_elec=None, masses=budget,
-                       unsprung_mass=float(self.base.wheel_mass) + float(budget.unsprung), **kw)
+        e.quarter_car = replace(self.base, suspension_spring=sp, sprung_mass=self.mass, c_mech=e.c_mech,
+                                coil=coil, c_elec=None, masses=budget,
+                                unsprung_mass=float(self.base.wheel_mass) + float(budget.unsprung), **kw)
+        return e.quarter_car
 
     def evaluate(self, X: np.ndarray) -> list[_Eval]:
         X = np.atleast_2d(np.asarray(X, dtype=float))
@@ -293,20 +306,20 @@ class _Evaluator:
         (at the hot static gap and the bump-stop engagement gaps), for each key's grade."""
         gi = np.array([k[6] for k in keys])
         gv = float(self.base.g)
-        st: dict[str, np.ndarray] = {}
-        hot: dict[str, np.ndarray] = {}
+        # every grade in one vectorised call, at the operating and (if it differs) the maximum temperature
+        br_op = np.array([self.grades[int(j)].remanence(self.temperature) for j in gi])
+        st = spring_statics(self.mass, R, h, L, remanence=br_op, g=gv)
+        if self.max_temperature == self.temperature:
+            hot, br_hot = st, br_op
+        else:
+            br_hot = np.array([self.grades[int(j)].remanence(self.max_temperature) for j in gi])
+            hot = spring_statics(self.mass, R, h, L, remanence=br_hot, g=gv)
         margin = np.full(R.size, np.nan)
         for j in np.unique(gi):
             sel = gi == j
             gr = self.grades[int(j)]
-            s1 = spring_statics(self.mass, R[sel], h[sel], L[sel], remanence=gr.remanence(self.temperature), g=gv)
-            s2 = s1 if self.max_temperature == self.temperature else spring_statics(
-                self.mass, R[sel], h[sel], L[sel], remanence=gr.remanence(self.max_temperature), g=gv)
-            for dst, src in ((st, s1), (hot, s2)):
-                for name, v in src.items():
-                    dst.setdefault(name, np.full(R.size, np.nan))[sel] = v
             lo, hi = self.stop_gaps(L[sel])
-            gaps = np.column_stack((s2["static_gap_m"], np.full(L[sel].shape, lo), hi))
+            gaps = np.column_stack((hot["static_gap_m"][sel], np.full(L[sel].shape, lo), hi))
             h_rev = axis_reverse_field(R[sel], h[sel], L[sel], gaps, remanence=gr.remanence(self.max_temperature))
             margin[sel] = 1.0 - np.nanmax(h_rev, axis=(1, 2)) / gr.coercivity(self.max_temperature)
         return st, hot, margin
@@ -318,11 +331,13 @@ class _Evaluator:
             rows.append({
                 "speed_m_per_s": float(v), "status": r.status,
                 "mean_load_power_W": _num(s.get("mean_load_power_W")),
+                "mean_load_power_W_se": _se(s.get("mean_load_power_W_se")),
                 "mean_electrical_power_W": _num(s.get("mean_electrical_power_W")),
                 "mean_dissipated_power_W": _num(s.get("mean_dissipated_power_W")),
                 "mean_input_power_W": _num(s.get("mean_input_power_W")),
-                "a_w_m_s2": _num(s.get("a_w_m_s2")),
+                "a_w_m_s2": _num(s.get("a_w_m_s2")), "a_w_m_s2_se": _se(s.get("a_w_m_s2_se")),
                 "tyre_load_ratio_rms": _num(s.get("tyre_load_ratio_rms")),
+                "tyre_load_ratio_rms_se": _se(s.get("tyre_load_ratio_rms_se")),
                 "rms_dynamic_tyre_force_N": _num(s.get("rms_dynamic_tyre_force_N")),
                 "max_travel_m": _num(s.get("max_travel_m")), "gap_margin_m": _num(s.get("gap_margin_m")),
                 "tyre_liftoff_samples": int(s.get("tyre_liftoff_samples") or 0),
@@ -332,30 +347,57 @@ class _Evaluator:
 
     def score_rows(self, e: _Eval, rows: list[dict[str, Any]], ok: bool) -> None:
         """Weighted objective and normalised constraints of design ``e`` from its per-speed rows (time-domain runs
-        or the spectral screen's figures; ``ok``: every speed completed)."""
+        or the spectral screen's figures; ``ok``: every speed completed).
+
+        Comfort and road holding are judged on one-sided upper confidence bounds of their expected values,
+        ``value x calibration + z x SE`` (:func:`confidence_bound`; ``z`` from the search's ``confidence``, the SE
+        from the runs' batch means, ``*_se`` in the rows; 0 where a row has none, as the spectral screen's, whose
+        ``calibration`` factors :func:`~magspring.studies.design.prescreen.spectral_prescreen` sets).
+        """
         lim = self.lim
-        w = self.weights
+        w = [float(v) for v in self.weights]  # plain floats: three speeds, called ~10^4 times by a screen
+        z = float(lim.get("z", 0.0))
+        cal = lim.get("calibration") or {}
+        fin = math.isfinite
         e.per_speed = rows
         e.simulated = True
-        p = np.array([r["mean_load_power_W"] for r in rows])
-        pe = np.array([r["mean_electrical_power_W"] for r in rows])
-        aw = np.array([r["a_w_m_s2"] for r in rows])
-        e.power = float(np.dot(w, np.nan_to_num(p, nan=0.0)))
-        e.electrical = float(np.dot(w, np.nan_to_num(pe, nan=0.0)))
-        e.aw_exposure = float(np.sqrt(np.dot(w, aw**2))) if np.all(np.isfinite(aw)) else math.inf
-        e.aw_worst = float(np.max(aw)) if np.all(np.isfinite(aw)) else math.inf
+        p = [r["mean_load_power_W"] for r in rows]
+        pe = [r["mean_electrical_power_W"] for r in rows]
+        aw = [r["a_w_m_s2"] for r in rows]
+        e.power = sum(wi * (v if fin(v) else 0.0) for wi, v in zip(w, p, strict=True))
+        e.power_se = math.sqrt(sum((wi * v) ** 2 for wi, v in zip(w, _se_of(rows, "mean_load_power_W_se"),
+                                                                   strict=True)))
+        e.electrical = sum(wi * (v if fin(v) else 0.0) for wi, v in zip(w, pe, strict=True))
+        aw_ok = all(fin(v) for v in aw)
+        e.aw_exposure = math.sqrt(sum(wi * v * v for wi, v in zip(w, aw, strict=True))) if aw_ok else math.inf
+        e.aw_worst = max(aw) if aw_ok else math.inf
         e.aw = e.aw_exposure if lim["aw_measure"] == "exposure" else e.aw_worst
-        tr = np.array([r["tyre_load_ratio_rms"] for r in rows])
-        e.tyre_worst = float(np.max(tr)) if np.all(np.isfinite(tr)) else math.inf
-        gm = np.array([r["gap_margin_m"] for r in rows])
-        e.gap_margin = float(np.min(gm)) if np.all(np.isfinite(gm)) else -math.inf
+        aw_se = _se_of(rows, "a_w_m_s2_se")
+        if not fin(e.aw):
+            e.aw_se, e.aw_bound = 0.0, math.inf
+        elif lim["aw_measure"] == "exposure":  # the delta method on sqrt(sum w a_i^2)
+            e.aw_se = (math.sqrt(sum((wi * v / e.aw * s_) ** 2 for wi, v, s_ in zip(w, aw, aw_se, strict=True)))
+                       if e.aw > 0.0 else 0.0)
+            e.aw_bound = confidence_bound(e.aw * cal.get("comfort", 1.0), e.aw_se, z)
+        else:
+            e.aw_bound, e.aw_se = max((confidence_bound(v * cal.get("comfort", 1.0), s_, z), s_)
+                                      for v, s_ in zip(aw, aw_se, strict=True))
+        tr = [r["tyre_load_ratio_rms"] for r in rows]
+        e.tyre_worst = max(tr) if all(fin(v) for v in tr) else math.inf
+        if fin(e.tyre_worst):
+            e.tyre_bound, e.tyre_se = max((confidence_bound(v * cal.get("road_holding", 1.0), s_, z), s_)
+                                          for v, s_ in zip(tr, _se_of(rows, "tyre_load_ratio_rms_se"), strict=True))
+        else:
+            e.tyre_se, e.tyre_bound = 0.0, math.inf
+        gm = [r["gap_margin_m"] for r in rows]
+        e.gap_margin = min(gm) if all(fin(v) for v in gm) else -math.inf
         need = lim["clearance"] + lim["travel_margin"]
         g = dict(zip(self.names, e.g, strict=True))
-        g["comfort"] = e.aw / lim["max_aw"] - 1.0 if math.isfinite(e.aw) else 10.0
+        g["comfort"] = e.aw_bound / lim["max_aw"] - 1.0 if math.isfinite(e.aw_bound) else 10.0
         g["travel"] = (need - e.gap_margin) / need if math.isfinite(e.gap_margin) else 10.0
         if not ok:
             g["travel"] = max(g["travel"], 1.0)
-        g["road_holding"] = e.tyre_worst / lim["max_tyre_ratio"] - 1.0 if math.isfinite(e.tyre_worst) else 10.0
+        g["road_holding"] = (e.tyre_bound / lim["max_tyre_ratio"] - 1.0 if math.isfinite(e.tyre_bound) else 10.0)
         if e.winding is not None:
             e.copper = self.winding.copper(e.winding, e.r_load, rows)
             g.update(self.winding.constraints(e.winding, e.copper))
@@ -365,7 +407,7 @@ class _Evaluator:
 
 
 def differential_evolution_search(ev: _Evaluator, lo: np.ndarray, hi: np.ndarray, integrality, *, popsize: int,
-                                  maxiter: int, tol: float, seed: int):
+                                  maxiter: int, tol: float, seed: int, init: np.ndarray | None = None):
     """The search of :func:`~magspring.studies.design.optimise_design`: :func:`scipy.optimize.differential_evolution`
     over the candidate vectors of ``ev`` (seeded, ``vectorized=True``, ``updating="deferred"``: one
     :meth:`_Evaluator.evaluate` per generation; constraints by :class:`scipy.optimize.NonlinearConstraint`).
@@ -384,6 +426,8 @@ def differential_evolution_search(ev: _Evaluator, lo: np.ndarray, hi: np.ndarray
         Relative convergence tolerance [-].
     seed : int
         Seed [-].
+    init : ndarray, optional
+        Initial population (S, N) [-] (default: a Latin hypercube of ``popsize`` x N).
 
     Returns
     -------
@@ -407,7 +451,52 @@ def differential_evolution_search(ev: _Evaluator, lo: np.ndarray, hi: np.ndarray
     return differential_evolution(
         objective, list(zip(lo, hi, strict=True)), constraints=(NonlinearConstraint(constraint, -np.inf, 0.0),),
         vectorized=True, updating="deferred", popsize=int(popsize), maxiter=int(maxiter), tol=float(tol),
-        polish=False, init="latinhypercube", integrality=integrality, **seed_kw)
+        polish=False, init="latinhypercube" if init is None else init, integrality=integrality, **seed_kw)
+
+
+def confidence_z(confidence: float) -> float:
+    """The standard normal quantile [-] of a one-sided ``confidence`` [-] in [0.5, 0.9999] (0.95: 1.645)."""
+    from statistics import NormalDist
+
+    c = confidence
+    if isinstance(c, bool) or not isinstance(c, (int, float, np.floating)) or not (0.5 <= float(c) <= 0.9999):
+        raise InputError(f"confidence must be a number in [0.5, 0.9999] (the one-sided confidence with which comfort "
+                         f"and road holding must hold for the road, not only for its record; 0.5 judges the record's "
+                         f"estimates themselves), got {confidence!r}")
+    return float(NormalDist().inv_cdf(float(c)))
+
+
+def confidence_bound(value, se, z: float):
+    """One-sided upper confidence bound ``value + z x se`` of an expected value estimated from one record.
+
+    With ``z`` the standard normal quantile of the confidence (1.645 at 95 %), the expected value is below the bound
+    with that confidence when the estimate is unbiased and near-normal (a mean over many independent batches).
+
+    Parameters
+    ----------
+    value : float or ndarray
+        The estimate (a mean, an RMS) [any unit].
+    se : float or ndarray
+        Its standard error [same unit] (batch means, :mod:`magspring.solve.uncertainty`).
+    z : float
+        Standard normal quantile [-], >= 0 (0: the estimate itself).
+
+    Returns
+    -------
+    float or ndarray
+        The bound [same unit].
+    """
+    return value + z * se
+
+
+def _se(v) -> float:
+    """A standard error from a summary [its unit]; 0 where the summary has none (a deterministic input)."""
+    f = _num(v)
+    return f if math.isfinite(f) and f >= 0.0 else 0.0
+
+
+def _se_of(rows, key: str) -> list[float]:
+    return [_se(r.get(key)) for r in rows]
 
 
 def _num(v) -> float:

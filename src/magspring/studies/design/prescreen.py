@@ -3,8 +3,9 @@
 :func:`magspring.studies.design.optimise_design` with ``prescreen="spectral"`` replaces the differential evolution by
 
 1. the same search over the same variables and bounds (geometry in whole millimetres, log10 of the coil, load and
-   damping, the grade's index; seeded) - by default the default search's differential evolution, or with
-   ``screen_size`` a Latin-hypercube sample of that many candidates - with a spectral evaluator in place of the runs:
+   damping, the grade's index; seeded) - by default the default search's differential evolution with
+   :data:`SCREEN_POPSIZE` times its population, or with ``screen_size`` a Latin-hypercube sample of that many
+   candidates - with a spectral evaluator in place of the runs:
 2. the statics and static constraints of each candidate (the evaluator's own, :mod:`~magspring.studies.design.
    evaluate`);
 3. for the candidates that pass them, the Gaussian equivalent linearisation at every speed of the search on the
@@ -14,8 +15,17 @@
    holding, and with a winding its current density and temperature from the spectral electrical power);
 4. a ranking of every candidate evaluated as the optimiser ranks (feasible before infeasible, then by power;
    infeasible by total violation);
-5. the best ``confirm`` candidates simulated in the time domain exactly as the default search simulates them; the
-   design returned is the best *confirmed* one.
+5. the best ``confirm`` candidates simulated in the time domain exactly as the default search simulates them;
+6. the screen calibrated on them (:func:`_calibration`: its comfort and road-holding values scaled by the mean
+   ratio of the time-domain constraint value, the search's upper confidence bound ``estimate + z SE``, to the
+   spectral one), every screened candidate re-scored with the calibrated constraints, the differential evolution
+   continued from its last population on them for half its generations (a Latin hypercube is only re-ranked) and
+   the best ``confirm`` not yet confirmed simulated in turn (skipped when the screen is already on the safe side of
+   every confirmed design). The design returned is the best *confirmed* one.
+
+Why calibrate: the time-domain search judges comfort and road holding on upper confidence bounds (one record's
+statistical error, :func:`~magspring.studies.design.evaluate.confidence_bound`); the screen has no record and runs
+~1-2 % low on a_w, so uncalibrated its best designs sit on a boundary the confirmation then rejects.
 
 The result's :attr:`~magspring.studies.design.results.DesignResult.prescreen` has every screened candidate with its
 spectral figures (``spectral_*`` columns), its rank, and for the confirmed ones the time-domain figures beside them
@@ -42,6 +52,12 @@ __all__ = ["PRESCREENS", "check_prescreen", "spectral_prescreen"]
 
 PRESCREENS: tuple[str | None, ...] = (None, "spectral")
 """Pre-screens of :func:`~magspring.studies.design.optimise_design`: none (differential evolution) or spectral."""
+
+
+SCREEN_POPSIZE: int = 2
+"""The spectral search's population over the default search's (``popsize``) [-]: a screened design costs ~1/30 of a
+simulated one, so the screen affords twice the population (with the same one it stopped ~12 % short of the default
+search's best on the default problem)."""
 
 
 def check_prescreen(prescreen, confirm, screen_size) -> tuple[str | None, int, int | None]:
@@ -148,6 +164,35 @@ def _screen_budget(ev, e):
     return e.budget
 
 
+def _calibration(scr, ev, confirmed: list) -> dict[str, float]:
+    """The screen's calibration from the designs confirmed so far: for comfort and road holding, the mean ratio of
+    the time-domain constraint value (the upper confidence bound ``estimate + z SE`` on the record) to the spectral
+    one over the confirmed designs that completed [-] (1 where none did). The spectral model runs ~1-2 % low on a_w
+    (no tyre lift-off, no end stops, no friction, K_t(y0)) and has no record to be unlucky on; scaled by the mean
+    ratio, its constraint values are the time domain's best guess for a design not yet simulated (the ratios of
+    designs near each other differ little: they share the record), and the confirmation judges."""
+    out = {}
+    for name, spec, time_ in (("comfort", "aw", "aw_bound"), ("road_holding", "tyre_worst", "tyre_bound")):
+        r = [getattr(ev.cache[e.key], time_) / getattr(e, spec) for e in confirmed
+             if ev.cache[e.key].simulated and getattr(e, spec) > 0.0
+             and math.isfinite(getattr(ev.cache[e.key], time_)) and math.isfinite(getattr(e, spec))
+             and all(p["status"] == "ok" for p in ev.cache[e.key].per_speed)]
+        out[name] = float(np.mean(r)) if r else 1.0
+    return out
+
+
+def _screen_car(ev, e):
+    """What the screen reads of the candidate as a quarter car (:meth:`_Evaluator.car` builds the whole
+    :class:`~magspring.dynamics.quarter_car.QuarterCar` for the runs): sprung and unsprung mass [kg], tyre
+    stiffness [N/m] and mechanical damping [N s/m]."""
+    if e.quarter_car is None:
+        budget, _src = ev.budget(e)
+        e.quarter_car = SimpleNamespace(sprung_mass=float(ev.mass), c_mech=float(e.c_mech),
+                                        unsprung_mass=float(ev.base.wheel_mass) + float(budget.unsprung),
+                                        tyre_stiffness=float(ev.base.tyre_stiffness))
+    return e.quarter_car
+
+
 def _x_of(key: tuple, ev) -> np.ndarray:
     x = [float(key[0]), float(key[1]), float(key[2]), float(key[3]), float(key[4]), float(key[5])]
     if ev.grade_col is not None:
@@ -175,13 +220,14 @@ def spectral_prescreen(ev, lo: np.ndarray, hi: np.ndarray, integrality, *, size:
         Latin-hypercube candidates [-]; None: the differential evolution of the default search (``popsize``,
         ``maxiter``, ``tol``, ``seed``) on the spectral evaluator.
     confirm : int
-        Designs confirmed in the time domain [-].
+        Designs confirmed in the time domain in each of the (at most two) rounds [-].
     seed : int
         Seed of the sample [-].
     level : float
         ISO 8608 level Gd(n0) of the road [m^3].
     popsize, maxiter : int, optional
-        Differential-evolution settings (``size=None``) [-].
+        The default search's differential-evolution settings (``size=None``; the screen runs
+        :data:`SCREEN_POPSIZE` x ``popsize``) [-].
     tol : float, optional
         Its relative convergence tolerance [-].
 
@@ -193,25 +239,61 @@ def spectral_prescreen(ev, lo: np.ndarray, hi: np.ndarray, integrality, *, size:
     t0 = time.perf_counter()
     scr = copy(ev)
     scr.cache, scr.archive, scr.runs = {}, [], 0
+    scr.lim = dict(ev.lim)  # the screen's own limits: its calibration is not the time-domain evaluator's
     scr.budget = MethodType(_screen_budget, scr)  # the screen's mass budget: the copper by its estimate
+    scr.car = MethodType(_screen_car, scr)  # only the masses, the tyre and the damping: no QuarterCar to build
     scr._evaluate_new = MethodType(lambda self, keys: _spectral_score(self, self.prepare(keys), level), scr)
     gens = 0
-    if size is None:
-        from magspring.studies.design.evaluate import differential_evolution_search
 
-        gens = int(getattr(differential_evolution_search(scr, lo, hi, integrality, seed=seed, popsize=popsize,
-                                                         maxiter=maxiter, tol=tol), "nit", 0))
-        keys = [e.key for e in scr.archive]
-    else:
+    last = {}
+
+    def search(init=None, generations=maxiter) -> int:
+        if size is None:
+            from magspring.studies.design.evaluate import differential_evolution_search
+
+            res = differential_evolution_search(scr, lo, hi, integrality, seed=seed, popsize=SCREEN_POPSIZE * popsize,
+                                                maxiter=generations, tol=tol, init=init)
+            last["population"] = getattr(res, "population", None)
+            return int(getattr(res, "nit", 0))
         X = _sample(np.asarray(lo, float), np.asarray(hi, float), integrality, int(size), int(seed))
-        keys = list(dict.fromkeys(scr.key_of(x) for x in X))
-        scr.evaluate(np.array([_x_of(k, scr) for k in keys]))
-    todo = [e for e in scr.archive if e.simulated]
+        scr.evaluate(np.array([_x_of(k, scr) for k in dict.fromkeys(scr.key_of(x) for x in X)]))
+        return 0
+
+    gens = search()
     t_screen = time.perf_counter() - t0
+    t_confirm = 0.0
+    best: list = []
+    calibration: dict[str, float] = {}
+    rounds = 0
+    round_of: dict[tuple, int] = {}
+    for rounds in (1, 2):  # confirm the best; calibrate the screen on them; search again; confirm the new best
+        ranked = sorted(scr.archive, key=_rank_key)
+        done = {e.key for e in best}
+        new = [e for e in ranked if e.simulated and e.key not in done][:confirm]
+        t1 = time.perf_counter()
+        if new:
+            ev.evaluate(np.array([_x_of(e.key, ev) for e in new]))
+        t_confirm += time.perf_counter() - t1
+        best += new
+        round_of.update({e.key: rounds for e in new})
+        if rounds == 2 or not best:
+            break
+        calibration = _calibration(scr, ev, best)
+        if all(f <= 1.0 for f in calibration.values()):
+            break  # the screen is already on the safe side of every confirmed design: nothing to re-rank
+        t1 = time.perf_counter()
+        scr.lim["calibration"] = calibration
+        for e in scr.archive:  # re-score the screened designs with the calibrated constraints (their rows are kept)
+            if e.simulated:
+                note = e.note
+                scr.score_rows(e, e.per_speed, all(r["status"] == "ok" for r in e.per_speed))
+                e.note = note
+        if size is None:  # the evolution goes on from its last population on the calibrated constraints
+            gens += search(init=last.get("population"), generations=max(1, maxiter // 2))
+        t_screen += time.perf_counter() - t1
+    keys = [e.key for e in scr.archive]
+    todo = [e for e in scr.archive if e.simulated]
     ranked = sorted(scr.archive, key=_rank_key)
-    best = [e for e in ranked if e.simulated][:confirm]
-    ev.evaluate(np.array([_x_of(e.key, ev) for e in best])) if best else None
-    t_total = time.perf_counter() - t0
     rows = []
     rank = {id(e): i + 1 for i, e in enumerate(ranked)}
     chosen = {id(e) for e in best}
@@ -232,10 +314,13 @@ def spectral_prescreen(ev, lo: np.ndarray, hi: np.ndarray, integrality, *, size:
                                                                 <= 1e-3 for p in e.per_speed)})
         t = ev.cache.get(e.key) if id(e) in chosen else None
         row["confirmed"] = t is not None
+        row["confirmation_round"] = round_of.get(e.key, 0) if t is not None else 0
         row.update({"time_mean_load_power_W": t.power if t is not None and t.simulated else math.nan,
                     "time_a_w_m_s2": t.aw if t is not None and t.simulated else math.nan,
                     "time_tyre_load_ratio_rms_worst": t.tyre_worst if t is not None and t.simulated else math.nan,
                     "time_gap_margin_min_m": t.gap_margin if t is not None and t.simulated else math.nan,
+                    "time_a_w_upper_bound_m_s2": t.aw_bound if t is not None and t.simulated else math.nan,
+                    "time_tyre_load_ratio_upper_bound": t.tyre_bound if t is not None and t.simulated else math.nan,
                     "time_feasible": bool(t.feasible) if t is not None else False})
         rows.append(row)
     table = pd.DataFrame(rows).sort_values("rank").reset_index(drop=True)
@@ -244,7 +329,8 @@ def spectral_prescreen(ev, lo: np.ndarray, hi: np.ndarray, integrality, *, size:
              "generations": gens, "unique_candidates": len(keys), "screened": len(todo),
              "spectral_feasible": int(sum(e.feasible for e in scr.archive)), "confirmed": len(best),
              "confirmed_feasible": int(sum(ev.cache[e.key].feasible for e in best)), "seed": int(seed),
-             "spectral_s": t_screen, "time_domain_s": t_total - t_screen,
+             "confirmation_rounds": rounds, "calibration": dict(calibration),
+             "spectral_s": t_screen, "time_domain_s": t_confirm,
              "model": "Gaussian equivalent linearisation, ISO 8608 w = 2 over an unbounded band, Lyapunov covariance, "
                       "W_k as a filter, travel from the Davenport peak factor (magspring.studies.spectral_fast)"}
     sol = SimpleNamespace(nit=gens, message=f"spectral pre-screen of {len(keys)} candidates ({len(todo)} pass the "

@@ -71,7 +71,9 @@ class DesignResult:
         measure a_w [m/s^2] (``aw_measure``).
     constraints : dict
         Each constraint [-] (units in its ``unit``): ``value``, ``limit``, ``margin`` (positive = satisfied), ``unit``,
-        ``satisfied``, ``definition``.
+        ``satisfied``, ``definition``; comfort and road holding add ``standard_error`` (of the value, from the runs'
+        batch means), ``confidence`` and ``upper_confidence_bound`` (``value + z standard_error``), on which they are
+        judged (``margin`` is then the limit less the bound).
     evaluations : pandas.DataFrame
         Every design the optimiser evaluated [SI units in the column names]: parameters, statics, weighted
         metrics, feasibility, each normalised constraint ``g_<name>`` (met when <= 0).
@@ -115,7 +117,9 @@ class DesignResult:
         ``prescreen="spectral"`` (:mod:`magspring.studies.design.prescreen`) [-]: every screened candidate (SI units
         in the column names), its ``rank``, the spectral figures (``spectral_mean_load_power_W``, ``spectral_a_w_m_s2``,
         ``spectral_tyre_load_ratio_rms_worst``, ``spectral_gap_margin_min_m``, ``spectral_feasible``,
-        ``spectral_valid``) and for the ``confirmed`` ones the time-domain figures (``time_*``); None otherwise.
+        ``spectral_valid``; the feasibility and ``rank`` after the screen's calibration) and for the ``confirmed``
+        ones their ``confirmation_round`` (1 or 2) and the time-domain figures (``time_*``, with the upper confidence
+        bounds the constraints are judged on); None otherwise.
     """
 
     feasible: bool
@@ -144,6 +148,16 @@ class DesignResult:
 
     def _energy(self, key: str) -> float:
         return float(self.energy.get(key, math.nan))
+
+    @property
+    def mean_load_power_W_se(self) -> float:
+        """Standard error [W] of :attr:`mean_load_power_W` on the search's record (batch means of each speed's run,
+        ``sqrt(sum w_i^2 SE_i^2)``): the resolution with which the search told designs apart; NaN without it."""
+        df = self.per_speed
+        if df is None or "mean_load_power_W_se" not in getattr(df, "columns", ()):
+            return math.nan
+        w = df["weight"].to_numpy(float)
+        return float(np.sqrt(np.sum(w**2 * df["mean_load_power_W_se"].to_numpy(float) ** 2)))
 
     @property
     def net_wh_per_km(self) -> float:
@@ -208,6 +222,7 @@ class DesignResult:
             "params": dict(self.params),
             "statics": dict(self.statics),
             "mean_load_power_W": self.mean_load_power_W,
+            "mean_load_power_W_se": self.mean_load_power_W_se,
             "mean_electrical_power_W": self.mean_electrical_power_W,
             "road_bound_W": self.road_bound_W,
             "harvested_share_of_bound": (self.mean_load_power_W / self.road_bound_W
@@ -397,21 +412,31 @@ def _json(obj: Any) -> str:
     return json.dumps(to_jsonable(obj), allow_nan=False)
 
 
-def _cons(value: float, limit: float, unit: str, *, upper: bool, definition: str = "") -> dict[str, Any]:
-    margin = (limit - value) if upper else (value - limit)
-    ok = bool(np.isfinite(value) and margin >= 0.0)
-    return {"value": float(value), "limit": float(limit), "margin": float(margin), "unit": unit,
-            "satisfied": ok, "kind": "upper limit" if upper else "lower limit", "definition": definition}
+def _cons(value: float, limit: float, unit: str, *, upper: bool, definition: str = "", se: float | None = None,
+          bound: float | None = None, confidence: float | None = None) -> dict[str, Any]:
+    """One constraint's entry; with ``bound`` (an upper confidence bound of the expected value, ``value + z se``)
+    it is judged on the bound, as the search judges it, and ``margin`` is measured from the bound."""
+    judged = value if bound is None else bound
+    margin = (limit - judged) if upper else (judged - limit)
+    ok = bool(np.isfinite(judged) and margin >= 0.0)
+    out = {"value": float(value), "limit": float(limit), "margin": float(margin), "unit": unit,
+           "satisfied": ok, "kind": "upper limit" if upper else "lower limit", "definition": definition}
+    if bound is not None:
+        out.update({"standard_error": float(se if se is not None else 0.0), "confidence": confidence,
+                    "upper_confidence_bound": float(bound)})
+    return out
 
 
 def _constraint_table(e: _Eval, ev: _Evaluator, lim: dict) -> dict[str, dict[str, Any]]:
     need = lim["clearance"] + lim["travel_margin"]
     out = {
         "comfort": _cons(e.aw, lim["max_aw"], "m/s^2", upper=True, definition=CONSTRAINTS["comfort"]
-                         + f" ({lim['aw_measure']} over the speeds)"),
+                         + f" ({lim['aw_measure']} over the speeds)", se=e.aw_se, bound=e.aw_bound,
+                         confidence=lim.get("confidence")),
         "travel": _cons(e.gap_margin, need, "m", upper=False, definition=CONSTRAINTS["travel"]),
         "road_holding": _cons(e.tyre_worst, lim["max_tyre_ratio"], "-", upper=True,
-                              definition=CONSTRAINTS["road_holding"]),
+                              definition=CONSTRAINTS["road_holding"], se=e.tyre_se, bound=e.tyre_bound,
+                              confidence=lim.get("confidence")),
         "load_margin": _cons(e.statics["load_margin"], lim["load_margin"], "-", upper=False,
                              definition=CONSTRAINTS["load_margin"]),
     }
@@ -462,13 +487,16 @@ def _limit_text(name: str, lim: dict) -> str:
 
 
 def _best_value(name: str, e: _Eval, lim: dict) -> str:
+    conf = lim.get("confidence")
     if name == "comfort":
-        return f"a_w = {e.aw:.3f} m/s^2"
+        return f"a_w = {e.aw:.3f} m/s^2" + (f" (upper {conf:.0%} bound {e.aw_bound:.3f})" if conf and conf > 0.5
+                                            and math.isfinite(e.aw_bound) else "")
     if name == "travel":
         need = (lim["clearance"] + lim["travel_margin"]) * 1e3
         return f"{e.gap_margin * 1e3:.1f} mm to a magnet face (needs {need:g})"
     if name == "road_holding":
-        return f"tyre-load ratio {e.tyre_worst:.3f}"
+        return f"tyre-load ratio {e.tyre_worst:.3f}" + (f" (upper {conf:.0%} bound {e.tyre_bound:.3f})"
+                                                        if conf and conf > 0.5 and math.isfinite(e.tyre_bound) else "")
     if name == "load_margin":
         return f"load margin {e.statics['load_margin']:.2f}"
     if name == "magnet_mass":

@@ -26,16 +26,17 @@ import pandas as pd
 
 from magspring._validate import check_choice, check_nonnegative, check_positive, check_real
 from magspring.errors import InputError, PhysicsError, PhysicsWarning
-from magspring.physics.demag import MAGNET_NAMES, demagnetisation
 from magspring.physics.masses import HOUSING_SIDES
 from magspring.physics.materials import get_grade, temperature_factor
 from magspring.studies.design.baselines import baselines as run_baselines
 from magspring.studies.design.coil import DEFAULT_COIL_CLEARANCE, WindingTechnology, check_coil, winding_text
+from magspring.studies.design.demag_check import _confirm_demag, _demag_info, _full_demag
 from magspring.studies.design.evaluate import (
     _PPW,
     _Evaluator,
     _excitations,
     _road_profile,
+    confidence_z,
     differential_evolution_search,
 )
 from magspring.studies.design.feasibility import _band, feasibility
@@ -136,6 +137,7 @@ def optimise_design(
     max_tyre_ratio: float = 1.0 / 3.0,
     travel_margin: float = 0.01,
     load_margin: float = 1.5,
+    confidence: float = 0.95,
     max_magnet_mass: float | None = None,
     frequency: float | tuple[float, float] | None = None,
     bounds: DesignBounds | None = None,
@@ -174,6 +176,11 @@ def optimise_design(
     * travel: the moving magnet stays ``travel_margin`` clear of the bump stops at every speed (no stop contact,
       no magnet contact);
     * road holding: RMS dynamic tyre load <= ``max_tyre_ratio`` x static at every speed;
+    * comfort and road holding hold for the road class, not only for the record: each is judged on the one-sided
+      ``confidence`` upper bound of its expected value, ``estimate + z SE`` (the SE from the run's batch means,
+      :func:`~magspring.studies.design.evaluate.confidence_bound`). On one seeded record, a search judged on the
+      estimates themselves picks designs whose record happens to be kind: with 18 s per speed the default
+      problem's winner then broke the road-holding limit on 8 of 10 fresh roads;
     * statics and budget: largest load >= ``load_margin`` x weight at ``max_temperature``, magnet mass <=
       ``max_magnet_mass``, and the natural frequency in ``frequency`` if given;
     * demagnetisation (``demag_margin``): margin ``1 - H_rev / H_cj(T_max) >= 0`` in all three magnets at
@@ -251,6 +258,10 @@ def optimise_design(
         Clearance kept from the bump stops [m] (default 0.01 m).
     load_margin : float, optional
         Required ratio of the spring's largest load to the corner weight [-] (default 1.5).
+    confidence : float, optional
+        One-sided confidence [-] (default 0.95, z = 1.645) with which the comfort and road-holding limits must hold
+        for the expected values, given one record's statistical error; 0.5 judges the record's estimates themselves
+        (z = 0, as the search judged them up to 0.2.0). Must lie in [0.5, 0.9999].
     max_magnet_mass : float, optional
         NdFeB budget for the three magnets [kg] (default none).
     frequency : float or (float, float), optional
@@ -376,6 +387,7 @@ def optimise_design(
     prescreen, confirm, screen_size = check_prescreen(prescreen, confirm, screen_size)
     check_choice("housing", housing, HOUSING_SIDES)
     tyre_lim = check_positive("max_tyre_ratio", max_tyre_ratio, "[-]")
+    z = confidence_z(confidence)
     tm = check_nonnegative("travel_margin", travel_margin, "[m]")
     lm = check_positive("load_margin", load_margin, "[-]")
     if lm < 1.0:
@@ -425,7 +437,8 @@ def optimise_design(
                          for v in sp])
     limits = {"max_aw": aw_lim, "aw_measure": aw_measure, "max_tyre_ratio": tyre_lim, "travel_margin": tm,
               "clearance": clearance, "load_margin": lm, "max_magnet_mass": mmax, "band": band,
-              "demag": bool(demag), "max_temperature": t_max, "temperature": t_op}
+              "demag": bool(demag), "max_temperature": t_max, "temperature": t_op, "z": z,
+              "confidence": float(confidence)}
     tech = None if coil_name == "constant" else WindingTechnology(
         clearance=check_positive("coil_clearance", coil_clearance, "[m]"), r_coil=rc, temperature=t_op, ambient=t_max,
         coupling=coil_coupling)
@@ -511,7 +524,8 @@ def optimise_design(
                                              else grades[0].remanence(t_op)),
                "grade": best.grade if best is not None else gname, "grades_offered": [g_.name for g_ in grades],
                "grades_source": grades_source, "grades_left_out": grades_left_out,
-               "temperature_C": t_op, "max_temperature_C": t_max, "demag_constraint": bool(demag)}
+               "temperature_C": t_op, "max_temperature_C": t_max, "demag_constraint": bool(demag),
+               "confidence": float(confidence), "confidence_z": z}
     evals_df = pd.DataFrame([e.row() for e in evals])
     if not evals_df.empty:
         ci = ev.names.index("comfort")
@@ -592,54 +606,6 @@ def optimise_design(
     if not feasible and not allow_infeasible:
         raise PhysicsError(msg_fail)
     return result
-
-
-_FULL_CHECKS = 20
-"""Most feasible designs given the full-face demagnetisation check before the search gives up [-]."""
-
-
-def _full_demag(ev: _Evaluator, e):
-    """Full-face :func:`demagnetisation` of design ``e`` at the maximum temperature, at the hot static gap and the
-    bump-stop engagement gaps."""
-    sp = ev.spring(e.key)
-    y0 = e.statics.get("static_gap_hot_m", e.statics["static_gap_m"])
-    lo, hi = ev.stop_gaps(e.travel)
-    gaps = [y for y in (y0, lo, hi) if math.isfinite(y)]
-    return demagnetisation(sp, gaps, temperature=ev.max_temperature)
-
-
-def _demag_info(ev: _Evaluator, e, rep, rejected: list, checked: int) -> dict[str, Any]:
-    w = rep.worst
-    y0 = e.statics.get("static_gap_hot_m", e.statics["static_gap_m"])
-    lo, hi = ev.stop_gaps(e.travel)
-    label = min(((abs(w["y"] - y0), "static gap"), (abs(w["y"] - lo), "bottom stop"), (abs(w["y"] - hi), "top stop")))
-    axis = e.statics["demag_margin"]
-    where = (f"{w['magnet']} magnet at the {label[1]} (y = {w['y'] * 1e3:.1f} mm), r = {w['r'] * 1e3:.1f} mm, "
-             f"z = {w['z'] * 1e3:.1f} mm")
-    return {"grade": e.grade, "temperature_C": ev.temperature, "max_temperature_C": ev.max_temperature,
-            "hcj_A_per_m": rep.hcj, "gaps_m": rep.y.tolist(), "axis_margin": axis, "margin": w["margin"],
-            "worst_h_rev_A_per_m": w["h_rev"], "worst_magnet": w["magnet"], "worst_gap": label[1],
-            "worst_y_m": w["y"], "worst_r_m": w["r"], "worst_z_m": w["z"], "where": where,
-            "face_worse_than_axis": bool(w["margin"] < axis - 1e-9),
-            "margin_per_magnet": dict(zip(MAGNET_NAMES, rep.margin.min(axis=0).tolist(), strict=True)),
-            "constraint": bool(ev.lim.get("demag", True)), "checked": checked, "rejected": rejected}
-
-
-def _confirm_demag(ev: _Evaluator, feasible: list, order=None):
-    """The best feasible design that also passes the full-face demagnetisation check, and its check.
-
-    Designs are taken in order of power (or of ``order``, a sort key); one whose full-face margin is negative (the
-    face holds a point worse than the axis screen saw) is rejected and listed, up to :data:`_FULL_CHECKS` designs."""
-    ranked = sorted(feasible, key=order or (lambda e: (e.power, -e.aw)), reverse=True)
-    rejected: list[dict[str, Any]] = []
-    for i, e in enumerate(ranked[:_FULL_CHECKS]):
-        rep = _full_demag(ev, e)
-        if not ev.lim.get("demag", True) or rep.worst_margin >= 0.0:
-            return e, _demag_info(ev, e, rep, rejected, i + 1)
-        rejected.append({"radius_m": e.radius, "thickness_m": e.thickness, "travel_m": e.travel, "grade": e.grade,
-                         "axis_margin": e.statics["demag_margin"], "margin": rep.worst_margin,
-                         "where": rep.worst})
-    return None, {"checked": min(len(ranked), _FULL_CHECKS), "rejected": rejected}
 
 
 _VARIABLES = {"radius_m": "whole mm", "thickness_m": "whole mm", "travel_m": "whole mm",
