@@ -51,7 +51,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import signal
 
 from magspring._validate import check_positive
 from magspring.constants import G
@@ -134,6 +133,7 @@ def realised_road_bound(distance, elevation, *, speed: float, tyre_stiffness: fl
     dx = float(x[1] - x[0])
     n1, n2 = f1 / v, f2 / v
     nper = int(min(z.size, max(256, math.ceil(4.0 / (n1 * dx)))))  # resolution n1 / 4 at the band's low end
+    from scipy import signal  # lazily: importing scipy.signal costs ~0.5 s
     n, gd = signal.welch(z, fs=1.0 / dx, nperseg=nper, detrend="linear")  # one-sided, per cycle/m [m^3]
     sel = (n >= n1) & (n <= min(n2, 0.5 / dx))
     if not sel.any():

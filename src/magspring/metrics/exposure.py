@@ -15,7 +15,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
 from magspring._validate import check_choice, check_nonnegative, check_positive, check_real
 from magspring.errors import InputError
@@ -143,6 +142,7 @@ def running_rms(a_w, fs: float, tau: float = 1.0, *, integration: str = "linear"
     sq = np.square(x)
     if integration == "exponential":
         alpha = math.exp(-1.0 / (tau * fs))
+        from scipy import signal  # lazily: importing scipy.signal costs ~0.5 s
         ms = signal.lfilter([1.0 - alpha], [1.0, -alpha], sq)
         return np.sqrt(np.maximum(ms, 0.0))
     n = round(tau * fs)

@@ -31,10 +31,10 @@ from functools import lru_cache
 from types import MappingProxyType
 
 import numpy as np
-from scipy import signal
 
 from magspring._validate import as_finite_array, check_choice, check_positive
 from magspring.errors import InputError
+from magspring.metrics._sos import bilinear_zpk, sos_response, zpk2sos
 
 __all__ = [
     "WEIGHTINGS",
@@ -362,8 +362,8 @@ def weighting_sections(name: str = "Wk") -> np.ndarray:
 def _design_bilinear(p: WeightingParameters, fs: float) -> np.ndarray:
     """Bilinear transform with every corner frequency pre-warped (requires all corners below fs/2)."""
     z, pl, k = _analog_zpk(p, warp_fs=fs)
-    zd, pd, kd = signal.bilinear_zpk(z, pl, k, fs)
-    return signal.zpk2sos(zd, pd, kd)
+    zd, pd, kd = bilinear_zpk(z, pl, k, fs)
+    return zpk2sos(zd, pd, kd)
 
 
 def _design_matched_ls(p: WeightingParameters, fs: float) -> np.ndarray:
@@ -391,7 +391,7 @@ def _design_matched_ls(p: WeightingParameters, fs: float) -> np.ndarray:
         r[: kk + 1] += ck * np.polynomial.polynomial.polypow([1.0, -1.0], kk)
     zeros = np.concatenate([[1.0, 1.0], np.roots(r)])
     poles = np.concatenate([zp, np.zeros(len(zeros) - len(zp))])
-    return signal.zpk2sos(zeros, poles, r[0])
+    return zpk2sos(zeros, poles, r[0])
 
 
 @dataclass(frozen=True)
@@ -435,16 +435,15 @@ class WeightingFilter:
             Frequencies [Hz].
         """
         arr, _ = _frequencies(f)
-        _, h = signal.sosfreqz(self.sos, worN=np.atleast_1d(arr), fs=self.fs)
-        return h.reshape(arr.shape)
+        return sos_response(self.sos, np.atleast_1d(arr), self.fs).reshape(arr.shape)
 
 
 def _errors(sos: np.ndarray, p: WeightingParameters, fs: float, band: tuple[float, float]) -> tuple[float, float]:
     fb = np.geomspace(band[0], band[1], 1200)
-    _, hb = signal.sosfreqz(sos, worN=fb, fs=fs)
+    hb = sos_response(sos, fb, fs)
     band_err = float(np.max(np.abs(hb / _response(fb, p) - 1.0)))
     fn = np.linspace(0.0, 0.5 * fs, 2049)[1:]
-    _, hn = signal.sosfreqz(sos, worN=fn, fs=fs)
+    hn = sos_response(sos, fn, fs)
     peak = float(np.max(np.abs(_response(np.geomspace(1e-3, 1e3, 4001), p))))
     abs_err = float(np.max(np.abs(hn - _response(fn, p)))) / peak
     if not (math.isfinite(band_err) and math.isfinite(abs_err)):
@@ -627,5 +626,7 @@ def weight_signal(
             f"method='frequency', or pass a larger tolerance"
         )
     sos = np.array(filt.sos)  # writable copy: scipy's sosfilt refuses read-only buffers
+    from scipy import signal  # here only: importing scipy.signal costs ~0.5 s (with scipy.stats)
+
     y, _ = signal.sosfilt(sos, x, zi=signal.sosfilt_zi(sos) * x[0])
     return y
