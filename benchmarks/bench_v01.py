@@ -1,0 +1,70 @@
+"""The v0.1 set of `magspring reproduce` studies at their v0.1 sizes, warm, in one process; and what came since.
+
+Run:  python benchmarks/bench_v01.py [--rounds N]
+
+Issue 21's target: the studies v0.1 reproduced (Figs. 3, 5-13, Table 3 and the Table 3 forensics at its v0.1 size,
+one combination: the paper's readings, Eq. 9 damping, the road's own features, the paper's eleven speeds) take at
+most 10 s warm on 2 cores. Each study runs once untimed (the JIT cache, imports), then ``--rounds`` times; the
+script prints each study's min and median wall time, their total, and the studies added since v0.1 (sensitivity,
+device, spectral, pays) and the forensics grid of today's full run, which the full reproduction also pays for.
+The studies return data only: no figures or report are drawn here (``benchmarks/bench_reproduce.py`` times the
+command as a user runs it). Not a test: nothing here asserts a time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+import warnings
+
+from magspring.studies.paper import STUDIES
+
+V01 = ("fig3", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "table3", "fig13", "forensics")
+"""The studies of v0.1's reproduction (Figs. 11 and 12 are drawn by fig10's and table3's)."""
+ADDED = ("sensitivity", "device", "spectral", "pays")
+"""Studies added since v0.1."""
+V01_FORENSICS: dict = {}
+"""The forensics at its v0.1 size: :func:`magspring.studies.forensics.table3_forensics`'s own defaults (one
+combination), not the full run's grid."""
+
+
+def _time(name: str, kwargs: dict, rounds: int) -> tuple[float, float]:
+    spec = STUDIES[name]
+    ts = []
+    for _ in range(rounds):
+        t0 = time.perf_counter()
+        spec.func(**kwargs)
+        ts.append(time.perf_counter() - t0)
+    return min(ts), statistics.median(ts)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rounds", type=int, default=3, help="timed rounds per study (after one untimed)")
+    a = ap.parse_args()
+    warnings.simplefilter("ignore")
+    print(f"load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}; {os.cpu_count()} CPUs")
+    jobs = [(n, V01_FORENSICS if n == "forensics" else dict(STUDIES[n].full)) for n in V01]
+    jobs_added = [(n, dict(STUDIES[n].full)) for n in ADDED] + [("forensics", dict(STUDIES["forensics"].full))]
+    for n, kw in jobs + jobs_added:  # warm: compile or load every kernel, import every module
+        STUDIES[n].func(**kw)
+    total_min = total_med = 0.0
+    print("v0.1 studies at their v0.1 sizes (warm):")
+    for n, kw in jobs:
+        mn, md = _time(n, kw, a.rounds)
+        total_min += mn
+        total_med += md
+        print(f"  {n:12s} min {mn:6.2f} s  median {md:6.2f} s")
+    print(f"  total        min {total_min:6.2f} s  median {total_med:6.2f} s   (target: <= 10 s on 2 cores)")
+    print("since v0.1 (the full reproduction runs these too):")
+    for n, kw in jobs_added:
+        mn, md = _time(n, kw, 1)
+        label = "forensics, today's full grid" if n == "forensics" else n
+        print(f"  {label:30s} {mn:6.2f} s")
+    print(f"done, load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+
+
+if __name__ == "__main__":
+    main()
