@@ -47,6 +47,8 @@ _SKIP_FILES = (os.path.abspath(dataclasses.__file__),)  # dataclasses.replace bu
 
 def check_real(name: str, value: Any, unit: str = "") -> float:
     """Return ``value`` as a float, refusing bools, strings, None and non-finite values."""
+    if type(value) is float and math.isfinite(value):  # the common case, without the abstract-class checks
+        return value
     if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
         raise InputError(
             f"{name} must be a real number{_u(unit)}, got {value!r} ({type(value).__name__}); "
@@ -131,6 +133,8 @@ def as_finite_array(name: str, value: Any, unit: str = "") -> np.ndarray:
     numpy.ndarray
         ``value`` as float64.
     """
+    if (type(value) is float or type(value) is np.float64) and math.isfinite(value):  # a scalar: no array checks
+        return np.array(value)
     if isinstance(value, (str, bytes)) or value is None:
         raise InputError(f"{name} must be a number or an array of numbers{_u(unit)}, got {value!r}")
     try:

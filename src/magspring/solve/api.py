@@ -19,7 +19,7 @@ from magspring.solve.compiled_dop import run_dop853
 from magspring.solve.packing import (
     initial_state,
     pack_excitation,
-    pack_system,
+    shared_pack,
 )
 
 __all__ = ["AUTO_DOP853_RTOL", "MAX_RUN_WORK", "MAX_STORED_BYTES", "METHODS", "MIN_STEPS_PER_PERIOD",
@@ -142,7 +142,7 @@ def simulate(
         if bad:
             raise InputError(f"unknown signal(s) {bad}; valid signals: {', '.join(SIGNALS)}")
         sel = np.array([_NAMES.index(x) for x in signals], dtype=np.int64)
-    psys = pack_system(system)
+    psys = shared_pack(system)  # memoised per system object (read only here)
     if isinstance(excitation, WhiteNoise) and output_rate is not None and excitation.band > output_rate / 2:
         raise InputError(
             f"noise band {excitation.band:g} Hz is above the Nyquist rate of the requested output_rate "

@@ -15,13 +15,36 @@ from magspring.result import SIGNALS, EnergyLedger, SimulationResult
 from magspring.solve import kernels as K
 from magspring.solve.compiled import RawRun
 from magspring.solve.device_summary import device_summary
-from magspring.solve.packing import PackedExcitation, PackedSystem
+from magspring.solve.packing import PackedExcitation, PackedSystem, fresh_meta
 from magspring.solve.uncertainty import batch_means, rms_standard_error, standard_error, stochastic_input
 
 _STATUS = {K.ST_OK: "ok", K.ST_CONTACT: "contact", K.ST_RADICAND: "radicand-negative",
            K.ST_STEP: "step-too-small", K.ST_NONFINITE: "non-finite", K.ST_MAXSTEPS: "max-steps"}
 _NAMES = tuple(SIGNALS)
 assert len(_NAMES) == K.NOBS
+_GAP, _TYRE, _WEIGHTED = _NAMES.index("gap"), _NAMES.index("tyre_force"), _NAMES.index("weighted_body_acceleration")
+
+
+def _put_row(name: str, key: str, unit: str, *, signed_mean: bool = True, with_rms: bool = True,
+             with_abs: bool = True, with_peak: bool = True) -> tuple:
+    i = _NAMES.index(name)
+    return (i, i in K.BATCH_IDX, f"mean_{key}_{unit}" if signed_mean else None,
+            f"mean_abs_{key}_{unit}" if with_abs else None, f"rms_{key}_{unit}" if with_rms else None,
+            f"peak_{key}_{unit}" if with_peak else None)
+
+
+# per-signal statistics of the summary, in their order: (observable index, has batch sums, key of the mean, of the
+# mean absolute value, of the RMS, of the peak |value|; None: not reported)
+_PUT: tuple[tuple, ...] = (
+    _put_row("relative_acceleration", "relative_acceleration", "m_s2"),
+    _put_row("body_acceleration", "body_acceleration", "m_s2"),
+    _put_row("base_acceleration", "base_acceleration", "m_s2"),
+    _put_row("electrical_power", "electrical_power", "W", signed_mean=False, with_abs=False, with_rms=False),
+    _put_row("eq11_power", "eq11_power", "W"),
+    _put_row("eq13_power_gap", "eq13_power_gap", "W", with_abs=False),
+    _put_row("eq13_power_deviation", "eq13_power_deviation", "W", with_abs=False),
+    _put_row("velocity", "relative_velocity", "m_s", signed_mean=False),
+)
 
 
 def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, method: str, duration: float,
@@ -69,14 +92,17 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     for flag, text in device_flags:
         flags.append(flag)
         msg += f"; {text}"
-    summary = {k: v for k, v in summary.items() if not _missing(v)}
-    signals = {_NAMES[j]: raw.obs[c] for c, j in enumerate(raw.sel)} if raw.time.size else {}  # rows: no copy
-    if signals:
-        signals = {k: v for k, v in signals.items() if _relevant(k, psys)}
+    summary = {k: v for k, v in summary.items() if _present(v)}
+    if raw.time.size:  # rows of the stored block: no copy
+        skip = _irrelevant(psys)
+        obs = raw.obs
+        signals = {_NAMES[j]: obs[c] for c, j in enumerate(raw.sel.tolist()) if _NAMES[j] not in skip}
+    else:
+        signals = {}
     stats = {"steps": int(info[K.I_NSTEP]), "rejected_steps": int(info[K.I_NREJ]),
              "function_evaluations": int(info[K.I_NFEV]), "wall_time_s": raw.wall_s,
              "output_interval_s": dt_out, **solver_info}
-    meta = {"magspring_version": __version__, "method": method, **psys.meta, **pexc.meta,
+    meta = {"magspring_version": __version__, "method": method, **fresh_meta(psys.meta), **pexc.meta,
             "settle_s": settle, "requested_duration_s": duration}
     return SimulationResult(status=status, message=msg, time=raw.time, signals=signals, summary=summary,
                             ledger=ledger, system=system, method=method, stats=stats, meta=meta,
@@ -90,17 +116,30 @@ def _missing(v: Any) -> bool:
     return isinstance(v, (float, np.floating)) and not math.isfinite(float(v))
 
 
+def _present(v: Any) -> bool:
+    """``not _missing(v)``, with the common types first."""
+    t = type(v)
+    if t is float:
+        return math.isfinite(v)
+    if t is int or t is str or t is bool or t is list:
+        return True
+    return not _missing(v)
+
+
 def _fmt_force(f: float) -> str:
     return f"{f / 1e3:.3g} kN" if abs(f) >= 1e3 else f"{f:.3g} N"
 
 
-def _relevant(name: str, psys: PackedSystem) -> bool:
-    two = psys.model == K.MODEL_2DOF
-    if name in ("tyre_force", "tyre_contact", "unsprung_displacement") and not two:
-        return False
-    if name == "eq9_radicand" and int(psys.p[K.P_DLAW]) != K.DAMP_EQ9:
-        return False
-    return not (name in ("coil_current", "load_voltage") and psys.p[K.P_RTOT] <= 0)
+def _irrelevant(psys: PackedSystem) -> frozenset[str]:
+    """Signals a run computes but that do not apply to the system (not stored in the result)."""
+    key = (psys.model == K.MODEL_2DOF, int(psys.p[K.P_DLAW]) == K.DAMP_EQ9, bool(psys.p[K.P_RTOT] > 0))
+    return _IRRELEVANT[key]
+
+
+_IRRELEVANT = {(two, eq9, coil): frozenset(
+    (() if two else ("tyre_force", "tyre_contact", "unsprung_displacement")) + (() if eq9 else ("eq9_radicand",))
+    + (() if coil else ("coil_current", "load_voltage")))
+    for two in (False, True) for eq9 in (False, True) for coil in (False, True)}
 
 
 def _message(status: str, info: np.ndarray, t_end: float, duration: float) -> str:
@@ -199,71 +238,65 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
                 "electrical dissipation x matching x MPPT x system (the paper's chain, 0.5 x 0.9 x 0.25)"
             )
     if n > 0:
-        mean = acc[0] / n
-        rms = np.sqrt(np.maximum(acc[1] / n, 0.0))
-        mabs = acc[2] / n
-        pk = np.maximum(np.abs(acc[3]), np.abs(acc[4]))
-        def put(name, key, unit, *, signed_mean=True, with_rms=True, with_abs=True, with_peak=True):
-            i = _NAMES.index(name)
-            batched = bm is not None and i in K.BATCH_IDX
-            if signed_mean:
-                out[f"mean_{key}_{unit}"] = float(mean[i])
+        mean_a = acc[0] / n
+        rms_a = np.sqrt(np.maximum(acc[1] / n, 0.0))
+        mean, rms = mean_a.tolist(), rms_a.tolist()
+        mabs = (acc[2] / n).tolist()
+        pk = np.maximum(np.abs(acc[3]), np.abs(acc[4])).tolist()
+        for i, batched, k_mean, k_abs, k_rms, k_peak in _PUT:  # the per-signal statistics (table _PUT)
+            batched = batched and bm is not None
+            if k_mean is not None:
+                out[k_mean] = mean[i]
                 if batched:
-                    se[f"mean_{key}_{unit}"] = standard_error(bm.mean[:, i])
-            if with_abs:
-                out[f"mean_abs_{key}_{unit}"] = float(mabs[i])
+                    se[k_mean] = standard_error(bm.mean[:, i])
+            if k_abs is not None:
+                out[k_abs] = mabs[i]
                 if batched:
-                    se[f"mean_abs_{key}_{unit}"] = standard_error(bm.mean_abs[:, i])
-            if with_rms:
-                out[f"rms_{key}_{unit}"] = float(rms[i])
+                    se[k_abs] = standard_error(bm.mean_abs[:, i])
+            if k_rms is not None:
+                out[k_rms] = rms[i]
                 if batched:
-                    se[f"rms_{key}_{unit}"] = rms_standard_error(bm.mean_square[:, i], rms[i])
-            if with_peak:
-                out[f"peak_{key}_{unit}"] = float(pk[i])
-        put("relative_acceleration", "relative_acceleration", "m_s2")
-        put("body_acceleration", "body_acceleration", "m_s2")
-        put("base_acceleration", "base_acceleration", "m_s2")
-        put("electrical_power", "electrical_power", "W", signed_mean=False, with_abs=False, with_rms=False)
-        put("eq11_power", "eq11_power", "W")
-        put("eq13_power_gap", "eq13_power_gap", "W", with_abs=False)
-        put("eq13_power_deviation", "eq13_power_deviation", "W", with_abs=False)
-        put("velocity", "relative_velocity", "m_s", signed_mean=False)
-        gi = _NAMES.index("gap")
-        out["min_gap_m"] = float(acc[4, gi])
-        out["max_gap_m"] = float(acc[3, gi])
+                    se[k_rms] = rms_standard_error(bm.mean_square[:, i], rms_a[i])
+            if k_peak is not None:
+                out[k_peak] = pk[i]
+        gi = _GAP
+        g_min, g_max = float(acc[4, gi]), float(acc[3, gi])
+        out["min_gap_m"] = g_min
+        out["max_gap_m"] = g_max
         y0 = psys.y0
-        out["max_travel_m"] = float(max(acc[3, gi] - y0, y0 - acc[4, gi]))
-        out["gap_margin_m"] = float(min(acc[4, gi], p[K.P_L] - acc[3, gi]))
+        out["max_travel_m"] = float(max(g_max - y0, y0 - g_min))
+        L = p[K.P_L]
+        out["gap_margin_m"] = float(min(acc[4, gi], L - acc[3, gi]))
         # the net spring force is monotonic in the gap, so its largest magnitude is at one of the extreme gaps
-        fpk = [abs(float(K.spring_force(g, p, psys.tab)[0])) for g in (float(acc[4, gi]), float(acc[3, gi]))
-               if 0.0 < g < p[K.P_L]]
+        fpk = [abs(float(K.spring_force(g, p, psys.tab)[0])) for g in (g_min, g_max) if 0.0 < g < L]
         if fpk and all(math.isfinite(f) for f in fpk):
             out["peak_magnetic_force_N"] = max(fpk)
         if two:
-            ti = _NAMES.index("tyre_force")
-            out["rms_dynamic_tyre_force_N"] = float(rms[ti])
+            ti = _TYRE
+            out["rms_dynamic_tyre_force_N"] = rms[ti]
             out["static_tyre_load_N"] = float(p[K.P_KTYRE] * p[K.P_XU0])
-            out["tyre_load_ratio_rms"] = float(rms[ti] / (p[K.P_KTYRE] * p[K.P_XU0]))
+            out["tyre_load_ratio_rms"] = float(rms_a[ti] / (p[K.P_KTYRE] * p[K.P_XU0]))
             if bm is not None:
-                se["rms_dynamic_tyre_force_N"] = rms_standard_error(bm.mean_square[:, ti], rms[ti])
+                se["rms_dynamic_tyre_force_N"] = rms_standard_error(bm.mean_square[:, ti], rms_a[ti])
                 se["tyre_load_ratio_rms"] = se["rms_dynamic_tyre_force_N"] / (p[K.P_KTYRE] * p[K.P_XU0])
-            out["tyre_liftoff_samples"] = int(raw.info[K.I_LIFTOFF_N])
-            out["tyre_liftoff_first_s"] = float(raw.info[K.I_LIFTOFF_T]) if raw.info[K.I_LIFTOFF_T] >= 0 else None
-            out["tyre_liftoff_events"] = int(raw.info[K.I_LIFTOFF_EV])
-        wi = _NAMES.index("weighted_body_acceleration")
+            info = raw.info
+            out["tyre_liftoff_samples"] = int(info[K.I_LIFTOFF_N])
+            out["tyre_liftoff_first_s"] = float(info[K.I_LIFTOFF_T]) if info[K.I_LIFTOFF_T] >= 0 else None
+            out["tyre_liftoff_events"] = int(info[K.I_LIFTOFF_EV])
+        wi = _WEIGHTED
         if raw.filt_ok:
             dt = float(raw.dt_out)
-            out["a_w_m_s2"] = float(rms[wi])
+            out["a_w_m_s2"] = rms[wi]
             if bm is not None:
-                se["a_w_m_s2"] = rms_standard_error(bm.mean_square[:, wi], rms[wi])
+                se["a_w_m_s2"] = rms_standard_error(bm.mean_square[:, wi], rms_a[wi])
             out["vdv_m_s175"] = float((acc[5, wi] * dt) ** 0.25)
-            out["crest_factor_weighted"] = float(pk[wi] / rms[wi]) if rms[wi] > 0 else None
+            out["crest_factor_weighted"] = pk[wi] / rms[wi] if rms[wi] > 0 else None
         else:
             out["a_w_m_s2"] = None
         if eff is not None:
-            out["mean_eq11_recoverable_W"] = float(mean[_NAMES.index("eq11_power")] * eff.total)
-            out["mean_eq13_gap_recoverable_W"] = float(mean[_NAMES.index("eq13_power_gap")] * eff.total)
-            out["mean_eq13_deviation_recoverable_W"] = float(mean[_NAMES.index("eq13_power_deviation")] * eff.total)
+            out["mean_eq11_recoverable_W"] = float(mean_a[_NAMES.index("eq11_power")] * eff.total)
+            out["mean_eq13_gap_recoverable_W"] = float(mean_a[_NAMES.index("eq13_power_gap")] * eff.total)
+            out["mean_eq13_deviation_recoverable_W"] = float(mean_a[_NAMES.index("eq13_power_deviation")] * eff.total)
             if bm is not None:
                 for key, name in (("mean_eq11_recoverable_W", "eq11_power"),
                                   ("mean_eq13_gap_recoverable_W", "eq13_power_gap"),

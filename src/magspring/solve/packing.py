@@ -8,6 +8,8 @@ table and the per-component absolute-tolerance scales.
 from __future__ import annotations
 
 import math
+import warnings
+import weakref
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -144,6 +146,34 @@ def _force_law_params(p: np.ndarray, spring: MagneticSpring, law: str) -> np.nda
 def pack_system(system) -> PackedSystem:
     """Pack a :class:`PaperModel`, :class:`PhysicalModel` or :class:`QuarterCar` for the kernels.
 
+    The packing of a system object is memoised (the systems are frozen dataclasses of frozen parts and read-only
+    arrays): a second call with the same object returns a copy of the first packing without recomputing the
+    equilibrium, the force table or the device slopes, and replays any warning the packing gave.
+
+    Parameters
+    ----------
+    system : PaperModel, PhysicalModel or QuarterCar
+        The system [-].
+
+    Returns
+    -------
+    PackedSystem
+        The caller's own copy (arrays and metadata may be changed without affecting later packings).
+    """
+    return _copy(shared_pack(system))
+
+
+_MEMO: dict[int, tuple[Any, PackedSystem, tuple]] = {}
+_MEMO_SIZE = 64  # systems remembered (each entry holds its force table, ~150 kB for the exact law with devices)
+
+
+def shared_pack(system) -> PackedSystem:
+    """:func:`pack_system` without the copy: the memo's own PackedSystem, shared by every run of ``system``.
+
+    For the solve layer's internal use only (``simulate``, batches): callers must not modify its arrays or its
+    ``meta`` (the kernels copy ``p`` and never write ``tab``; :func:`magspring.solve.assemble.build_result` copies
+    the metadata into each result).
+
     Parameters
     ----------
     system : PaperModel, PhysicalModel or QuarterCar
@@ -153,6 +183,65 @@ def pack_system(system) -> PackedSystem:
     -------
     PackedSystem
     """
+    key = id(system)
+    hit = _MEMO.get(key)
+    if hit is not None and hit[0]() is system:
+        for message, category in hit[2]:
+            warnings.warn(message, category, stacklevel=3)
+        return hit[1]
+    if not getattr(getattr(type(system), "__dataclass_params__", None), "frozen", False):
+        return _pack_uncached(system)  # a mutable object: its packing may change, pack it every time
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        packed = _pack_uncached(system)
+    said = tuple((w.message, w.category) for w in caught)
+    try:
+        ref = weakref.ref(system, lambda r, k=key: _MEMO.pop(k, None) if _MEMO.get(k, (None,))[0] is r else None)
+    except TypeError:  # not weak-referenceable (slots): no memo
+        ref = None
+    if ref is not None:
+        while len(_MEMO) >= _MEMO_SIZE:
+            _MEMO.pop(next(iter(_MEMO)))
+        _MEMO[key] = (ref, packed, said)
+    for message, category in said:
+        warnings.warn(message, category, stacklevel=3)
+    return packed
+
+
+def _copy(ps: PackedSystem) -> PackedSystem:
+    """An independent copy of a packed system (arrays and nested metadata)."""
+    return PackedSystem(model=ps.model, p=ps.p.copy(), tab=ps.tab.copy(), s0=ps.s0.copy(), scales=ps.scales.copy(),
+                        state_names=ps.state_names, y0=ps.y0, meta=fresh_meta(ps.meta))
+
+
+def fresh_meta(meta: dict[str, Any]) -> dict[str, Any]:
+    """A copy of a metadata dict whose nested dicts and lists are copies too (JSON-like values; others shared).
+
+    Parameters
+    ----------
+    meta : dict
+        Metadata (``PackedSystem.meta``) [-].
+
+    Returns
+    -------
+    dict
+    """
+    return {k: _fresh(v) for k, v in meta.items()}
+
+
+def _fresh(v: Any) -> Any:
+    t = type(v)
+    if t is dict:
+        return {k: _fresh(x) for k, x in v.items()}
+    if t is list:
+        return [_fresh(x) for x in v]
+    if t is tuple:
+        return tuple(_fresh(x) for x in v)
+    return v
+
+
+def _pack_uncached(system) -> PackedSystem:
+    """The packing itself (no memo)."""
     from magspring.dynamics.paper_1dof import PaperModel
     from magspring.dynamics.physical_1dof import PhysicalModel
 
