@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -120,8 +121,8 @@ def simulate(
     check_choice("method", method, METHODS)
     dur = check_positive("duration", duration, "[s]")
     rt = check_positive("rtol", rtol, "[-]")
-    if rt < 100 * np.finfo(float).eps:
-        raise InputError(f"rtol must be >= {100 * np.finfo(float).eps:.3g} (100 machine epsilons), got {rtol!r}")
+    if rt < _MIN_RTOL:
+        raise InputError(f"rtol must be >= {_MIN_RTOL:.3g} (100 machine epsilons), got {rtol!r}")
     st = check_nonnegative("settle", settle, "[s]")
     if st >= dur:
         raise InputError(f"settle ({st} s) must be shorter than the duration ({dur} s)")
@@ -170,7 +171,8 @@ def simulate(
     check_run_size(dur, dt_out, method, h=h, f_excitation=_forcing_frequency(excitation), f_fast=f_fast,
                    sample_dt=sample_dt, store=store, n_signals=K.NOBS if sel is None else int(sel.size))
     pexc = pack_excitation(excitation, dur)
-    psys = replace(psys, s0=initial_state(psys, pexc))
+    if psys.model != K.MODEL_1DOF:  # the 1-DOF models start from the packed state (initial_state is a copy of it)
+        psys = replace(psys, s0=initial_state(psys, pexc))
     if pexc.duration_limit is not None and dur > pexc.duration_limit * (1 + 1e-9) + 1e-12:
         raise InputError(
             f"the excitation record covers {pexc.duration_limit:.6g} s but a duration of {dur:.6g} s was "
@@ -264,8 +266,13 @@ NEAR_CONTACT_GAP = 1e-3
 is flagged ``"near-contact"`` (``summary["near_contact"]``, ``result.flags``, the message)."""
 
 
+_MIN_RTOL = 100 * float(np.finfo(float).eps)
+
+
+@lru_cache(maxsize=64)
 def _wk_filter(fs: float) -> tuple[np.ndarray | None, str]:
-    """Wk weighting filter at the output rate (None, with the reason, when fs is too low for it)."""
+    """Wk weighting filter at the output rate (None, with the reason, when fs is too low for it); the sections
+    are the designed filter's own read-only array, memoised per rate."""
     from magspring.metrics.comfort import weighting_filter
 
     try:

@@ -92,7 +92,8 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     for flag, text in device_flags:
         flags.append(flag)
         msg += f"; {text}"
-    summary = {k: v for k, v in summary.items() if _present(v)}
+    summary = {k: v for k, v in summary.items()
+               if (math.isfinite(v) if type(v) is float else v is not None and (type(v) in _PLAIN or not _missing(v)))}
     if raw.time.size:  # rows of the stored block: no copy
         skip = _irrelevant(psys)
         obs = raw.obs
@@ -116,14 +117,7 @@ def _missing(v: Any) -> bool:
     return isinstance(v, (float, np.floating)) and not math.isfinite(float(v))
 
 
-def _present(v: Any) -> bool:
-    """``not _missing(v)``, with the common types first."""
-    t = type(v)
-    if t is float:
-        return math.isfinite(v)
-    if t is int or t is str or t is bool or t is list:
-        return True
-    return not _missing(v)
+_PLAIN = frozenset({int, bool, str, list})  # summary value types that always apply (when not None)
 
 
 def _fmt_force(f: float) -> str:
