@@ -68,9 +68,9 @@ class RawRun:
 
 
 def _buffers(store: bool, n_out: int, n_state: int, ncols: int):
-    if store:
-        out_t = np.zeros(n_out)
-        out_obs = np.zeros((ncols, n_out))
+    if store:  # every sample the run reaches is written; _stored keeps only those (no need to zero megabytes)
+        out_t = np.empty(n_out)
+        out_obs = np.empty((ncols, n_out))
     else:
         out_t = np.zeros(1)
         out_obs = np.zeros((max(ncols, 1), 1))
