@@ -356,8 +356,12 @@ class Winding:
 
     @property
     def resistance(self) -> float:
-        """DC resistance of the whole winding at :attr:`temperature` [ohm]."""
-        return self.resistivity_at(self.temperature) * self.wire_length / self.wire_area
+        """DC resistance of the whole winding at :attr:`temperature` [ohm] (computed once: the winding is frozen)."""
+        r = self.__dict__.get("_resistance_memo")
+        if r is None:
+            r = self.resistivity_at(self.temperature) * self.wire_length / self.wire_area
+            self.__dict__["_resistance_memo"] = r
+        return r
 
     @property
     def copper_mass(self) -> float:

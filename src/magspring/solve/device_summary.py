@@ -103,8 +103,8 @@ def device_summary(system: Any, summary: dict[str, Any]) -> tuple[dict[str, Any]
         return out, flags
     L = float(spring.travel)
     gaps = [summary.get("min_gap_m"), summary.get("max_gap_m")]
-    checked = [(_rounded(float(g), L), *_margin(spring, _rounded(float(g), L)))
-               for g in gaps if g is not None and math.isfinite(g)]
+    rounded = [_rounded(float(g), L) for g in gaps if g is not None and math.isfinite(g)]
+    checked = [(g, *_margin(spring, g)) for g in rounded]
     if checked:
         gap, margin, h_rev, magnet = min(checked, key=lambda c: c[1])
         out.update({"demag_margin_min": margin, "demag_reverse_field_A_per_m": h_rev, "demag_worst_gap_m": gap,

@@ -8,6 +8,7 @@ table and the per-component absolute-tolerance scales.
 from __future__ import annotations
 
 import math
+import threading
 import warnings
 import weakref
 from dataclasses import dataclass, field, replace
@@ -164,6 +165,7 @@ def pack_system(system) -> PackedSystem:
 
 
 _MEMO: dict[int, tuple[Any, PackedSystem, tuple]] = {}
+_MEMO_LOCK = threading.Lock()
 _MEMO_SIZE = 64  # systems remembered (each entry holds its force table, ~150 kB for the exact law with devices)
 
 
@@ -200,9 +202,10 @@ def shared_pack(system) -> PackedSystem:
     except TypeError:  # not weak-referenceable (slots): no memo
         ref = None
     if ref is not None:
-        while len(_MEMO) >= _MEMO_SIZE:
-            _MEMO.pop(next(iter(_MEMO)))
-        _MEMO[key] = (ref, packed, said)
+        with _MEMO_LOCK:  # threads may pack at once: evict and insert as one step
+            while len(_MEMO) >= _MEMO_SIZE:
+                _MEMO.pop(next(iter(_MEMO)), None)
+            _MEMO[key] = (ref, packed, said)
     for message, category in said:
         warnings.warn(message, category, stacklevel=3)
     return packed
@@ -226,17 +229,20 @@ def fresh_meta(meta: dict[str, Any]) -> dict[str, Any]:
     -------
     dict
     """
-    return {k: _fresh(v) for k, v in meta.items()}
+    return {k: _fresh(v) if type(v) in _NESTED else v for k, v in meta.items()}
+
+
+_NESTED = frozenset({dict, list, tuple})
 
 
 def _fresh(v: Any) -> Any:
     t = type(v)
     if t is dict:
-        return {k: _fresh(x) for k, x in v.items()}
+        return {k: _fresh(x) if type(x) in _NESTED else x for k, x in v.items()}
     if t is list:
-        return [_fresh(x) for x in v]
+        return [_fresh(x) if type(x) in _NESTED else x for x in v]
     if t is tuple:
-        return tuple(_fresh(x) for x in v)
+        return tuple([_fresh(x) if type(x) in _NESTED else x for x in v])
     return v
 
 
