@@ -14,6 +14,7 @@ nothing here asserts a time.
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import time
 
@@ -37,6 +38,7 @@ def main() -> None:
     a = ap.parse_args()
     exc = ms.Sinusoid(frequency=10.0, amplitude=10.0)
     first_done = False
+    print("load average (1, 5, 15 min): " + ", ".join(f"{x:.2f}" for x in os.getloadavg()))
     print(f"simulate() per call, {a.calls} calls per case (min / median); overhead = end to end - kernel wall time")
     for name, system, duration, rtol in _cases(a.quick):
         ms.simulate(system, exc, duration, rtol=rtol)  # warm-up: JIT cache load, memo
