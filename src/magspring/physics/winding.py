@@ -357,11 +357,9 @@ class Winding:
     @property
     def resistance(self) -> float:
         """DC resistance of the whole winding at :attr:`temperature` [ohm] (computed once: the winding is frozen)."""
-        r = self.__dict__.get("_resistance_memo")
-        if r is None:
-            r = self.resistivity_at(self.temperature) * self.wire_length / self.wire_area
-            self.__dict__["_resistance_memo"] = r
-        return r
+        if "_r_memo" not in self.__dict__:
+            self.__dict__["_r_memo"] = self.resistivity_at(self.temperature) * self.wire_length / self.wire_area
+        return self.__dict__["_r_memo"]
 
     @property
     def copper_mass(self) -> float:
