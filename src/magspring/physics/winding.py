@@ -356,8 +356,10 @@ class Winding:
 
     @property
     def resistance(self) -> float:
-        """DC resistance of the whole winding at :attr:`temperature` [ohm]."""
-        return self.resistivity_at(self.temperature) * self.wire_length / self.wire_area
+        """DC resistance of the whole winding at :attr:`temperature` [ohm] (computed once: the winding is frozen)."""
+        if "_r_memo" not in self.__dict__:
+            self.__dict__["_r_memo"] = self.resistivity_at(self.temperature) * self.wire_length / self.wire_area
+        return self.__dict__["_r_memo"]
 
     @property
     def copper_mass(self) -> float:
