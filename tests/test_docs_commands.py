@@ -49,8 +49,10 @@ SHORTEN: list[tuple[str, list[str]]] = [
     (r"^magspring reproduce(?!.*--quick)", ["--quick"]),
     # a full design optimisation takes minutes: three generations of a small population on short runs (with each
     # design's own unsprung parts on the wheel a 2 x 1 or 3 x 2 search of a 400 kg corner finds no feasible design
-    # for seed 1; 5 x 3 finds one for seeds 1 and 2, measured)
-    (r"^magspring design(?!.*--feasibility)", ["--maxiter", "3", "--popsize", "5", "--duration", "4s"]),
+    # for seed 1; 5 x 3 finds one for seeds 1 and 2, measured); a 4 s record's statistical error is too large for any
+    # design to show the comfort limit at 95 % confidence, so the short search judges the record's estimates
+    (r"^magspring design(?!.*--feasibility)", ["--maxiter", "3", "--popsize", "5", "--duration", "4s",
+                                                "--confidence", "0.5"]),
 ]
 """Command pattern -> options appended (the docs say these commands are long)."""
 
