@@ -13,35 +13,13 @@ from scipy.integrate import solve_ivp
 from scipy.integrate._ivp import dop853_coefficients as SC
 
 import magspring as ms
-from magspring.physics.springs import PolynomialSpring
+from conftest import linear_model, linear_response
 from magspring.solve import kernels as K
 from magspring.solve.api import auto_method
 from magspring.solve.compiled_dop import run_dop853
 from magspring.solve.kernels import dop853 as D
 from magspring.solve.packing import initial_state, pack_excitation, pack_system
 from magspring.solve.reference import _Model
-
-M, K_LIN, C_LIN = 400.0, 50_000.0, 1_500.0
-
-
-def linear_model(**kw) -> ms.PhysicalModel:
-    """A linear 1-DOF oscillator (polynomial spring with k2 = k3 = 0) on a wide travel."""
-    return ms.PhysicalModel(spring=PolynomialSpring(k1=K_LIN), mass=M, c_mech=C_LIN, travel=10.0,
-                            static_gap=5.0, **kw)
-
-
-def linear_response(t, a, w, m=M, k=K_LIN, c=C_LIN):
-    """Closed form of m x'' + c x' + k x = -m a cos(w t), x(0) = x'(0) = 0 (relative displacement)."""
-    wn = math.sqrt(k / m)
-    z = c / (2 * math.sqrt(k * m))
-    wd = wn * math.sqrt(1 - z * z)
-    X = -m * a / (k - m * w * w + 1j * c * w)
-    xp0, vp0 = X.real, (1j * w * X).real
-    A = -xp0
-    B = (-vp0 + z * wn * A) / wd
-    xp = (X * np.exp(1j * w * t)).real
-    xh = np.exp(-z * wn * t) * (A * np.cos(wd * t) + B * np.sin(wd * t))
-    return xp + xh
 
 
 # --- the tableau is Hairer's dop853, as scipy has it ----------------------------------------------------------------

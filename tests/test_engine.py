@@ -13,30 +13,8 @@ import pytest
 from scipy import signal
 
 import magspring as ms
+from conftest import M, linear_model, linear_response
 from magspring.metrics.bound import white_noise_bound
-from magspring.physics.springs import PolynomialSpring
-
-M, K_LIN, C_LIN = 400.0, 50_000.0, 1_500.0
-
-
-def linear_model(**kw) -> ms.PhysicalModel:
-    """A linear 1-DOF oscillator (polynomial spring with k2 = k3 = 0) on a wide travel."""
-    return ms.PhysicalModel(spring=PolynomialSpring(k1=K_LIN), mass=M, c_mech=C_LIN, travel=10.0,
-                            static_gap=5.0, **kw)
-
-
-def linear_response(t, a, w, m=M, k=K_LIN, c=C_LIN):
-    """Closed form of m x'' + c x' + k x = -m a cos(w t), x(0) = x'(0) = 0 (relative displacement)."""
-    wn = math.sqrt(k / m)
-    z = c / (2 * math.sqrt(k * m))
-    wd = wn * math.sqrt(1 - z * z)
-    X = -m * a / (k - m * w * w + 1j * c * w)  # steady state x_p = Re(X e^{iwt})
-    xp0, vp0 = X.real, (1j * w * X).real
-    A = -xp0
-    B = (-vp0 + z * wn * A) / wd
-    xp = (X * np.exp(1j * w * t)).real
-    xh = np.exp(-z * wn * t) * (A * np.cos(wd * t) + B * np.sin(wd * t))
-    return xp + xh
 
 
 # --- compiled DP5(4) is scipy's RK45, step for step -------------------------------------------------------------

@@ -14,13 +14,13 @@ from magspring.excitation.signals import Combined, Excitation, SampledSignal, Si
 from magspring.result import SIGNALS, SimulationResult
 from magspring.solve import kernels as K
 from magspring.solve.assemble import _NAMES, build_result
-from magspring.solve.compiled import run_dp54, run_rk4
-from magspring.solve.compiled_dop import run_dop853
+from magspring.solve.compiled import SUMMARIES, omit_mask, run_dop853, run_dp54, run_rk4
 from magspring.solve.packing import (
     initial_state,
     pack_excitation,
     pack_system,
 )
+from magspring.solve.uncertainty import stochastic_input
 
 __all__ = ["AUTO_DOP853_RTOL", "MAX_RUN_WORK", "MAX_STORED_BYTES", "METHODS", "MIN_STEPS_PER_PERIOD",
            "NEAR_CONTACT_GAP", "auto_method", "check_run_size", "simulate"]
@@ -52,6 +52,7 @@ def simulate(
     progress: bool = False,
     signals: tuple[str, ...] | list[str] | None = None,
     near_contact: float = 1e-3,
+    summary: str = "full",
 ) -> SimulationResult:
     """Simulate ``system`` driven by ``excitation`` for ``duration`` seconds.
 
@@ -96,6 +97,11 @@ def simulate(
         fixed magnet (``summary["gap_margin_m"]``, over the averaging window, on the output samples) is below it
         gets ``summary["near_contact"] = True``, the flag ``"near-contact"`` in ``result.flags`` and a message
         that names the distance and the peak magnet force; its status stays ``"ok"``.
+    summary : {"full", "power"}, optional
+        What the summary covers (:data:`magspring.solve.compiled.SUMMARIES`) [-]: ``"full"`` (default) every
+        metric; ``"power"`` the mean powers, ledger, gaps, Eq. 11/13 powers and event counts, without the
+        acceleration, a_w and comfort metrics, so that the compiled integrators skip the right-hand side at the
+        output samples unless a stored signal needs it (pair it with ``store=False`` or a short ``signals=``).
 
     Returns
     -------
@@ -118,6 +124,7 @@ def simulate(
     'ok'
     """
     check_choice("method", method, METHODS)
+    check_choice("summary", summary, SUMMARIES)
     dur = check_positive("duration", duration, "[s]")
     rt = check_positive("rtol", rtol, "[-]")
     if rt < 100 * np.finfo(float).eps:
@@ -182,22 +189,25 @@ def simulate(
         atol_vec = np.broadcast_to(np.asarray(atol, dtype=float), psys.s0.shape).copy()
         if not np.all(np.isfinite(atol_vec)) or np.any(atol_vec <= 0):
             raise InputError(f"atol must be > 0 for every state component ({', '.join(psys.state_names)})")
+    omit = omit_mask(summary, sel, store, stochastic_input(pexc.kind, pexc.meta)) if method != "reference" else 0
     if method == "rk4":
         sos, wk_note = _wk_filter(1.0 / dt_out)
         raw = run_rk4(psys, pexc, dur, h=h, decim=decim, settle=st, store=store, progress=progress, sos=sos,
-                      sel=sel)
+                      sel=sel, omit=omit)
         solver_info: dict[str, Any] = {"step_s": h, "output_decimation": decim,
                                        "steps_per_sample": (round(pexc.sample_dt / h) if pexc.sample_dt else None),
                                        "local_substeps": int(raw.info[K.I_SUBSTEPS])}
     elif method == "dop853":
         sos, wk_note = _wk_filter(out_rate)
         raw = run_dop853(psys, pexc, dur, rtol=rt, atol=atol_vec, max_step=float(max_step), dt_out=dt_out,
-                         settle=st, store=store, max_steps=int(max_steps), progress=progress, sos=sos, sel=sel)
+                         settle=st, store=store, max_steps=int(max_steps), progress=progress, sos=sos, sel=sel,
+                         omit=omit)
         solver_info = {"rtol": rt, "atol": atol_vec.tolist(), "solver": "compiled DOP853 (Hairer's dop853)"}
     elif method == "dp54":
         sos, wk_note = _wk_filter(out_rate)
         raw = run_dp54(psys, pexc, dur, rtol=rt, atol=atol_vec, max_step=float(max_step), dt_out=dt_out,
-                       settle=st, store=store, max_steps=int(max_steps), progress=progress, sos=sos, sel=sel)
+                       settle=st, store=store, max_steps=int(max_steps), progress=progress, sos=sos, sel=sel,
+                       omit=omit)
         solver_info = {"rtol": rt, "atol": atol_vec.tolist()}
     else:
         from magspring.solve.reference import run_reference

@@ -205,6 +205,8 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
         pk = np.maximum(np.abs(acc[3]), np.abs(acc[4]))
         def put(name, key, unit, *, signed_mean=True, with_rms=True, with_abs=True, with_peak=True):
             i = _NAMES.index(name)
+            if K.OBS_GROUP[i] & raw.omit:
+                return  # not computed (summary="power")
             batched = bm is not None and i in K.BATCH_IDX
             if signed_mean:
                 out[f"mean_{key}_{unit}"] = float(mean[i])

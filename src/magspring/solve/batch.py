@@ -34,8 +34,7 @@ from magspring.solve.api import (
     check_run_size,
 )
 from magspring.solve.assemble import build_result
-from magspring.solve.compiled import RawRun, weighting_rows
-from magspring.solve.kernels.dop853_entry import workspace_dop853
+from magspring.solve.compiled import SUMMARIES, RawRun, omit_mask, weighting_rows
 from magspring.solve.packing import (
     PackedExcitation,
     PackedSystem,
@@ -43,6 +42,7 @@ from magspring.solve.packing import (
     pack_excitation,
     pack_system,
 )
+from magspring.solve.uncertainty import stochastic_input
 
 __all__ = ["BatchPoint", "run_batch"]
 
@@ -145,7 +145,7 @@ def _filters(prep: list[_Prepared]) -> np.ndarray:
 
 
 def _run_chunk(prep: list[_Prepared], duration: float, rtol: float, settle: float, max_step: float,
-               max_steps: int) -> list[RawRun]:
+               max_steps: int, omit: int = 0) -> list[RawRun]:
     n_state = {p.psys.n for p in prep}
     meth = {p.method for p in prep}
     kinds = {(p.psys.model, p.psys.p[K.P_DEV] > 0.0) for p in prep}
@@ -154,6 +154,8 @@ def _run_chunk(prep: list[_Prepared], duration: float, rtol: float, settle: floa
     npts = len(prep)
     MODEL = np.array([p.psys.model for p in prep], dtype=np.int64)
     P = _stack([p.psys.p for p in prep])
+    omits = [omit | (0 if stochastic_input(p.pexc.kind, p.pexc.meta) else K.OMIT_BATCH) for p in prep]
+    P[:, K.P_OMIT] = omits
     TAB = _stack([p.psys.tab for p in prep])
     EX = _stack([p.pexc.ex for p in prep])
     EXA = _stack([p.pexc.exa for p in prep])
@@ -179,9 +181,10 @@ def _run_chunk(prep: list[_Prepared], duration: float, rtol: float, settle: floa
         fn(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, float(duration), float(rtol), ATOL, float(max_step), DT_OUT,
            float(settle), False, np.zeros(1), np.zeros((1, 1)), ACC, INFO, SF, SS, BAT, FILT,
            np.zeros(0, dtype=np.int64), int(max_steps),
-           workspace_dop853(n) if prep[0].method == "dop853" else K.workspace(n))
+           K.workspace(n, K.WS_ROWS_DOP if prep[0].method == "dop853" else K.WS_ROWS))
     return [RawRun(np.zeros(0), np.zeros((0, 0)), ACC[k], INFO[k], SF[k], SS[k], 0.0, prep[k].dt_out,
-                   prep[k].sos is not None, np.zeros(0, dtype=np.int64), BAT[k]) for k in range(npts)]
+                   prep[k].sos is not None and not omit & K.OMIT_AW, np.zeros(0, dtype=np.int64), BAT[k], omits[k])
+            for k in range(npts)]
 
 
 def run_batch(
@@ -198,6 +201,7 @@ def run_batch(
     chunk_size: int | None = None,
     on_chunk: Callable[[int, int], None] | None = None,
     near_contact: float = NEAR_CONTACT_GAP,
+    summary: str = "full",
 ) -> list[SimulationResult]:
     """Simulate many points; return one trajectory-free :class:`SimulationResult` per point, in order.
 
@@ -228,6 +232,9 @@ def run_batch(
         Called as ``on_chunk(done, total)`` after each chunk (progress bars) [-].
     near_contact : float, optional
         Near-contact threshold [m] (as :func:`magspring.simulate`; default 1 mm).
+    summary : {"full", "power"}, optional
+        What each point's summary covers (:data:`magspring.solve.compiled.SUMMARIES`) [-]: ``"power"`` (the mean
+        powers, ledger, gaps and event counts) skips the right-hand side at the output samples.
 
     Returns
     -------
@@ -241,6 +248,8 @@ def run_batch(
     if st >= dur:
         raise InputError(f"settle ({st} s) must be shorter than the duration ({dur} s)")
     nc = check_nonnegative("near_contact", near_contact, "[m]")
+    check_choice("summary", summary, SUMMARIES)
+    omit = omit_mask(summary)
     pts = [p if isinstance(p, BatchPoint) else BatchPoint(*p) for p in points]
     if not pts:
         return []
@@ -279,7 +288,7 @@ def run_batch(
         # the GIL) then overlaps the other threads' compiled loops (which release it) instead of running alone
         # after all of them (on the Fig. 5 grid the calling thread's serial share of the CPU time fell from 8.8 %
         # to 1.5 %: an Amdahl bound of 1.97x for 2 threads instead of 1.84x; benchmarks/bench_scaling.py)
-        raws = _run_chunk([prep[i] for i in ix], dur, rt, st, max_step, max_steps)
+        raws = _run_chunk([prep[i] for i in ix], dur, rt, st, max_step, max_steps, omit)
         return ix, [result(i, raw) for i, raw in zip(ix, raws, strict=True)]
 
     with ThreadPoolExecutor(max_workers=nw) as pool:

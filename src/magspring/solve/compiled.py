@@ -8,6 +8,7 @@ from __future__ import annotations
 import threading
 import time as _time
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -15,7 +16,7 @@ from magspring.solve import kernels as K
 from magspring.solve.jit import announce_compile
 from magspring.solve.packing import PackedExcitation, PackedSystem
 
-__all__ = ["RawRun", "run_dp54", "run_rk4", "weighting_rows"]
+__all__ = ["SUMMARIES", "RawRun", "omit_mask", "run_adaptive", "run_dop853", "run_dp54", "run_rk4", "weighting_rows"]
 
 
 @dataclass(frozen=True)
@@ -52,6 +53,10 @@ class RawRun:
         Batch sums of the averaging window, shape (NB + 1, NBCOL) in the kernels' ``B_*`` layout (sample count,
         start time [s] and state of each batch, sums of the ``BATCH_IDX`` observables), for the standard errors
         of :mod:`magspring.solve.uncertainty` [-] (None: not recorded).
+    omit : int, optional
+        Observable groups the kernel did not compute (``OMIT_*`` bits of :mod:`magspring.solve.kernels.layout`;
+        0, the default: all) [-]: their accumulators hold their initial values and the summary leaves out the
+        metrics that read them (:func:`omit_mask`).
     """
 
     time: np.ndarray
@@ -65,6 +70,60 @@ class RawRun:
     filt_ok: bool = False
     sel: np.ndarray = field(default_factory=lambda: np.arange(K.NOBS))  # observable index of each stored column
     batches: np.ndarray | None = None  # (NB + 1, NBCOL): batch sums for the standard errors
+    omit: int = 0  # OMIT_* groups not computed
+
+
+SUMMARIES = ("full", "power")
+"""What a run's summary covers (``simulate(..., summary=)``, ``run_batch(..., summary=)``) [-]:
+
+* ``"full"``: every metric (the default);
+* ``"power"``: the mean powers and energy ledger (from the energy states), the gap extremes and margin, the peak
+  magnet force, the Eq. 11/13 powers, base acceleration, relative velocity, tyre force and the event counters, but
+  not the statistics that need the right-hand side at every output sample (relative and body acceleration, the
+  electrical power's peak, the ISO 2631 a_w / VDV / crest factor and the comfort bands): the kernels then evaluate
+  only the state group of observables at each sample (:data:`~magspring.solve.kernels.layout.OBS_GROUP`).
+"""
+
+
+def omit_mask(summary: str, sel: np.ndarray | None = None, store: bool = False, stochastic: bool = True) -> int:
+    """The observable groups (``OMIT_*`` bits) a run can leave out: those neither its summary nor its stored
+    signals read, and the batch sums when the input is deterministic (only random input gets standard errors).
+
+    Parameters
+    ----------
+    summary : {"full", "power"}
+        What the summary covers (:data:`SUMMARIES`) [-].
+    sel : numpy.ndarray, optional
+        Observable index of each stored signal [-] (None: all of them).
+    store : bool, optional
+        Whether the run stores trajectories [-].
+    stochastic : bool, optional
+        Whether the input is random (:func:`magspring.solve.uncertainty.stochastic_input`) [-]; False adds
+        ``OMIT_BATCH``.
+
+    Returns
+    -------
+    int
+        0 for a full summary of random input, or when a stored signal needs every group [-].
+
+    Raises
+    ------
+    ValueError
+        For a summary not in :data:`SUMMARIES`.
+    """
+    if summary not in SUMMARIES:
+        raise ValueError(f"summary must be one of {', '.join(map(repr, SUMMARIES))}, got {summary!r}")
+    batch = 0 if stochastic else K.OMIT_BATCH
+    if summary == "full":
+        return batch
+    omit = K.OMIT_FORCE | K.OMIT_AW
+    if store:
+        stored = np.arange(K.NOBS) if sel is None else np.asarray(sel, dtype=np.int64)
+        for g in K.OBS_GROUP[stored]:
+            omit &= ~int(g)
+        if omit & K.OMIT_AW == 0:
+            omit = 0  # a_w filters the body acceleration: it needs the right-hand side too
+    return omit | batch
 
 
 def _buffers(store: bool, n_out: int, n_state: int, ncols: int):
@@ -141,10 +200,7 @@ def weighting_rows(sos: np.ndarray | None) -> np.ndarray:
     return rows
 
 
-def run_dp54(sys: PackedSystem, exc: PackedExcitation, duration: float, *, rtol: float, atol: np.ndarray,
-             max_step: float, dt_out: float, settle: float, store: bool, max_steps: int,
-             progress: bool = False, sos: np.ndarray | None = None, sel: np.ndarray | None = None) -> RawRun:
-    """Run the adaptive Dormand-Prince 5(4) kernel (a step-for-step clone of scipy's RK45).
+_ADAPTIVE_DOC = """
 
     Parameters
     ----------
@@ -174,30 +230,63 @@ def run_dp54(sys: PackedSystem, exc: PackedExcitation, duration: float, *, rtol:
         ISO 2631 Wk weighting filter sections at ``1/dt_out`` [-] (None: not computed).
     sel : numpy.ndarray, optional
         Indices of the observables to store [-] (default: all).
+    omit : int, optional
+        Observable groups not to compute (:func:`omit_mask`) [-] (default 0: all).
 
     Returns
     -------
     RawRun
     """
+
+
+def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration: float, *, rtol: float,
+                 atol: np.ndarray, max_step: float, dt_out: float, settle: float, store: bool, max_steps: int,
+                 progress: bool = False, sos: np.ndarray | None = None, sel: np.ndarray | None = None,
+                 omit: int = 0) -> RawRun:
+    """Run the adaptive kernel ``method`` (``"dp54"`` or ``"dop853"``; ``method`` [-], the rest as
+    :func:`run_dp54`)."""
     sel = _sel(sel)
     n_out = int(np.floor(duration / dt_out + 1e-9)) + 1
     out_t, out_obs, acc, info, s_final, s_settle = _buffers(store, n_out, sys.n, sel.size)
-    one = _one_point(sys, exc, acc, info, s_final, s_settle, sos)
+    one = _one_point(sys, exc, acc, info, s_final, s_settle, sos, omit)
+    rows = K.WS_ROWS_DOP if method == "dop853" else K.WS_ROWS
     args = (one["MODEL"], one["P"], one["TAB"], one["EX"], one["EXA"], one["EXV"], one["EXD"], one["S0"],
             float(duration), float(rtol), np.ascontiguousarray(atol, dtype=float)[None, :], float(max_step),
             np.array([float(dt_out)]), float(settle), bool(store), out_t, out_obs, one["ACC"], one["INFO"],
-            one["SF"], one["SS"], one["BAT"], one["FILT"], sel, int(max_steps), K.workspace(sys.n))
-    wall = _run(K.entry("dp54", sys.model, sys.p[K.P_DEV] > 0.0), args, one["INFO"][0], duration, progress)
+            one["SF"], one["SS"], one["BAT"], one["FILT"], sel, int(max_steps), K.workspace(sys.n, rows))
+    wall = _run(K.entry(method, sys.model, sys.p[K.P_DEV] > 0.0), args, one["INFO"][0], duration, progress)
     k = int(one["INFO"][0][K.I_NOUT]) if store else 0
     return RawRun(*_stored(out_t, out_obs, k), one["ACC"][0], one["INFO"][0], one["SF"][0], one["SS"][0],
-                  wall, dt_out, sos is not None, sel, one["BAT"][0])
+                  wall, dt_out, _filtered(sos, omit), sel, one["BAT"][0], omit)
 
 
-def _one_point(sys: PackedSystem, exc: PackedExcitation, acc, info, s_final, s_settle, sos) -> dict:
-    """The kernels take batches: a single run is a batch of one point (row views of 2-D/3-D arrays)."""
+def run_dp54(sys: PackedSystem, exc: PackedExcitation, duration: float, **kw: Any) -> RawRun:
+    return run_adaptive("dp54", sys, exc, duration, **kw)
+
+
+def run_dop853(sys: PackedSystem, exc: PackedExcitation, duration: float, **kw: Any) -> RawRun:
+    return run_adaptive("dop853", sys, exc, duration, **kw)
+
+
+run_dp54.__doc__ = ("Run the adaptive Dormand-Prince 5(4) kernel (a step-for-step clone of scipy's RK45)."
+                    + _ADAPTIVE_DOC)
+run_dop853.__doc__ = ("Run the adaptive DOP853 kernel (Hairer's dop853: order 8, 7th-order dense output, PI step "
+                      "control)." + _ADAPTIVE_DOC)
+
+
+def _filtered(sos: np.ndarray | None, omit: int) -> bool:
+    """Whether the weighting filter ran: sections given and its group not omitted."""
+    return sos is not None and not omit & K.OMIT_AW
+
+
+def _one_point(sys: PackedSystem, exc: PackedExcitation, acc, info, s_final, s_settle, sos, omit: int = 0) -> dict:
+    """The kernels take batches: a single run is a batch of one point (row views of 2-D/3-D arrays); ``omit`` goes
+    into the copy of p (``P_OMIT``)."""
+    p = sys.p[None, :].copy()
+    p[0, K.P_OMIT] = omit
     return {
         "MODEL": np.array([sys.model], dtype=np.int64),
-        "P": sys.p[None, :].copy(),
+        "P": p,
         "TAB": np.ascontiguousarray(sys.tab[None, :, :]),
         "EX": exc.ex[None, :].copy(),
         "EXA": exc.exa[None, :].copy(),
@@ -215,7 +304,7 @@ def _one_point(sys: PackedSystem, exc: PackedExcitation, acc, info, s_final, s_s
 
 def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: float, decim: int, settle: float,
             store: bool, progress: bool = False, sos: np.ndarray | None = None,
-            sel: np.ndarray | None = None) -> RawRun:
+            sel: np.ndarray | None = None, omit: int = 0) -> RawRun:
     """Run the fixed-step RK4 kernel with step ``h`` [s], storing every ``decim``-th step.
 
     Parameters
@@ -240,17 +329,18 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
         ISO 2631 Wk weighting filter sections at ``1/(h decim)`` [-] (None: not computed).
     sel : numpy.ndarray, optional
         Indices of the observables to store [-] (default: all).
+    omit : int, optional
+        Observable groups not to compute (:func:`omit_mask`) [-] (default 0: all).
 
     Returns
     -------
     RawRun
     """
-
     sel = _sel(sel)
     nsteps = int(np.floor(duration / h * (1 + 1e-12)))
     n_out = nsteps // decim + 1
     out_t, out_obs, acc, info, s_final, s_settle = _buffers(store, n_out, sys.n, sel.size)
-    one = _one_point(sys, exc, acc, info, s_final, s_settle, sos)
+    one = _one_point(sys, exc, acc, info, s_final, s_settle, sos, omit)
     args = (one["MODEL"], one["P"], one["TAB"], one["EX"], one["EXA"], one["EXV"], one["EXD"], one["S0"],
             float(duration), np.array([float(h)]), np.array([int(decim)], dtype=np.int64), float(settle),
             bool(store), out_t, out_obs, one["ACC"], one["INFO"], one["SF"], one["SS"], one["BAT"], one["FILT"], sel,
@@ -259,4 +349,4 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
     info = one["INFO"][0]
     k = int(info[K.I_NOUT]) if store else 0
     return RawRun(*_stored(out_t, out_obs, k), one["ACC"][0], info, one["SF"][0], one["SS"][0], wall,
-                  h * decim, sos is not None, sel, one["BAT"][0])
+                  h * decim, _filtered(sos, omit), sel, one["BAT"][0], omit)

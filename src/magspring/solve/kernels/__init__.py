@@ -35,6 +35,7 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
+from magspring.solve.kernels.dop853 import WS_ROWS_DOP
 from magspring.solve.kernels.drivers import WS_ROWS, integrate_dp54, integrate_rk4, workspace
 from magspring.solve.kernels.entries import ENTRIES, entry
 from magspring.solve.kernels.excitation import excite, excite_acc
@@ -129,6 +130,10 @@ from magspring.solve.kernels.layout import (
     O_VLOAD,
     O_VREL,
     O_XU,
+    OBS_GROUP,
+    OMIT_AW,
+    OMIT_BATCH,
+    OMIT_FORCE,
     P_CB,
     P_CE,
     P_CET,
@@ -168,6 +173,7 @@ from magspring.solve.kernels.layout import (
     P_MU,
     P_NOTOP,
     P_NTAB,
+    P_OMIT,
     P_RLOAD,
     P_RTOT,
     P_RULE,
@@ -222,7 +228,14 @@ from magspring.solve.kernels.layout import (
     X_SIZE,
     X_T0,
 )
-from magspring.solve.kernels.observe import observe, observe_1dof, observe_2dof, stored_energy, tyre_elastic_energy
+from magspring.solve.kernels.observe import (
+    observe,
+    observe_1dof,
+    observe_2dof,
+    observe_state,
+    stored_energy,
+    tyre_elastic_energy,
+)
 from magspring.solve.kernels.output import batch_sample, init_accumulators, init_batches
 from magspring.solve.kernels.rhs import rhs, rhs_1dof, rhs_2dof, rhs_hot
 

@@ -1,39 +1,18 @@
-"""Compiled entry point of the DOP853 integrator over a batch of packed points, and its workspace.
+"""Generic compiled entry point of the DOP853 integrator over a batch of packed points.
 
-A module of its own so that numba compiles it only when a run asks for ``method="dop853"`` (or ``"auto"`` picks
-it): importing it creates the dispatcher, the first call compiles (or loads the cache).
+The DP5(4) driver's batch loop (:func:`magspring.solve.kernels.drivers.integrate_dp54`) with its point integrator
+re-bound to :func:`~magspring.solve.kernels.dop853._dop853_point`, as the specialised entries of
+:mod:`~magspring.solve.kernels.entries` are made; it serves every model (the tests compare the specialised entries
+with it). A module of its own so that numba compiles it only when something asks for it. Its workspace is
+:func:`~magspring.solve.kernels.drivers.workspace` with :data:`~magspring.solve.kernels.dop853.WS_ROWS_DOP` rows.
 """
 
 from __future__ import annotations
 
-import numpy as np
-from numba import njit
+from magspring.solve.kernels import dop853, drivers
+from magspring.solve.kernels.entries import _copy
 
-from magspring.solve.kernels.dop853 import WS_ROWS_DOP, _dop853_point
-from magspring.solve.kernels.layout import NOBS
+__all__ = ["integrate_dop853"]
 
-
-@njit(cache=True, nogil=True, _nrt=False)
-def integrate_dop853(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, t_end, rtol, ATOL, max_step, DT_OUT, settle, store,
-                     out_t, out_obs, ACC, INFO, SF, SS, BAT, FILT, sel, max_steps, WS):
-    """Adaptive DOP853 (:func:`~magspring.solve.kernels.dop853._dop853_point`) over a batch of points; arguments as
-    :func:`magspring.solve.kernels.drivers.integrate_dp54`, WS from :func:`workspace_dop853`."""
-    for k in range(P.shape[0]):
-        _dop853_point(MODEL[k], P[k], TAB[k], EX[k], EXA[k], EXV[k], EXD[k], S0[k], t_end, rtol, ATOL[k], max_step,
-                      DT_OUT[k], settle, store, out_t, out_obs, ACC[k], INFO[k], SF[k], SS[k], BAT[k], FILT[k], sel,
-                      max_steps, WS)
-
-
-def workspace_dop853(n_state: int) -> np.ndarray:
-    """Scratch array for one DOP853 call (one per concurrent call): shape (WS_ROWS_DOP, max(n_state, NOBS)).
-
-    Parameters
-    ----------
-    n_state : int
-        Size of the system's state vector [-].
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    return np.zeros((WS_ROWS_DOP, max(int(n_state), NOBS)))
+integrate_dop853 = _copy(drivers.integrate_dp54, "integrate_dop853", {"_dp54_point": dop853._dop853_point})
+"""Adaptive DOP853 over a batch of points; arguments as :func:`~magspring.solve.kernels.drivers.integrate_dp54`."""

@@ -42,16 +42,19 @@ def integrate_rk4(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, t_end, H, DECIM, settle,
 WS_ROWS = 20  # workspace rows: 9 vectors (8 of the state's size, one of NOBS), 7 stages, 4 dense-output rows
 
 
-def workspace(n_state: int) -> np.ndarray:
-    """Scratch array for one integrator call (one per concurrent call): shape (WS_ROWS, max(n_state, NOBS)).
+def workspace(n_state: int, rows: int = WS_ROWS) -> np.ndarray:
+    """Scratch array for one integrator call (one per concurrent call): shape (rows, max(n_state, NOBS)).
 
     Parameters
     ----------
     n_state : int
         Size of the system's state vector [-].
+    rows : int, optional
+        Rows the integrator needs [-]: :data:`WS_ROWS` (DP5(4), RK4; the default) or
+        :data:`~magspring.solve.kernels.dop853.WS_ROWS_DOP` (DOP853).
 
     Returns
     -------
     numpy.ndarray
     """
-    return np.zeros((WS_ROWS, max(int(n_state), NOBS)))
+    return np.zeros((int(rows), max(int(n_state), NOBS)))

@@ -119,6 +119,7 @@ def _bindings(model: int, device: bool) -> dict[str, Callable]:
         "rhs": getattr(rhs, f"rhs_{sfx}_call"),
         "rhs_hot": getattr(rhs, f"rhs_{sfx}"),
         "observe": getattr(observe, f"observe_{sfx}"),
+        "observe_state": getattr(observe, f"observe_state_{sfx}"),
         "local_omega": getattr(integrators, f"local_omega_{sfx}"),
     }
     if not device:

@@ -87,6 +87,7 @@ P_DIDY = 49  # 1 / P_DDY [1/m]
 P_GTOT = 50  # 1 / P_RTOT [1/ohm] (device path: K_t(y)^2 / R_tot without a division)
 P_IVREG = 51  # 1 / P_VREG [s/m]
 P_IVSTR = 52  # 1 / P_VSTR [s/m]
+P_OMIT = 53  # observable groups a run does not compute (OMIT_* bits; 0: all, the default) [-]
 P_SIZE = 56
 
 # rows of ``tab`` holding the device tables: value row, then its slope row (d/dy times P_DDY)
@@ -168,7 +169,22 @@ O_CURRENT = 21  # coil current [A]
 O_VLOAD = 22  # load voltage [V]
 O_AW = 23  # ISO 2631-1 Wk-weighted body acceleration [m/s^2] (causal IIR at the output rate)
 NOBS = 24
-NACC = 6  # accumulator rows: sum, sum of squares, sum of |.|, max, min, sum of 4th powers
+
+# observable groups (issue 21: compute only what is asked). p[P_OMIT] holds the groups a run leaves out:
+# OMIT_FORCE: the observables that need the right-hand side at the sample (accelerations, dissipated powers, damping
+# coefficient, load power; and the weighting filter, which filters the body acceleration); OMIT_AW: the ISO 2631 Wk
+# filter alone. The state group (gap, velocities, excitation, Eq. 11/13 powers, magnet force, radicand, tyre force
+# and contact, coil current and voltage) is always computed: the summary's extremes and the event counters read it.
+# An omitted observable is 0 in the output vector and is neither accumulated nor batched (its accumulators stay at
+# their initial values). OMIT_BATCH leaves out the batch sums of the averaging window. The sum of 4th powers
+# (accumulator row 5, for the VDV) is kept for O_AW alone.
+OMIT_FORCE = 1
+OMIT_AW = 2
+OMIT_BATCH = 4  # no batch sums (magspring.solve.uncertainty reads them for random input only)
+OBS_GROUP = np.zeros(NOBS, dtype=np.int64)  # OMIT_* bit of each observable (0: the state group, always computed)
+OBS_GROUP[[O_AREL, O_ABODY, O_PELEC, O_PMECH, O_PIN, O_DAMP, O_PLOAD]] = OMIT_FORCE
+OBS_GROUP[O_AW] = OMIT_FORCE | OMIT_AW
+NACC = 6  # accumulator rows: sum, sum of squares, sum of |.|, max, min, sum of 4th powers (O_AW only)
 # observables whose statistics the kernels accumulate (the summary uses only these; the others stay at 0/+-inf)
 ACC_IDX = np.array([O_GAP, O_VREL, O_AREL, O_ABASE, O_ABODY, O_EXC, O_PELEC, O_PMECH, O_PEQ11, O_PEQ13G, O_PEQ13D,
                     O_PIN, O_PLOAD, O_TYRE, O_AW], dtype=np.int64)

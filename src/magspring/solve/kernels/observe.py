@@ -87,31 +87,49 @@ def observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
         observe_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
 
 
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def observe_state(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
+    """:func:`observe` without the right-hand side: only the state group of observables (``OBS_GROUP`` 0: gap,
+    velocities, excitation, Eq. 11/13 powers, magnet force, radicand, tyre force and contact, coil current and
+    voltage), each the value :func:`observe` gives; the others are 0 (``work`` is not used)."""
+    if model == MODEL_1DOF:
+        observe_state_1dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
+    else:
+        observe_state_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
+
+
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def observe_1dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
-    """:func:`observe` for the 1-DOF models (``model`` is not read; the specialised entries bind it)."""
-    for k in range(NOBS):
-        obs[k] = 0.0
-    acc, vel, dis = excite(t, ex, exa, exv, exd)
-    fmag, rad, c = _rhs_1dof_aux(s, work, p, tab, acc)
+def _coil_outputs(s, ii, y, v, p, tab, obs):
+    """Coil current [A], load power [W] and load voltage [V] into obs: the current state s[ii] with inductance,
+    else K_t(y) v / R_tot; without a coil circuit (R_tot = 0) the load power is the electrical power obs[O_PELEC]."""
+    if p[P_IND] > 0.0:
+        i = s[ii]
+    elif p[P_RTOT] > 0.0:
+        i = _coupling(y, p, tab) * v / p[P_RTOT]
+    else:
+        i = 0.0
+    obs[O_CURRENT] = i
+    if p[P_RTOT] > 0.0:
+        obs[O_PLOAD] = i * i * p[P_RLOAD]
+        obs[O_VLOAD] = i * p[P_RLOAD]
+    else:
+        obs[O_PLOAD] = obs[O_PELEC]
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _state_1dof(acc, vel, dis, fmag, rad, s, p, tab, obs):
+    """The 1-DOF state group into obs, from the excitation (acc [m/s^2], vel [m/s], dis [m]), the magnet force
+    fmag [N] and the Eq. 9 radicand rad [1/s^2] at the gap; reads obs[O_PELEC] (set before, or 0)."""
     m = p[P_MASS]
     x = s[S1_X]
     y = p[P_Y0] + x
     v = s[S1_V]
-    arel = work[S1_V]
-    abase = -p[P_FSIGN] * acc  # the frame acceleration implied by the forcing
     obs[O_GAP] = y
     obs[O_VREL] = v
-    obs[O_AREL] = arel
-    obs[O_ABASE] = abase
-    obs[O_ABODY] = arel + abase
+    obs[O_ABASE] = -p[P_FSIGN] * acc  # the frame acceleration implied by the forcing
     obs[O_EXC] = acc
     obs[O_VBASE] = vel
-    obs[O_PELEC] = work[S1_EE]
-    obs[O_PMECH] = work[S1_EM]
     obs[O_PEQ11] = -m * acc * vel - m * acc * v
-    obs[O_PIN] = work[S1_WIN]
-    obs[O_DAMP] = c
     obs[O_RADIC] = rad if int(p[P_DLAW]) == DAMP_EQ9 else 0.0
     obs[O_FMAG] = fmag
     obs[O_ROAD] = -p[P_FSIGN] * dis
@@ -126,27 +144,40 @@ def observe_1dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     e13 = m * p[P_ZE] * wn * wn * wn / (4.0 * z) if z > 0.0 else 0.0
     obs[O_PEQ13G] = e13 * y * y
     obs[O_PEQ13D] = e13 * x * x
-    if p[P_IND] > 0.0:
-        i = s[S1_I]
-    elif p[P_RTOT] > 0.0:
-        i = _coupling(y, p, tab) * v / p[P_RTOT]
-    else:
-        i = 0.0
-    obs[O_CURRENT] = i
-    if p[P_RTOT] > 0.0:
-        obs[O_PLOAD] = i * i * p[P_RLOAD]
-        obs[O_VLOAD] = i * p[P_RLOAD]
-    else:
-        obs[O_PLOAD] = obs[O_PELEC]
+    _coil_outputs(s, S1_I, y, v, p, tab, obs)
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def observe_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
-    """:func:`observe` for the 2-DOF quarter car (``model`` is not read; the specialised entries bind it)."""
+def observe_1dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
+    """:func:`observe` for the 1-DOF models (``model`` is not read; the specialised entries bind it)."""
     for k in range(NOBS):
         obs[k] = 0.0
     acc, vel, dis = excite(t, ex, exa, exv, exd)
-    _rhs_2dof(t, s, work, p, tab, ex, exa, exv, exd)
+    fmag, rad, c = _rhs_1dof_aux(s, work, p, tab, acc)
+    arel = work[S1_V]
+    obs[O_AREL] = arel
+    obs[O_ABODY] = arel + -p[P_FSIGN] * acc
+    obs[O_PELEC] = work[S1_EE]
+    obs[O_PMECH] = work[S1_EM]
+    obs[O_PIN] = work[S1_WIN]
+    obs[O_DAMP] = c
+    _state_1dof(acc, vel, dis, fmag, rad, s, p, tab, obs)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def observe_state_1dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
+    """:func:`observe_state` for the 1-DOF models: one force-law evaluation, no right-hand side."""
+    for k in range(NOBS):
+        obs[k] = 0.0
+    acc, vel, dis = excite(t, ex, exa, exv, exd)
+    fmag, rad = spring_force(p[P_Y0] + s[S1_X], p, tab)
+    _state_1dof(acc, vel, dis, fmag, rad, s, p, tab, obs)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _state_2dof(acc, vel, dis, s, p, tab, obs):
+    """The quarter car's state group into obs, from the road (acc [m/s^2], vel [m/s], dis [m]); reads obs[O_PELEC]
+    (set before, or 0)."""
     ms = p[P_MASS]
     xs = s[S2_XS]
     xu = s[S2_XU]
@@ -156,41 +187,50 @@ def observe_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     ft, _defl, contact = tyre_force(dis, vel, xu, s[S2_VU], p)
     obs[O_GAP] = y
     obs[O_VREL] = v
-    obs[O_AREL] = work[S2_VS] - work[S2_VU]
     obs[O_ABASE] = acc
-    obs[O_ABODY] = work[S2_VS]
     obs[O_EXC] = acc
     obs[O_VBASE] = vel
-    obs[O_PELEC] = work[S2_EE]
-    obs[O_PMECH] = work[S2_EM]
     obs[O_PEQ11] = -ms * acc * vel - ms * acc * v
-    obs[O_PIN] = work[S2_WIN]
-    obs[O_DAMP] = p[P_CM] + p[P_CE]
     obs[O_FMAG] = fmag
     obs[O_TYRE] = ft - p[P_KTYRE] * p[P_XU0]
     obs[O_CONTACT] = contact
     obs[O_XU] = xu
     obs[O_ROAD] = dis
-    if p[P_DEV] > 0.0:
-        kt, ceddy, _ff = device_terms(y, v, p, tab)
-        ce = 0.0 if p[P_IND] > 0.0 else (kt * kt * p[P_GTOT] if p[P_KTT] > 0.0 else p[P_CE])
-        obs[O_DAMP] = p[P_CM] + ce + ceddy
-    if p[P_IND] > 0.0:
-        i = s[S2_I]
-    elif p[P_RTOT] > 0.0:
-        i = _coupling(y, p, tab) * v / p[P_RTOT]
-    else:
-        i = 0.0
-    obs[O_CURRENT] = i
-    if p[P_RTOT] > 0.0:
-        obs[O_PLOAD] = i * i * p[P_RLOAD]
-        obs[O_VLOAD] = i * p[P_RLOAD]
-    else:
-        obs[O_PLOAD] = obs[O_PELEC]
+    _coil_outputs(s, S2_I, y, v, p, tab, obs)
     z = p[P_ZM] + p[P_ZE]
     e13 = ms * p[P_ZE] * p[P_WN] ** 3 / (4.0 * z) if z > 0.0 else 0.0
     obs[O_PEQ13G] = e13 * y * y
     obs[O_PEQ13D] = e13 * (xs - xu) * (xs - xu)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def observe_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
+    """:func:`observe` for the 2-DOF quarter car (``model`` is not read; the specialised entries bind it)."""
+    for k in range(NOBS):
+        obs[k] = 0.0
+    acc, vel, dis = excite(t, ex, exa, exv, exd)
+    _rhs_2dof(t, s, work, p, tab, ex, exa, exv, exd)
+    obs[O_AREL] = work[S2_VS] - work[S2_VU]
+    obs[O_ABODY] = work[S2_VS]
+    obs[O_PELEC] = work[S2_EE]
+    obs[O_PMECH] = work[S2_EM]
+    obs[O_PIN] = work[S2_WIN]
+    obs[O_DAMP] = p[P_CM] + p[P_CE]
+    if p[P_DEV] > 0.0:
+        y = p[P_Y0] + s[S2_XS] - s[S2_XU]
+        kt, ceddy, _ff = device_terms(y, s[S2_VS] - s[S2_VU], p, tab)
+        ce = 0.0 if p[P_IND] > 0.0 else (kt * kt * p[P_GTOT] if p[P_KTT] > 0.0 else p[P_CE])
+        obs[O_DAMP] = p[P_CM] + ce + ceddy
+    _state_2dof(acc, vel, dis, s, p, tab, obs)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def observe_state_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
+    """:func:`observe_state` for the quarter car: the force law and the tyre, no right-hand side."""
+    for k in range(NOBS):
+        obs[k] = 0.0
+    acc, vel, dis = excite(t, ex, exa, exv, exd)
+    _state_2dof(acc, vel, dis, s, p, tab, obs)
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)

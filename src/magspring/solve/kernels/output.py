@@ -38,9 +38,14 @@ from magspring.solve.kernels.layout import (
     O_CONTACT,
     O_GAP,
     O_RADIC,
+    OBS_GROUP,
+    OMIT_AW,
+    OMIT_BATCH,
+    OMIT_FORCE,
     P_CLR,
     P_KB,
     P_L,
+    P_OMIT,
     P_Y0,
     S1_V,
     S1_X,
@@ -49,7 +54,7 @@ from magspring.solve.kernels.layout import (
     S2_XS,
     S2_XU,
 )
-from magspring.solve.kernels.observe import observe
+from magspring.solve.kernels.observe import observe, observe_state
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
@@ -79,11 +84,15 @@ def _event_value(model, s, p, tab, which):
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def _accumulate(obs, acc, t, settle):
+def _accumulate(obs, acc, t, settle, omit):
+    """Add the sample obs (t >= settle) to the statistics acc of the ``ACC_IDX`` observables not in the groups
+    ``omit`` (``OMIT_*`` bits; the sum of 4th powers for O_AW only); returns 1 when it counted the sample."""
     if t < settle:
         return 0
     for kk in range(ACC_IDX.size):
         k = ACC_IDX[kk]
+        if OBS_GROUP[k] & omit:
+            continue
         o = obs[k]
         acc[0, k] += o
         acc[1, k] += o * o
@@ -92,17 +101,19 @@ def _accumulate(obs, acc, t, settle):
             acc[3, k] = o
         if o < acc[4, k]:
             acc[4, k] = o
-        o2 = o * o
-        acc[5, k] += o2 * o2
+        if k == O_AW:  # the VDV's 4th powers
+            o2 = o * o
+            acc[5, k] += o2 * o2
     return 1
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False)
-def batch_sample(obs, s, bat, t):
+def batch_sample(obs, s, bat, t, omit=0):
     """Add one averaged output sample (t >= settle) to its batch (layout ``B_*``): O(1), the batch from t.
 
     The first sample of a batch stores the time and the state (whose energy integrals, differenced between batch
-    starts, give the batch's mean powers); every sample adds to the sums of the observables in ``BATCH_IDX``.
+    starts, give the batch's mean powers); every sample adds to the sums of the observables in ``BATCH_IDX`` but
+    those of the groups ``omit`` (``OMIT_*`` bits [-]; default 0, all).
     """
     nb = bat.shape[0] - 1
     b = int((t - bat[nb, 0]) * bat[nb, 1])
@@ -117,6 +128,8 @@ def batch_sample(obs, s, bat, t):
             bat[b, B_S + j] = s[j]
     bat[b, B_N] += 1.0
     for jj in range(BATCH_IDX.size):
+        if OBS_GROUP[BATCH_IDX[jj]] & omit:
+            continue
         o = obs[BATCH_IDX[jj]]
         c = B_SUM + 3 * jj
         bat[b, c] += o
@@ -153,8 +166,14 @@ def _weight(x, filt):
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, k,
             s_settle, bat, filt, sel):
-    observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
-    obs[O_AW] = _weight(obs[O_ABODY], filt) if filt.shape[0] > 0 else 0.0
+    """One output sample at (t [s], s): the observables of the groups p[P_OMIT] does not leave out, the event
+    counters, the statistics, the batch sums, and the stored columns sel."""
+    omit = int(p[P_OMIT])
+    if omit & OMIT_FORCE:
+        observe_state(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
+    else:
+        observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
+    obs[O_AW] = _weight(obs[O_ABODY], filt) if filt.shape[0] > 0 and (omit & OMIT_AW) == 0 else 0.0
     if info[I_SETTLE_T] < 0.0 and t >= settle:
         info[I_SETTLE_T] = t
         for j in range(s.size):
@@ -177,9 +196,9 @@ def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, stor
             if (prev & 2) == 0:
                 info[I_BUMP_EV] += 1
         info[I_FLAGS] = flags
-    info[I_NACC] += _accumulate(obs, acc, t, settle)
-    if t >= settle:
-        batch_sample(obs, s, bat, t)
+    info[I_NACC] += _accumulate(obs, acc, t, settle, omit)
+    if t >= settle and (omit & OMIT_BATCH) == 0:
+        batch_sample(obs, s, bat, t, omit)
     if store:
         out_t[k] = t
         for j in range(sel.size):
