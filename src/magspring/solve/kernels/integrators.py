@@ -108,6 +108,18 @@ def _rms_norm(x, n):
     return math.sqrt(s / n)
 
 
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _dp54_dense_coefficients(K, Q, n):
+    """DP5(4) dense-output coefficients of the step's stages K (7, n): Q[c, i] = sum_j K[j, i] RK_P[j, c]
+    (scipy's RK45 ``_dense_output_impl``, transposed)."""
+    for i in range(n):
+        for c in range(4):
+            qq = 0.0
+            for j in range(7):
+                qq += K[j, i] * RK_P[j, c]
+            Q[c, i] = qq
+
+
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True,
       inline="always")
 def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_step, dt_out, settle,
@@ -263,13 +275,8 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
         nstep += 1
         if (nstep & 1023) == 0:
             info[I_PROGRESS] = t_new
-        # dense-output coefficients Q = K^T P
-        for i in range(n):
-            for c in range(4):
-                qq = 0.0
-                for j in range(7):
-                    qq += K[j, i] * RK_P[j, c]
-                Q[c, i] = qq
+        # the dense-output coefficients (Q = K^T P) only for a step with an output sample or an event in it
+        dense = False
         # --- events on [t, t_new]
         ev_theta = 2.0
         ev_kind = -1
@@ -278,6 +285,9 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
                 continue
             g_new = _event_value(model, ynew, p, tab, which)
             if g_new <= 0.0:
+                if not dense:
+                    _dp54_dense_coefficients(K, Q, n)
+                    dense = True
                 lo = 0.0
                 hi = 1.0
                 for _it in range(80):
@@ -305,6 +315,9 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
             theta = (tk - t) / h if h > 0 else 1.0
             if theta > 1.0:
                 theta = 1.0
+            if not dense:
+                _dp54_dense_coefficients(K, Q, n)
+                dense = True
             _dense(y, Q, h, theta, ytmp)
             _record(model, tk, ytmp, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs,
                     info, kout, s_settle, bat, filt, sel)
