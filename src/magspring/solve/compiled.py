@@ -200,10 +200,17 @@ def weighting_rows(sos: np.ndarray | None) -> np.ndarray:
     return rows
 
 
-_ADAPTIVE_DOC = """
+def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration: float, *, rtol: float,
+                 atol: np.ndarray, max_step: float, dt_out: float, settle: float, store: bool, max_steps: int,
+                 progress: bool = False, sos: np.ndarray | None = None, sel: np.ndarray | None = None,
+                 omit: int = 0) -> RawRun:
+    """Run an adaptive kernel: the DP5(4) clone of scipy's RK45 or Hairer's DOP853 (order 8, 7th-order dense output,
+    PI step control).
 
     Parameters
     ----------
+    method : {"dp54", "dop853"}
+        The integrator [-].
     sys : PackedSystem
         The packed system [-].
     exc : PackedExcitation
@@ -237,14 +244,6 @@ _ADAPTIVE_DOC = """
     -------
     RawRun
     """
-
-
-def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration: float, *, rtol: float,
-                 atol: np.ndarray, max_step: float, dt_out: float, settle: float, store: bool, max_steps: int,
-                 progress: bool = False, sos: np.ndarray | None = None, sel: np.ndarray | None = None,
-                 omit: int = 0) -> RawRun:
-    """Run the adaptive kernel ``method`` (``"dp54"`` or ``"dop853"``; ``method`` [-], the rest as
-    :func:`run_dp54`)."""
     sel = _sel(sel)
     n_out = int(np.floor(duration / dt_out + 1e-9)) + 1
     out_t, out_obs, acc, info, s_final, s_settle = _buffers(store, n_out, sys.n, sel.size)
@@ -261,17 +260,46 @@ def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration
 
 
 def run_dp54(sys: PackedSystem, exc: PackedExcitation, duration: float, **kw: Any) -> RawRun:
+    """Run the adaptive Dormand-Prince 5(4) kernel (a step-for-step clone of scipy's RK45):
+    :func:`run_adaptive` with ``method="dp54"``.
+
+    Parameters
+    ----------
+    sys : PackedSystem
+        The packed system [-].
+    exc : PackedExcitation
+        The packed excitation [-].
+    duration : float
+        End time [s].
+    **kw
+        The keyword arguments of :func:`run_adaptive` (``rtol``, ``atol``, ``max_step`` [s], ``dt_out`` [s]...) [-].
+
+    Returns
+    -------
+    RawRun
+    """
     return run_adaptive("dp54", sys, exc, duration, **kw)
 
 
 def run_dop853(sys: PackedSystem, exc: PackedExcitation, duration: float, **kw: Any) -> RawRun:
+    """Run the adaptive DOP853 kernel (Hairer's dop853): :func:`run_adaptive` with ``method="dop853"``.
+
+    Parameters
+    ----------
+    sys : PackedSystem
+        The packed system [-].
+    exc : PackedExcitation
+        The packed excitation [-].
+    duration : float
+        End time [s].
+    **kw
+        The keyword arguments of :func:`run_adaptive` (``rtol``, ``atol``, ``max_step`` [s], ``dt_out`` [s]...) [-].
+
+    Returns
+    -------
+    RawRun
+    """
     return run_adaptive("dop853", sys, exc, duration, **kw)
-
-
-run_dp54.__doc__ = ("Run the adaptive Dormand-Prince 5(4) kernel (a step-for-step clone of scipy's RK45)."
-                    + _ADAPTIVE_DOC)
-run_dop853.__doc__ = ("Run the adaptive DOP853 kernel (Hairer's dop853: order 8, 7th-order dense output, PI step "
-                      "control)." + _ADAPTIVE_DOC)
 
 
 def _filtered(sos: np.ndarray | None, omit: int) -> bool:

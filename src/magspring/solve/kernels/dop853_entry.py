@@ -12,7 +12,7 @@ from __future__ import annotations
 from magspring.solve.kernels import dop853, drivers
 from magspring.solve.kernels.entries import _copy
 
-__all__ = ["integrate_dop853"]
+__all__: list[str] = []  # internal: the tests compare the specialised entries with integrate_dop853
 
 integrate_dop853 = _copy(drivers.integrate_dp54, "integrate_dop853", {"_dp54_point": dop853._dop853_point})
 """Adaptive DOP853 over a batch of points; arguments as :func:`~magspring.solve.kernels.drivers.integrate_dp54`."""
