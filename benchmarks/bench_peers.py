@@ -272,6 +272,13 @@ def one_run(name: str, system, rtol: float, rounds: int, duration: float, peers:
     contenders: dict = {f"magspring {m}": (lambda m=m: run_ms(m)) for m in res}
     notes: dict[str, str] = {f"magspring {m}": f"err {e:.1e}, {res[m].stats['function_evaluations']} fev"
                              for m, e in err.items()}
+    # what the peers compute: the states at the output times, no acceleration or comfort metrics
+    lean_kw = {"summary": "power", "signals": ("gap", "velocity")}
+    lean = ms.simulate(system, exc, duration, method="auto", **ms_kw, **lean_kw)
+    contenders["magspring auto power"] = lambda: ms.simulate(system, exc, duration, method="auto", **ms_kw,
+                                                             **lean_kw)
+    notes["magspring auto power"] = (f"err {state_error(pk, magspring_states(pk, lean), ref):.1e}; summary='power', "
+                                     f"signals gap and velocity")
     start = rtol * 100.0
     nb = peers.get("numbalsoda")
     if nb is not None:
