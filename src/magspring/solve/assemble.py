@@ -238,6 +238,8 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
         mabs = (acc[2] / n).tolist()
         pk = np.maximum(np.abs(acc[3]), np.abs(acc[4])).tolist()
         for i, batched, k_mean, k_abs, k_rms, k_peak in _PUT:  # the per-signal statistics (table _PUT)
+            if K.OBS_GROUP[i] & raw.omit:
+                continue  # not computed (summary="power")
             batched = batched and bm is not None
             if k_mean is not None:
                 out[k_mean] = mean[i]
