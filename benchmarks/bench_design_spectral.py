@@ -1,6 +1,6 @@
 """Design search: the spectral pre-screen against today's default search (differential evolution), same budget.
 
-Run:  python benchmarks/bench_design_spectral.py [--quick] [--large N]
+Run:  python benchmarks/bench_design_spectral.py [--quick] [--large N] [--fresh N] [--rounds N]
 
 Times in the same run, on the default problem (400 kg corner, ISO class C, 30/80/130 km/h, seed 1):
 
@@ -78,18 +78,26 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="maxiter=3 for the default search")
     ap.add_argument("--large", type=int, default=4096, help="candidates of the large pre-screen (0: skip)")
     ap.add_argument("--fresh", type=int, default=10, help="fresh roads to re-simulate both best designs on (0: skip)")
+    ap.add_argument("--rounds", type=int, default=1, help="interleaved rounds of the two searches (min and median)")
     a = ap.parse_args()
     kw = {"maxiter": 3} if a.quick else {}
     common = {"baselines": False}
     optimise_design(400.0, "C", SPEEDS, duration=3.0, maxiter=0, popsize=2, allow_infeasible=True,
                     **common)  # warm-up: imports, compile
-    t0 = time.perf_counter()
-    de = optimise_design(400.0, "C", SPEEDS, **kw, **common)
-    t_de = time.perf_counter() - t0
-    n = int(de.optimiser["evaluations"])
-    t0 = time.perf_counter()
-    ps = optimise_design(400.0, "C", SPEEDS, prescreen="spectral", confirm=5, **kw, **common)
-    t_ps = time.perf_counter() - t0
+    t_des, t_pss = [], []
+    for _ in range(max(1, a.rounds)):  # interleaved: the machine may be shared
+        t0 = time.perf_counter()
+        de = optimise_design(400.0, "C", SPEEDS, **kw, **common)
+        t_des.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        ps = optimise_design(400.0, "C", SPEEDS, prescreen="spectral", confirm=5, **kw, **common)
+        t_pss.append(time.perf_counter() - t0)
+    t_de, t_ps = min(t_des), min(t_pss)
+    if a.rounds > 1:
+        r = [d / p for d, p in zip(t_des, t_pss, strict=True)]
+        print(f"{a.rounds} interleaved rounds: default min {t_de:.2f} s median {np.median(t_des):.2f} s; pre-screen "
+              f"min {t_ps:.2f} s median {np.median(t_pss):.2f} s; ratio of the mins x{t_de / t_ps:.1f}, median of "
+              f"the per-round ratios x{np.median(r):.1f}")
     n = int(ps.optimiser["prescreen"]["unique_candidates"])
     _show("default search (differential evolution, every candidate simulated)", de, t_de)
     _show(f"spectral pre-screen: the same differential evolution on the spectral evaluator ({n} candidates), "

@@ -44,7 +44,9 @@ def _scorer(measure: str, z: float, cal: dict | None = None, weights=(0.25, 0.75
     lim = {"aw_measure": measure, "max_aw": 1.6, "max_tyre_ratio": 1 / 3, "clearance": 0.01, "travel_margin": 0.01,
            "z": z, "calibration": cal}
     names = ["load_margin", "comfort", "travel", "road_holding"]
-    return SimpleNamespace(lim=lim, weights=np.array(weights), names=names, winding=None), names
+    ev = SimpleNamespace(lim=lim, weights=np.array(weights), names=names, winding=None)
+    ev.score_many = lambda *a: _Evaluator.score_many(ev, *a)
+    return ev, names
 
 
 def _rows(aw, aw_se, tr, tr_se, p=(10.0, 30.0), p_se=(0.5, 1.5)):
@@ -180,3 +182,32 @@ def test_the_prescreen_is_calibrated_on_the_designs_it_confirmed_first():
         # after calibration a spectrally feasible design's calibrated a_w is within the limit
         feas = tab[tab["spectral_feasible"]]
         assert (feas["spectral_a_w_m_s2"] * cal["comfort"] <= 1.6 + 1e-12).all()
+
+
+@pytest.mark.parametrize("measure", ["exposure", "worst"])
+def test_scoring_many_designs_at_once_equals_scoring_each(measure):
+    ev, names = _scorer(measure, 1.6448536269514722, cal={"comfort": 1.03})
+    rng = np.random.default_rng(3)
+    rows_list, oks = [], []
+    for i in range(12):
+        aw = rng.uniform(1.0, 1.8, 2)
+        tr = rng.uniform(0.2, 0.4, 2)
+        rows = _rows(tuple(aw), tuple(rng.uniform(0, 0.05, 2)), tuple(tr), tuple(rng.uniform(0, 0.01, 2)))
+        if i == 3:  # a speed that did not complete
+            rows[1].update(a_w_m_s2=math.nan, status="contact")
+        if i == 5:  # a run without standard errors (a deterministic input or the spectral screen)
+            for r in rows:
+                r.pop("a_w_m_s2_se")
+        rows_list.append(rows)
+        oks.append(all(r["status"] == "ok" for r in rows))
+    many = [_eval(len(names)) for _ in rows_list]
+    _Evaluator.score_many(ev, many, rows_list, oks)
+    for e_many, rows, ok in zip(many, rows_list, oks, strict=True):
+        one = _eval(len(names))
+        _Evaluator.score_many(ev, [one], [rows], [ok])
+        for f in ("power", "power_se", "aw", "aw_se", "aw_bound", "tyre_worst", "tyre_se", "tyre_bound",
+                  "gap_margin"):
+            assert getattr(one, f) == getattr(e_many, f), f
+        assert one.g.tolist() == e_many.g.tolist()
+    assert many[3].aw == math.inf and many[3].g[names.index("comfort")] == 10.0
+    assert many[3].g[names.index("travel")] >= 1.0 and many[3].note == "contact"

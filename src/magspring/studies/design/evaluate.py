@@ -298,8 +298,8 @@ class _Evaluator:
         res = run_batch(points, self.duration, settle=self.settle, workers=self.workers)
         self.runs += len(points)
         ns = len(self.exc)
-        for j, e in enumerate(owners):
-            self._score(e, res[j * ns:(j + 1) * ns])
+        rows_list = [self._rows(res[j * ns:(j + 1) * ns]) for j in range(len(owners))]
+        self.score_many(owners, rows_list, [all(r["status"] == "ok" for r in rows) for rows in rows_list])
 
     def statics(self, keys, R, h, L):
         """Statics at the operating and the maximum temperature, and the axis demagnetisation margin at the latter
@@ -324,7 +324,8 @@ class _Evaluator:
             margin[sel] = 1.0 - np.nanmax(h_rev, axis=(1, 2)) / gr.coercivity(self.max_temperature)
         return st, hot, margin
 
-    def _score(self, e: _Eval, results) -> None:
+    def _rows(self, results) -> list[dict[str, Any]]:
+        """One design's per-speed rows from its runs' summaries."""
         rows = []
         for v, r in zip(self.speeds, results, strict=True):
             s = r.summary
@@ -343,67 +344,87 @@ class _Evaluator:
                 "tyre_liftoff_samples": int(s.get("tyre_liftoff_samples") or 0),
                 "bump_stop_first_s": s.get("bump_stop_first_s"), "contact_time_s": s.get("contact_time_s"),
             })
-        self.score_rows(e, rows, all(r["status"] == "ok" for r in rows))
+        return rows
 
     def score_rows(self, e: _Eval, rows: list[dict[str, Any]], ok: bool) -> None:
         """Weighted objective and normalised constraints of design ``e`` from its per-speed rows (time-domain runs
-        or the spectral screen's figures; ``ok``: every speed completed).
+        or the spectral screen's figures; ``ok``: every speed completed): :meth:`score_many` for one design."""
+        self.score_many([e], [rows], [ok])
+
+    def score_many(self, evals: list[_Eval], rows_list: list[list[dict[str, Any]]], oks: list[bool]) -> None:
+        """Weighted objective and normalised constraints of designs ``evals`` from their per-speed rows, all at once
+        (one array row per design; a screen scores thousands).
 
         Comfort and road holding are judged on one-sided upper confidence bounds of their expected values,
         ``value x calibration + z x SE`` (:func:`confidence_bound`; ``z`` from the search's ``confidence``, the SE
         from the runs' batch means, ``*_se`` in the rows; 0 where a row has none, as the spectral screen's, whose
-        ``calibration`` factors :func:`~magspring.studies.design.prescreen.spectral_prescreen` sets).
+        ``calibration`` factors :func:`~magspring.studies.design.prescreen.spectral_prescreen` sets). The exposure
+        a_w ``sqrt(sum w_i a_i^2)`` gets its SE by the delta method; the worst speed is the one with the largest
+        bound.
         """
+        if not evals:
+            return
         lim = self.lim
-        w = [float(v) for v in self.weights]  # plain floats: three speeds, called ~10^4 times by a screen
+        w = np.asarray(self.weights, dtype=float)[None, :]
         z = float(lim.get("z", 0.0))
         cal = lim.get("calibration") or {}
-        fin = math.isfinite
-        e.per_speed = rows
-        e.simulated = True
-        p = [r["mean_load_power_W"] for r in rows]
-        pe = [r["mean_electrical_power_W"] for r in rows]
-        aw = [r["a_w_m_s2"] for r in rows]
-        e.power = sum(wi * (v if fin(v) else 0.0) for wi, v in zip(w, p, strict=True))
-        e.power_se = math.sqrt(sum((wi * v) ** 2 for wi, v in zip(w, _se_of(rows, "mean_load_power_W_se"),
-                                                                   strict=True)))
-        e.electrical = sum(wi * (v if fin(v) else 0.0) for wi, v in zip(w, pe, strict=True))
-        aw_ok = all(fin(v) for v in aw)
-        e.aw_exposure = math.sqrt(sum(wi * v * v for wi, v in zip(w, aw, strict=True))) if aw_ok else math.inf
-        e.aw_worst = max(aw) if aw_ok else math.inf
-        e.aw = e.aw_exposure if lim["aw_measure"] == "exposure" else e.aw_worst
-        aw_se = _se_of(rows, "a_w_m_s2_se")
-        if not fin(e.aw):
-            e.aw_se, e.aw_bound = 0.0, math.inf
-        elif lim["aw_measure"] == "exposure":  # the delta method on sqrt(sum w a_i^2)
-            e.aw_se = (math.sqrt(sum((wi * v / e.aw * s_) ** 2 for wi, v, s_ in zip(w, aw, aw_se, strict=True)))
-                       if e.aw > 0.0 else 0.0)
-            e.aw_bound = confidence_bound(e.aw * cal.get("comfort", 1.0), e.aw_se, z)
-        else:
-            e.aw_bound, e.aw_se = max((confidence_bound(v * cal.get("comfort", 1.0), s_, z), s_)
-                                      for v, s_ in zip(aw, aw_se, strict=True))
-        tr = [r["tyre_load_ratio_rms"] for r in rows]
-        e.tyre_worst = max(tr) if all(fin(v) for v in tr) else math.inf
-        if fin(e.tyre_worst):
-            e.tyre_bound, e.tyre_se = max((confidence_bound(v * cal.get("road_holding", 1.0), s_, z), s_)
-                                          for v, s_ in zip(tr, _se_of(rows, "tyre_load_ratio_rms_se"), strict=True))
-        else:
-            e.tyre_se, e.tyre_bound = 0.0, math.inf
-        gm = [r["gap_margin_m"] for r in rows]
-        e.gap_margin = min(gm) if all(fin(v) for v in gm) else -math.inf
-        need = lim["clearance"] + lim["travel_margin"]
-        g = dict(zip(self.names, e.g, strict=True))
-        g["comfort"] = e.aw_bound / lim["max_aw"] - 1.0 if math.isfinite(e.aw_bound) else 10.0
-        g["travel"] = (need - e.gap_margin) / need if math.isfinite(e.gap_margin) else 10.0
-        if not ok:
-            g["travel"] = max(g["travel"], 1.0)
-        g["road_holding"] = (e.tyre_bound / lim["max_tyre_ratio"] - 1.0 if math.isfinite(e.tyre_bound) else 10.0)
-        if e.winding is not None:
-            e.copper = self.winding.copper(e.winding, e.r_load, rows)
-            g.update(self.winding.constraints(e.winding, e.copper))
-        e.g = np.array([g[n] for n in self.names])
-        if not ok:
-            e.note = "; ".join(sorted({r["status"] for r in rows if r["status"] != "ok"}))
+
+        def col(key: str, se: bool = False) -> np.ndarray:
+            a = np.array([[math.nan if (v := r.get(key)) is None else v for r in rows] for rows in rows_list], float)
+            return np.where(np.isfinite(a) & (a >= 0.0), a, 0.0) if se else a
+
+        P, PE, AW, TR, GM = (col(k) for k in ("mean_load_power_W", "mean_electrical_power_W", "a_w_m_s2",
+                                                "tyre_load_ratio_rms", "gap_margin_m"))
+        idx = np.arange(len(evals))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            power = np.sum(w * np.where(np.isfinite(P), P, 0.0), axis=1)
+            power_se = np.sqrt(np.sum((w * col("mean_load_power_W_se", True)) ** 2, axis=1))
+            electrical = np.sum(w * np.where(np.isfinite(PE), PE, 0.0), axis=1)
+            aw_ok = np.all(np.isfinite(AW), axis=1)
+            aw_exp = np.where(aw_ok, np.sqrt(np.sum(w * AW * AW, axis=1)), math.inf)
+            aw_worst = np.where(aw_ok, np.max(AW, axis=1), math.inf)
+            aw_se_s = col("a_w_m_s2_se", True)
+            if lim["aw_measure"] == "exposure":
+                aw = aw_exp
+                ok_aw = aw_ok & (aw > 0.0)
+                aw_se = np.where(ok_aw, np.sqrt(np.sum((w * AW / aw[:, None] * aw_se_s) ** 2, axis=1)), 0.0)
+                aw_bound = np.where(aw_ok, confidence_bound(aw * cal.get("comfort", 1.0), aw_se, z), math.inf)
+            else:
+                aw = aw_worst
+                b = confidence_bound(AW * cal.get("comfort", 1.0), aw_se_s, z)
+                j = np.argmax(np.where(np.isfinite(b), b, -math.inf), axis=1)
+                aw_se = np.where(aw_ok, aw_se_s[idx, j], 0.0)
+                aw_bound = np.where(aw_ok, b[idx, j], math.inf)
+            tr_ok = np.all(np.isfinite(TR), axis=1)
+            tyre_worst = np.where(tr_ok, np.max(TR, axis=1), math.inf)
+            tr_se_s = col("tyre_load_ratio_rms_se", True)
+            b = confidence_bound(TR * cal.get("road_holding", 1.0), tr_se_s, z)
+            j = np.argmax(np.where(np.isfinite(b), b, -math.inf), axis=1)
+            tyre_se = np.where(tr_ok, tr_se_s[idx, j], 0.0)
+            tyre_bound = np.where(tr_ok, b[idx, j], math.inf)
+            gap = np.where(np.all(np.isfinite(GM), axis=1), np.min(GM, axis=1), -math.inf)
+            need = lim["clearance"] + lim["travel_margin"]
+            g_comfort = np.where(np.isfinite(aw_bound), aw_bound / lim["max_aw"] - 1.0, 10.0)
+            g_travel = np.where(np.isfinite(gap), (need - gap) / need, 10.0)
+            g_travel = np.where(np.asarray(oks, bool), g_travel, np.maximum(g_travel, 1.0))
+            g_road = np.where(np.isfinite(tyre_bound), tyre_bound / lim["max_tyre_ratio"] - 1.0, 10.0)
+        names = self.names
+        for i, (e, rows, ok) in enumerate(zip(evals, rows_list, oks, strict=True)):
+            e.per_speed = rows
+            e.simulated = True
+            e.power, e.power_se, e.electrical = float(power[i]), float(power_se[i]), float(electrical[i])
+            e.aw_exposure, e.aw_worst, e.aw = float(aw_exp[i]), float(aw_worst[i]), float(aw[i])
+            e.aw_se, e.aw_bound = float(aw_se[i]), float(aw_bound[i])
+            e.tyre_worst, e.tyre_se, e.tyre_bound = float(tyre_worst[i]), float(tyre_se[i]), float(tyre_bound[i])
+            e.gap_margin = float(gap[i])
+            g = dict(zip(names, e.g, strict=True))
+            g["comfort"], g["travel"], g["road_holding"] = float(g_comfort[i]), float(g_travel[i]), float(g_road[i])
+            if e.winding is not None:
+                e.copper = self.winding.copper(e.winding, e.r_load, rows)
+                g.update(self.winding.constraints(e.winding, e.copper))
+            e.g = np.array([g[n] for n in names])
+            if not ok:
+                e.note = "; ".join(sorted({r["status"] for r in rows if r["status"] != "ok"}))
 
 
 def differential_evolution_search(ev: _Evaluator, lo: np.ndarray, hi: np.ndarray, integrality, *, popsize: int,
@@ -493,10 +514,6 @@ def _se(v) -> float:
     """A standard error from a summary [its unit]; 0 where the summary has none (a deterministic input)."""
     f = _num(v)
     return f if math.isfinite(f) and f >= 0.0 else 0.0
-
-
-def _se_of(rows, key: str) -> list[float]:
-    return [_se(r.get(key)) for r in rows]
 
 
 def _num(v) -> float:

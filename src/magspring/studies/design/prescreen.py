@@ -125,15 +125,17 @@ def _spectral_score(ev, todo: list, level: float) -> None:
         static_gap=col([e.statics["static_gap_m"] for e in todo])[:, None], gd0=level, speed=sp,
         duration=float(ev.duration - ev.settle), stop_clearance=float(stop.clearance) if stop is not None else 0.0,
         stop_stiffness=float(stop.stiffness) if stop is not None else 0.0, g=float(base.g))
-    for i, e in enumerate(todo):
-        rows = [{"speed_m_per_s": float(v), "status": "ok" if res["ok"][i, j] else "spectral: no stable fixed point",
-                 **{k: float(res[k][i, j]) for k in ("mean_load_power_W", "mean_electrical_power_W", "a_w_m_s2",
-                                                     "tyre_load_ratio_rms", "rms_dynamic_tyre_force_N",
-                                                     "gap_margin_m", "mean_gap_m", "gap_std_m",
-                                                     "exceedance_probability")},
-                 "converged": bool(res["converged"][i, j])} for j, v in enumerate(ev.speeds)]
-        ok = bool(np.all(res["ok"][i]))
-        ev.score_rows(e, rows, ok)  # the search's own objective and constraints
+    keys = ("mean_load_power_W", "mean_electrical_power_W", "a_w_m_s2", "tyre_load_ratio_rms",
+            "rms_dynamic_tyre_force_N", "gap_margin_m", "mean_gap_m", "gap_std_m", "exceedance_probability")
+    vals = {k: res[k].tolist() for k in keys}
+    okv, conv = res["ok"].tolist(), res["converged"].tolist()
+    speeds = [float(v) for v in ev.speeds]
+    rows_list = [[{"speed_m_per_s": v, "status": "ok" if okv[i][j] else "spectral: no stable fixed point",
+                   **{k: vals[k][i][j] for k in keys}, "converged": bool(conv[i][j])} for j, v in enumerate(speeds)]
+                 for i in range(len(todo))]
+    oks = [all(r) for r in okv]
+    ev.score_many(todo, rows_list, oks)  # the search's own objective and constraints
+    for e, ok in zip(todo, oks, strict=True):
         e.note = "spectral (equivalent linearisation)" + ("" if ok else ": no stable fixed point at some speed")
 
 
@@ -283,11 +285,12 @@ def spectral_prescreen(ev, lo: np.ndarray, hi: np.ndarray, integrality, *, size:
             break  # the screen is already on the safe side of every confirmed design: nothing to re-rank
         t1 = time.perf_counter()
         scr.lim["calibration"] = calibration
-        for e in scr.archive:  # re-score the screened designs with the calibrated constraints (their rows are kept)
-            if e.simulated:
-                note = e.note
-                scr.score_rows(e, e.per_speed, all(r["status"] == "ok" for r in e.per_speed))
-                e.note = note
+        again = [e for e in scr.archive if e.simulated]  # re-scored with the calibrated constraints (rows kept)
+        notes = [e.note for e in again]
+        scr.score_many(again, [e.per_speed for e in again], [all(r["status"] == "ok" for r in e.per_speed)
+                                                             for e in again])
+        for e, note in zip(again, notes, strict=True):
+            e.note = note
         if size is None:  # the evolution goes on from its last population on the calibrated constraints
             gens += search(init=last.get("population"), generations=max(1, maxiter // 2))
         t_screen += time.perf_counter() - t1
