@@ -327,8 +327,8 @@ def spectral_prescreen(ev, lo: np.ndarray, hi: np.ndarray, integrality, *, size:
                     "time_feasible": bool(t.feasible) if t is not None else False})
         rows.append(row)
     table = pd.DataFrame(rows).sort_values("rank").reset_index(drop=True)
-    stats = {"search": "differential evolution (the default search's settings)" if size is None else
-             "scipy.stats.qmc.LatinHypercube", "screen_size": None if size is None else int(size),
+    stats = {"search": ("differential evolution (the default search's settings, twice its population)" if size is None
+                        else "scipy.stats.qmc.LatinHypercube"), "screen_size": None if size is None else int(size),
              "generations": gens, "unique_candidates": len(keys), "screened": len(todo),
              "spectral_feasible": int(sum(e.feasible for e in scr.archive)), "confirmed": len(best),
              "confirmed_feasible": int(sum(ev.cache[e.key].feasible for e in best)), "seed": int(seed),
