@@ -245,8 +245,6 @@ def spectral_prescreen(ev, lo: np.ndarray, hi: np.ndarray, integrality, *, size:
     scr.budget = MethodType(_screen_budget, scr)  # the screen's mass budget: the copper by its estimate
     scr.car = MethodType(_screen_car, scr)  # only the masses, the tyre and the damping: no QuarterCar to build
     scr._evaluate_new = MethodType(lambda self, keys: _spectral_score(self, self.prepare(keys), level), scr)
-    gens = 0
-
     last = {}
 
     def search(init=None, generations=maxiter) -> int:
