@@ -170,6 +170,10 @@ def test_cli_reproduce_quick_end_to_end_on_the_real_studies(tmp_path, capsys):
     man = json.loads((out / "manifest.json").read_text())
     assert [s["name"] for s in man["studies"]] == list(STUDIES)
     assert {s["status"] for s in man["studies"]} == {"ok"}, man["studies"]
+    # the integrators each study called are the ones reproduce compiles ahead for it (in the order it calls them)
+    from magspring.studies.reproduce import STUDY_KERNELS
+
+    assert {s["name"]: s["kernels"] for s in man["studies"]} == {n: list(STUDY_KERNELS[n]) for n in STUDIES}
     for n in STUDIES:
         assert out / "data" / f"{n}.nc" in listed
     pngs = sorted((out / "figures").glob("*.png"))

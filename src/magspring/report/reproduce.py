@@ -4,7 +4,8 @@ Output folder layout (``out``)::
 
     report.html          self-contained report (figures embedded), see magspring.report.build
     report.md            the same in Markdown, referencing figures/*.png
-    manifest.json        what ran: per study the status, error, wall time and files; options; version
+    manifest.json        what ran: per study the status, error, wall time, compiled integrators used and files;
+                         options; version
     data/<study>.nc      each study's xarray.Dataset as NetCDF-4 (written atomically)
     figures/<stem>.png   each figure as PNG ...
     figures/<stem>.svg   ... and SVG
@@ -24,16 +25,17 @@ PosixPath('magspring-report/report.html')
 
 from __future__ import annotations
 
+import contextlib
 import json
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from magspring.errors import InputError
 from magspring.report.build import StudyInfo, build_report, render_figures
-from magspring.studies.reproduce import parse_only
+from magspring.studies.reproduce import kernels_for, parse_only
 
 __all__ = ["ReproduceOutcome", "StudyOutcome", "reproduce", "run_reproduce"]
 
@@ -165,6 +167,23 @@ class _Display:
             self.console.print(f"magspring reproduce: {name}: {state}", markup=False)
 
 
+@contextlib.contextmanager
+def _compile_ahead(names: Sequence[str], note: Any) -> Iterator[None]:
+    """On a fresh cache, compile in a second process the integrators the studies ``names`` will need after the
+    first one, while this process compiles that one and runs the studies (:func:`magspring.solve.jit.
+    background_compile`; on 2 cores the first reproduction's compiles then overlap its work)."""
+    from magspring.solve import kernels as K
+    from magspring.solve.jit import background_compile, compile_pending
+
+    by_name = {d.py_func.__name__: d for d in K.ENTRIES.values()}
+    todo = [k for k in kernels_for(names) if k in by_name and compile_pending([by_name[k]])]
+    with background_compile(todo[1:]) as bg:
+        if bg is not None:
+            note(f"compiling {len(todo)} integrators, once: {todo[0]} here, and {', '.join(bg.names)} in a second "
+                 f"process while the studies run")
+        yield
+
+
 def reproduce(out: str | Path, *, quick: bool = False, only: str | Iterable[str] | None = None,
               scheduler: Any = None, progress: bool = True,
               studies: Mapping[str, Any] | None = None) -> ReproduceOutcome:
@@ -213,9 +232,12 @@ def reproduce(out: str | Path, *, quick: bool = False, only: str | Iterable[str]
     infos: dict[str, StudyInfo] = {}
     outcomes: list[StudyOutcome] = []
     t_all = time.perf_counter()
-    from magspring.solve.jit import announce_compile, compile_announcer
+    from magspring.solve.jit import announce_compile, compile_announcer, recording
 
-    with _Display(names, titles, progress) as disp, compile_announcer(disp.note):
+    kernels_used: dict[str, list[str]] = {}
+
+    with _Display(names, titles, progress) as disp, compile_announcer(disp.note), \
+            _compile_ahead(names if studies is None else (), disp.note):
         announce_compile()  # the first run on a machine compiles the kernels: say so before it looks hung
         for n in names:
             spec = specs[n]
@@ -225,7 +247,8 @@ def reproduce(out: str | Path, *, quick: bool = False, only: str | Iterable[str]
             files: list[Path] = []
             status, error = "ok", None
             try:
-                ds = spec.run(quick=quick, scheduler=scheduler)
+                with recording() as kernels_used[n]:
+                    ds = spec.run(quick=quick, scheduler=scheduler)
                 if not isinstance(ds, xr.Dataset):
                     raise TypeError(f"study {n} returned {type(ds).__name__}, not an xarray.Dataset")
             except Exception as exc:  # one failed study must not lose the others
@@ -269,6 +292,7 @@ def reproduce(out: str | Path, *, quick: bool = False, only: str | Iterable[str]
             "report_md": rep.markdown.name,
             "studies": [{"name": o.name, "title": o.title, "paper_ref": o.paper_ref, "status": o.status,
                          "error": o.error, "elapsed_s": round(o.elapsed_s, 3),
+                         "kernels": kernels_used.get(o.name, []),
                          "files": [f.relative_to(folder).as_posix() for f in o.files]} for o in outcomes],
         }
         man = atomic_write_text(folder / "manifest.json", json.dumps(manifest, indent=2) + "\n")

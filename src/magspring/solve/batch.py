@@ -35,6 +35,7 @@ from magspring.solve.api import (
 )
 from magspring.solve.assemble import build_result
 from magspring.solve.compiled import SUMMARIES, RawRun, omit_mask, weighting_rows
+from magspring.solve.jit import announce_compile, wait_background
 from magspring.solve.packing import (
     PackedExcitation,
     PackedSystem,
@@ -174,6 +175,7 @@ def _run_chunk(prep: list[_Prepared], duration: float, rtol: float, settle: floa
     BAT = np.zeros((npts, K.NB + 1, K.NBCOL))
     # one model and device kind per chunk (run_batch groups by them): the entry specialised for the chunk
     fn = K.entry(prep[0].method, *kinds.pop())
+    wait_background(fn)  # a second process compiling it on a fresh install (magspring reproduce): load it from there
     if prep[0].method == "rk4":
         fn(MODEL, P, TAB, EX, EXA, EXV, EXD, S0, float(duration), H, DECIM, float(settle), False, np.zeros(1),
            np.zeros((1, 1)), ACC, INFO, SF, SS, BAT, FILT, np.zeros(0, dtype=np.int64), K.workspace(n))
@@ -262,6 +264,7 @@ def run_batch(
     groups: dict[tuple, list[int]] = {}
     for i, p in enumerate(prep):
         groups.setdefault((p.method, p.psys.n, p.psys.model, p.psys.p[K.P_DEV] > 0.0), []).append(i)
+    announce_compile([K.entry(m, model, dev) for m, _n, model, dev in groups], wait=False)  # each chunk waits
     # ~48 chunks per worker: the last chunk to finish leaves the other threads idle for at most ~1/48 of the run
     cs = chunk_size or max(1, min(64, math.ceil(len(pts) / (48 * nw))))
     # small chunks taken in turn balance the threads when the cost varies across the grid; each chunk strides

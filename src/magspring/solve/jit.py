@@ -17,10 +17,11 @@ from __future__ import annotations
 import contextlib
 import sys
 import threading
+import time
 from collections.abc import Callable, Iterator, Sequence
 
-__all__ = ["COMPILE_MESSAGE", "COMPILE_SECONDS", "announce_compile", "compile_announcer", "compile_message",
-           "compile_pending"]
+__all__ = ["COMPILE_MESSAGE", "COMPILE_SECONDS", "announce_compile", "background_compile", "compile_announcer",
+           "compile_message", "compile_pending", "recording", "requested_kernels", "wait_background"]
 
 COMPILE_MESSAGE = "compiling the integrators a run needs, once (5-25 s each); later runs start in ~1 s"
 """The line printed before a study's first kernel call when some compiled entry is not cached yet."""
@@ -47,7 +48,10 @@ COMPILE_SECONDS: dict[str, tuple[str, float]] = {
 _lock = threading.Lock()
 _announced = False
 _announced_kernels: set[str] = set()
+_requested: dict[str, None] = {}  # every kernel announced in this process, in the order of first request
+_recorders: list[dict[str, None]] = []  # open recording() blocks: the kernels announced inside each
 _writers: list[Callable[[str], None]] = []
+_background: list = []  # the BackgroundCompile children installed by background_compile (innermost last)
 
 
 def _entry_kernels() -> list:
@@ -111,17 +115,23 @@ def _default_write(msg: str) -> None:
     sys.stderr.flush()
 
 
-def announce_compile(kernels: Sequence | None = None) -> bool:
-    """Print what is about to be compiled, once per process and kernel.
+def announce_compile(kernels: Sequence | None = None, *, wait: bool = True) -> bool:
+    """Print what is about to be compiled, once per process and kernel; wait for a background compile of it.
 
     With ``kernels``, one line (:func:`compile_message`) per kernel that is neither compiled in this process nor
     cached; without, :data:`COMPILE_MESSAGE` once if any specialised entry is uncached. The lines go to the
-    innermost writer installed with :func:`compile_announcer`, else to stderr.
+    innermost writer installed with :func:`compile_announcer`, else to stderr. While a
+    :class:`~magspring.solve.background.BackgroundCompile` is installed (:func:`background_compile`), a kernel the
+    child is still compiling is waited for (one line says so) and then loaded from the cache; a kernel the child does
+    not cover is compiled here, as without a child.
 
     Parameters
     ----------
     kernels : sequence of numba dispatchers, optional
         The kernels the caller is about to call [-].
+    wait : bool, optional
+        Wait for those a background child is compiling [-] (False: only announce; the caller calls
+        :func:`wait_background` right before each kernel, e.g. a batch whose groups run one after another).
 
     Returns
     -------
@@ -131,6 +141,17 @@ def announce_compile(kernels: Sequence | None = None) -> bool:
     global _announced
     lines = []
     with _lock:
+        for k in kernels or ():
+            _requested.setdefault(_name(k), None)
+            for rec in _recorders:
+                rec.setdefault(_name(k), None)
+        write = _writers[-1] if _writers else _default_write
+        bg = _background[-1] if _background else None
+    printed = False
+    if bg is not None and wait:
+        for k in kernels or ():
+            printed = _wait_for(bg, k, write) or printed
+    with _lock:
         if kernels is None:
             if not _announced and compile_pending():
                 _announced = True
@@ -138,13 +159,109 @@ def announce_compile(kernels: Sequence | None = None) -> bool:
         else:
             for k in kernels:
                 name = _name(k)
+                if bg is not None and bg.pending(name):
+                    continue  # the child compiles it: the wait says so (_wait_for)
                 if name not in _announced_kernels and compile_pending([k]):
                     _announced_kernels.add(name)
                     lines.append(compile_message(k))
-        write = _writers[-1] if _writers else _default_write
     for line in lines:
         write(line)
-    return bool(lines)
+    return bool(lines) or printed
+
+
+def _wait_for(bg, kernel, write: Callable[[str], None]) -> bool:
+    name = _name(kernel)
+    if kernel.overloads or not bg.pending(name) or not compile_pending([kernel]):
+        return False
+    write(f"waiting for {name}, compiling in a second process since {time.perf_counter() - bg.started:.0f} s; "
+          f"later runs load it in ~1 s")
+    bg.wait(name)
+    return True
+
+
+def wait_background(kernel) -> bool:
+    """Right before calling ``kernel``: if a background child (:func:`background_compile`) is still compiling it,
+    wait until it is in the cache (one line says so). Cheap when there is no child or the kernel is compiled.
+
+    Parameters
+    ----------
+    kernel : numba dispatcher
+        The kernel about to be called [-].
+
+    Returns
+    -------
+    bool
+        Whether it waited [-].
+    """
+    if not _background or kernel.overloads:
+        return False
+    with _lock:
+        bg = _background[-1] if _background else None
+        write = _writers[-1] if _writers else _default_write
+    return False if bg is None else _wait_for(bg, kernel, write)
+
+
+def requested_kernels() -> list[str]:
+    """The kernels :func:`announce_compile` was told about in this process, in the order of first request [-]
+    (:mod:`magspring.report.reproduce` declares which each study needs; the tests compare)."""
+    with _lock:
+        return list(_requested)
+
+
+@contextlib.contextmanager
+def recording() -> Iterator[list[str]]:
+    """Collect the kernels announced inside the ``with`` block (by any thread), in the order of first request.
+
+    Yields
+    ------
+    list of str
+        Filled when the block ends [-] (``magspring reproduce`` lists them per study in its manifest).
+    """
+    rec: dict[str, None] = {}
+    out: list[str] = []
+    with _lock:
+        _recorders.append(rec)
+    try:
+        yield out
+    finally:
+        with _lock:
+            _recorders.remove(rec)
+            out.extend(rec)
+
+
+@contextlib.contextmanager
+def background_compile(names: Sequence[str]) -> Iterator[object | None]:
+    """Compile the entries ``names`` in a second process for the duration of the ``with`` block.
+
+    Parameters
+    ----------
+    names : sequence of str
+        Specialised entry names, in the order the block will need them [-]. Those already compiled or cached are
+        dropped; with none left, or where background compilation is disabled
+        (:func:`magspring.solve.background.enabled`), no child is started.
+
+    Yields
+    ------
+    BackgroundCompile or None
+        The child (None when none was started); :func:`announce_compile` waits for its entries.
+    """
+    from magspring.solve import background as B
+    from magspring.solve import kernels as K
+
+    by_name = {d.py_func.__name__: d for d in K.ENTRIES.values()}
+    todo = [n for n in dict.fromkeys(names) if n in by_name and compile_pending([by_name[n]])]
+    if not todo or not B.enabled():
+        yield None
+        return
+    bg = B.BackgroundCompile(todo)
+    with _lock:
+        _background.append(bg)
+    try:
+        yield bg
+    finally:
+        with _lock:
+            _background.remove(bg)
+        bg.close()
 
 
 @contextlib.contextmanager

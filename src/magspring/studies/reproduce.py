@@ -12,7 +12,7 @@ from collections.abc import Iterable, Sequence
 from magspring._moved import moved_names
 from magspring.errors import InputError
 
-__all__ = ["ALIASES", "parse_only"]
+__all__ = ["ALIASES", "STUDY_KERNELS", "kernels_for", "parse_only"]
 
 _MOVED = {
     "ReproduceOutcome": "magspring.report.reproduce",
@@ -24,6 +24,51 @@ __getattr__ = moved_names(__name__, _MOVED)
 
 ALIASES: dict[str, str] = {"fig11": "fig10", "fig12": "table3"}
 """Paper figures drawn by another study: Fig. 11 is the zoom of Fig. 10's study, Fig. 12 is Table 3's."""
+
+
+_DOP_1 = "integrate_dop853_1dof_plain"
+_DP54_1T = "integrate_dp54_1dof"
+_RK4_1 = "integrate_rk4_1dof_plain"
+_RK4_1T = "integrate_rk4_1dof"
+_RK4_2 = "integrate_rk4_2dof_plain"
+_RK4_2T = "integrate_rk4_2dof"
+
+STUDY_KERNELS: dict[str, tuple[str, ...]] = {
+    "fig3": (),
+    "fig5": (_DOP_1, _DP54_1T),  # the paper model on sinusoids (DOP853), the physical model (DP5(4), tables)
+    "fig6": (_DOP_1, _DP54_1T),
+    "fig7": (_RK4_1, _RK4_1T),  # white noise: RK4 at the sample rate
+    "fig8": (),
+    "fig9": (),
+    "fig10": (_RK4_1, _RK4_2T),  # the road: the paper model and the quarter car with the device
+    "table3": (_RK4_1, _RK4_2T),
+    "sensitivity": (_RK4_1, _RK4_2T),
+    "device": (_RK4_2T,),
+    "fig13": (_RK4_1, _RK4_2T),
+    "forensics": (_RK4_1,),
+    "spectral": (_RK4_2T,),
+    "pays": (_RK4_2, _RK4_2T),
+}
+"""Study name -> the specialised integrator entries (:data:`magspring.solve.kernels.ENTRIES`) its run calls, in the
+order it first calls them [-]. ``magspring reproduce`` compiles the ones a fresh cache lacks in a second process
+while the first studies run (:func:`magspring.solve.jit.background_compile`); tests/test_background_compile.py runs
+every study and compares with the kernels it asked for, so a stale entry here shows as a failing test, not as a
+silently slower first run."""
+
+
+def kernels_for(names: Iterable[str]) -> list[str]:
+    """The entries the studies ``names`` call, each once, in the order the studies run [-].
+
+    Parameters
+    ----------
+    names : iterable of str
+        Study names, in run order [-]; names without an entry in :data:`STUDY_KERNELS` add nothing.
+
+    Returns
+    -------
+    list of str
+    """
+    return list(dict.fromkeys(k for n in names for k in STUDY_KERNELS.get(n, ())))
 
 
 def parse_only(only: str | Iterable[str] | None, valid: Sequence[str]) -> list[str]:
