@@ -24,6 +24,33 @@ def test_warmup_runs_every_compiled_path_and_reports_it(capsys):
     assert all(set(p["compiled"]) <= set(p["kernels"]) for p in out["paths"])
 
 
+def test_each_path_calls_the_entries_it_declares(capsys):
+    """PATH_ENTRIES (which entries the second process takes) is what the paths really call."""
+    from magspring.cli.warmup import PATH_ENTRIES
+    from magspring.solve import jit
+
+    assert list(PATH_ENTRIES) == list(WARMUPS)
+    for key, (_what, run) in WARMUPS.items():
+        with jit.recording() as called:
+            run()
+        entries = [k for k in called if k.startswith("integrate_") and k != "integrate_body"]
+        assert entries == list(PATH_ENTRIES[key]), key
+
+
+def test_the_second_process_takes_the_last_half_by_compile_time():
+    from magspring.cli.warmup import _OWN_SECONDS, _second_process
+    from magspring.solve.jit import COMPILE_SECONDS
+
+    names = ["integrate_dp54_1dof_plain", "integrate_rk4_1dof_plain", "integrate_dop853_1dof",
+             "integrate_dop853_2dof"]
+    child = _second_process(names)
+    assert child == names[len(names) - len(child):]  # a tail, in path order
+    secs = {n: COMPILE_SECONDS[n][1] for n in names}
+    half = 0.5 * (sum(secs.values()) + _OWN_SECONDS)
+    assert sum(secs[n] for n in child) <= half < sum(secs[n] for n in names[len(names) - len(child) - 1:])
+    assert _second_process([]) == []
+
+
 def _already(out) -> set:
     """Entries this test process had compiled or loaded before the warmup ran (not listed as new by it)."""
     return set(out.get("preloaded", []))

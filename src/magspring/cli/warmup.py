@@ -4,7 +4,9 @@ A fresh install has an empty JIT cache: its first run compiles the one kernel en
 specialised per model, :mod:`magspring.solve.kernels.entries`; 10-25 s each on 2 cores), and a study that uses
 several paths compiles each once. Run ``magspring warmup`` once after installing, e.g. in a container build, so that
 no real command pays for it: it runs one tiny case per compiled entry and says which kernels each compiled or loaded
-and how long it took; with a warm cache it only loads them (a few seconds).
+and how long it took; with a warm cache it only loads them (a few seconds). On two or more cores the second half of
+the entries (by their rough compile time) compiles in a second process meanwhile
+(:func:`magspring.solve.jit.background_compile`), and the paths that use them load them from the cache.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ import typer
 from magspring.cli.app import app
 from magspring.cli.common import console, print_json
 
-__all__ = ["WARMUPS", "warmup_cmd"]
+__all__ = ["PATH_ENTRIES", "WARMUPS", "warmup_cmd"]
 
 
 def _paper_sine() -> None:
@@ -115,6 +117,40 @@ WARMUPS: dict[str, tuple[str, Callable[[], None]]] = {
 """Each compiled path, with what it covers and a tiny run that compiles it [-]; together they compile every
 specialised entry of :data:`magspring.solve.kernels.ENTRIES` and the body and spectral kernels."""
 
+PATH_ENTRIES: dict[str, tuple[str, ...]] = {
+    "paper-sine": ("integrate_dp54_1dof_plain",),
+    "paper-noise": ("integrate_rk4_1dof_plain",),
+    "physical-sine": ("integrate_dp54_1dof",),
+    "physical-noise": ("integrate_rk4_1dof",),
+    "plain-quarter-car": ("integrate_dp54_2dof_plain", "integrate_rk4_2dof_plain"),
+    "quarter-car-sine": ("integrate_dp54_2dof",),
+    "dop853": ("integrate_dop853_1dof_plain", "integrate_dop853_1dof", "integrate_dop853_2dof_plain",
+               "integrate_dop853_2dof"),
+    "quarter-car-road": ("integrate_rk4_2dof",),
+    "full-car-road": (),
+    "spectral-grid": (),
+}
+"""The specialised entries each path of :data:`WARMUPS` calls, in order [-] (the second half of them, by their
+rough compile time, is compiled in a second process while this one does the first: :func:`_second_process`)."""
+
+_OWN_SECONDS = 35.0
+"""Rough compile time of what only this process can compile: the body and spectral kernels [s]."""
+
+
+def _second_process(pending: list[str]) -> list[str]:
+    """The entries of ``pending`` (in path order) a second process compiles: the last ones, until their rough
+    compile time (:data:`magspring.solve.jit.COMPILE_SECONDS`) reaches half of the whole."""
+    from magspring.solve.jit import COMPILE_SECONDS
+
+    secs = {n: COMPILE_SECONDS.get(n, ("", 15.0))[1] for n in pending}
+    half = 0.5 * (sum(secs.values()) + _OWN_SECONDS)
+    child: list[str] = []
+    for n in reversed(pending):
+        if sum(secs[c] for c in child) + secs[n] > half:
+            break
+        child.insert(0, n)
+    return child
+
 
 def _kernels() -> dict:
     """Every compiled entry a warmup covers, by name (specialised integrators, the body kernel)."""
@@ -124,19 +160,10 @@ def _kernels() -> dict:
     return {d.py_func.__name__: d for d in [*K.ENTRIES.values(), KB.integrate_body]}
 
 
-@app.command("warmup")
-def warmup_cmd(
-    json_out: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
-) -> None:
-    """Compile (or load from the cache) every compiled kernel once with a tiny run of each path, and say how long
-    each took: run it once after installing so that the first real command does not spend minutes compiling."""
+def _run_paths(rows: list, kernels: dict, json_out: bool) -> None:
+    """Run every path of :data:`WARMUPS` in turn, appending a row per path to ``rows``."""
     import warnings
 
-    from magspring.cli.info import numba_cache_status
-
-    rows = []
-    kernels = _kernels()
-    preloaded = sorted(n for n, d in kernels.items() if d.overloads)  # already in this process (not listed below)
     for key, (what, run) in WARMUPS.items():
         if not json_out:
             console.print(f"compiling or loading: {what} ...")
@@ -153,6 +180,26 @@ def warmup_cmd(
             how = (f"compiled {', '.join(compiled)}" if compiled else
                    f"loaded {', '.join(new)} from the cache" if new else "nothing new")
             console.print(f"    done in {rows[-1]['seconds']:.1f} s ({how})")
+
+
+@app.command("warmup")
+def warmup_cmd(
+    json_out: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+) -> None:
+    """Compile (or load from the cache) every compiled kernel once with a tiny run of each path, and say how long
+    each took: run it once after installing so that the first real command does not spend minutes compiling."""
+    from magspring.cli.info import numba_cache_status
+    from magspring.solve.jit import background_compile, compile_pending
+
+    rows = []
+    kernels = _kernels()
+    preloaded = sorted(n for n, d in kernels.items() if d.overloads)  # already in this process (not listed below)
+    order = [n for key in WARMUPS for n in PATH_ENTRIES.get(key, ())]
+    pending = [n for n in order if n in kernels and compile_pending([kernels[n]])]
+    with background_compile(_second_process(pending)) as bg:
+        if bg is not None and not json_out:
+            console.print(f"compiling {', '.join(bg.names)} in a second process meanwhile")
+        _run_paths(rows, kernels, json_out)
     cache = numba_cache_status()
     total = sum(r["seconds"] for r in rows)
     if json_out:
