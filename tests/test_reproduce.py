@@ -99,6 +99,32 @@ def test_a_failing_study_is_reported_and_the_others_still_run(tmp_path, syntheti
     assert R.run_reproduce(tmp_path / "again", progress=False, studies=fakes) == tmp_path / "again" / "report.html"
 
 
+def test_figures_drawn_alongside_the_next_study_and_a_figure_failure_is_partial(tmp_path, synthetic, monkeypatch):
+    """The figures are drawn in their own thread while the next study runs; one that cannot be written marks its
+    study partial (data kept), the others are complete, and the manifest records each study's drawing time."""
+    import threading
+
+    real = R.render_figures
+    threads = set()
+
+    def render(name, ds, *a, **kw):
+        threads.add(threading.current_thread().name)
+        if name == "fig8":
+            raise OSError("disk full")
+        return real(name, ds, *a, **kw)
+
+    monkeypatch.setattr(R, "render_figures", render)
+    fakes = _fakes(synthetic, ["fig5", "fig8", "table3"])
+    res = R.reproduce(tmp_path, progress=False, studies=fakes)
+    st = {s.name: s for s in res.studies}
+    assert st["fig5"].status == "ok" and st["table3"].status == "ok"
+    assert st["fig8"].status == "partial" and st["fig8"].error == "figures not written: OSError: disk full"
+    assert (tmp_path / "data" / "fig8.nc").is_file() and not list((tmp_path / "figures").glob("fig8*"))
+    assert threads and all(t.startswith("magspring-figures") for t in threads)
+    man = json.loads(res.manifest.read_text())
+    assert all(s["figures_s"] > 0 for s in man["studies"] if s["name"] != "fig8")
+
+
 def test_a_non_dataset_result_is_a_failure(tmp_path, synthetic):
     fakes = {"fig3": FakeSpec("fig3", synthetic["fig3"])}
     fakes["fig3"].ds = {"not": "a dataset"}

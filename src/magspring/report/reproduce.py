@@ -29,6 +29,7 @@ import contextlib
 import json
 import time
 from collections.abc import Iterable, Iterator, Mapping, Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -55,7 +56,8 @@ class StudyOutcome:
     error : str or None
         The error, one line [-].
     elapsed_s : float
-        Wall time of the study and its figures [s].
+        Wall time of the study and its NetCDF [s]; its figures are drawn in a thread of their own while the next
+        study runs (``figures_s`` in the manifest).
     files : tuple of pathlib.Path
         Files written for it [-].
     """
@@ -167,6 +169,49 @@ class _Display:
             self.console.print(f"magspring reproduce: {name}: {state}", markup=False)
 
 
+def _run_studies(names, specs, titles, quick, scheduler, folder, disp, painter, datasets, kernels_used, done,
+                 drawing) -> None:
+    """Run each study in turn; write its NetCDF, queue its figures on ``painter``, and record it in ``done``."""
+    import xarray as xr
+
+    from magspring.io.results import write_dataset
+    from magspring.solve.jit import recording
+
+    for n in names:
+        spec = specs[n]
+        title, ref = titles[n], str(getattr(spec, "paper_ref", ""))
+        disp.update(n, "running")
+        t0 = time.perf_counter()
+        files: list[Path] = []
+        status, error = "ok", None
+        try:
+            with recording() as kernels_used[n]:
+                ds = spec.run(quick=quick, scheduler=scheduler)
+            if not isinstance(ds, xr.Dataset):
+                raise TypeError(f"study {n} returned {type(ds).__name__}, not an xarray.Dataset")
+        except Exception as exc:  # one failed study must not lose the others
+            ds, status, error = None, "failed", _one_line(exc)
+        if ds is not None:
+            title = str(ds.attrs.get("title", title))
+            ref = str(ds.attrs.get("paper_ref", ref))
+            datasets[n] = ds
+            try:
+                files.append(write_dataset(ds, folder / "data" / f"{n}.nc"))
+            except Exception as exc:
+                status, error = "partial", f"NetCDF not written: {_one_line(exc)}"
+            drawing[n] = painter.submit(_draw, n, ds, folder)
+        dt = time.perf_counter() - t0
+        done.append((n, title, ref, status, error, dt, files))
+        disp.update(n, f"{status} ({dt:.1f} s)" if status != "failed" else f"FAILED: {error}", done=True)
+
+
+def _draw(name: str, ds: Any, folder: Path) -> tuple[list, float]:
+    """Draw and write study ``name``'s figures (in the figure thread); return them and the time it took [s]."""
+    t0 = time.perf_counter()
+    imgs = render_figures(name, ds, folder / "figures", rel_to=folder)
+    return imgs, time.perf_counter() - t0
+
+
 @contextlib.contextmanager
 def _compile_ahead(names: Sequence[str], note: Any) -> Iterator[None]:
     """On a fresh cache, compile in a second process the integrators the studies ``names`` will need after the
@@ -209,10 +254,9 @@ def reproduce(out: str | Path, *, quick: bool = False, only: str | Iterable[str]
     -------
     ReproduceOutcome
     """
-    import xarray as xr
 
     from magspring import __version__
-    from magspring.io.results import atomic_write_text, write_dataset
+    from magspring.io.results import atomic_write_text
 
     if not isinstance(quick, bool):
         raise InputError(f"quick must be True or False, got {quick!r}")
@@ -232,46 +276,40 @@ def reproduce(out: str | Path, *, quick: bool = False, only: str | Iterable[str]
     infos: dict[str, StudyInfo] = {}
     outcomes: list[StudyOutcome] = []
     t_all = time.perf_counter()
-    from magspring.solve.jit import announce_compile, compile_announcer, recording
+    from magspring.solve.jit import announce_compile, compile_announcer
 
     kernels_used: dict[str, list[str]] = {}
-
+    done: list[tuple[str, str, str, str, str | None, float, list[Path]]] = []
+    drawing: dict[str, Future] = {}
+    # the figures are drawn in one thread of their own (matplotlib is used from that thread only) while the next
+    # study runs: the studies' compiled loops release the GIL, so the drawing fills the cores they leave idle
     with _Display(names, titles, progress) as disp, compile_announcer(disp.note), \
-            _compile_ahead(names if studies is None else (), disp.note):
+            _compile_ahead(names if studies is None else (), disp.note), \
+            ThreadPoolExecutor(max_workers=1, thread_name_prefix="magspring-figures") as painter:
         announce_compile()  # the first run on a machine compiles the kernels: say so before it looks hung
-        for n in names:
-            spec = specs[n]
-            title, ref = titles[n], str(getattr(spec, "paper_ref", ""))
-            disp.update(n, "running")
-            t0 = time.perf_counter()
-            files: list[Path] = []
-            status, error = "ok", None
-            try:
-                with recording() as kernels_used[n]:
-                    ds = spec.run(quick=quick, scheduler=scheduler)
-                if not isinstance(ds, xr.Dataset):
-                    raise TypeError(f"study {n} returned {type(ds).__name__}, not an xarray.Dataset")
-            except Exception as exc:  # one failed study must not lose the others
-                ds, status, error = None, "failed", _one_line(exc)
-            if ds is not None:
-                title = str(ds.attrs.get("title", title))
-                ref = str(ds.attrs.get("paper_ref", ref))
-                datasets[n] = ds
+        try:
+            _run_studies(names, specs, titles, quick, scheduler, folder, disp, painter, datasets, kernels_used,
+                         done, drawing)
+        except BaseException:  # Ctrl-C or a bug: do not draw what is still queued
+            painter.shutdown(wait=False, cancel_futures=True)
+            raise
+        disp.update("report", "drawing the last figures" if any(not f.done() for f in drawing.values())
+                    else "running")
+        figure_s: dict[str, float] = {}
+        for n, title, ref, status, error, dt, files in done:
+            if n in drawing:
                 try:
-                    files.append(write_dataset(ds, folder / "data" / f"{n}.nc"))
-                except Exception as exc:
-                    status, error = "partial", f"NetCDF not written: {_one_line(exc)}"
-                disp.update(n, "figures")
-                imgs = render_figures(n, ds, folder / "figures", rel_to=folder)
-                images[n] = imgs
-                for im in imgs:
+                    images[n], figure_s[n] = drawing[n].result()
+                except Exception as exc:  # a figure that cannot be written must not lose the report
+                    images[n] = []
+                    if status == "ok":
+                        status, error = "partial", f"figures not written: {_one_line(exc)}"
+                for im in images[n]:
                     files += [folder / p for p in (im.png_path, im.svg_path) if p]
-            dt = time.perf_counter() - t0
             infos[n] = StudyInfo(name=n, title=title, paper_ref=ref, status=status, error=error, elapsed_s=dt,
                                  files=tuple(f.relative_to(folder).as_posix() for f in files))
             outcomes.append(StudyOutcome(name=n, title=title, paper_ref=ref, status=status, error=error,
                                          elapsed_s=dt, files=tuple(files)))
-            disp.update(n, f"{status} ({dt:.1f} s)" if status != "failed" else f"FAILED: {error}", done=True)
         disp.update("report", "running")
         not_run = [s for s in specs if s not in names]
         for s in not_run:
@@ -292,6 +330,7 @@ def reproduce(out: str | Path, *, quick: bool = False, only: str | Iterable[str]
             "report_md": rep.markdown.name,
             "studies": [{"name": o.name, "title": o.title, "paper_ref": o.paper_ref, "status": o.status,
                          "error": o.error, "elapsed_s": round(o.elapsed_s, 3),
+                         "figures_s": round(figure_s.get(o.name, 0.0), 3),
                          "kernels": kernels_used.get(o.name, []),
                          "files": [f.relative_to(folder).as_posix() for f in o.files]} for o in outcomes],
         }
