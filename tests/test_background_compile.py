@@ -113,6 +113,23 @@ def test_a_kernel_the_child_compiles_is_waited_for_not_announced(monkeypatch):
     jit._reset_for_tests()
 
 
+def test_a_child_that_does_not_deliver_is_not_waited_for_forever(monkeypatch):
+    monkeypatch.setattr(jit, "compile_pending", lambda kernels=None: True)
+    child = _FakeChild(["integrate_a"])
+    timeouts = []
+
+    def wait(name=None, timeout=None):
+        timeouts.append(timeout)
+        return False  # timed out, or the child died before compiling it
+
+    child.wait = wait
+    monkeypatch.setattr(jit, "_background", [child])
+    lines: list[str] = []
+    with jit.compile_announcer(lines.append):
+        assert jit.wait_background(_Kernel("integrate_a")) is True
+    assert timeouts == [jit.WAIT_LIMIT_S] and "compiling it here" in lines[-1]
+
+
 def test_recording_collects_what_each_block_announced(monkeypatch):
     monkeypatch.setattr(jit, "compile_pending", lambda kernels=None: False)
     with jit.recording() as outer:

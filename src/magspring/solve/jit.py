@@ -45,6 +45,9 @@ COMPILE_SECONDS: dict[str, tuple[str, float]] = {
 }
 """Kernel name -> (what it is, rough cold compile time on an idle 2-core machine [s]) for the compile line."""
 
+WAIT_LIMIT_S = 600.0
+"""Longest wait for a kernel a background child is compiling [s]; then this process compiles it itself."""
+
 _lock = threading.Lock()
 _announced = False
 _announced_kernels: set[str] = set()
@@ -175,7 +178,9 @@ def _wait_for(bg, kernel, write: Callable[[str], None]) -> bool:
         return False
     write(f"waiting for {name}, compiling in a second process since {time.perf_counter() - bg.started:.0f} s; "
           f"later runs load it in ~1 s")
-    bg.wait(name)
+    if not bg.wait(name, timeout=WAIT_LIMIT_S):
+        write(f"the second process did not deliver {name} (within {WAIT_LIMIT_S:.0f} s or at all); compiling it "
+              f"here")
     return True
 
 
