@@ -142,6 +142,8 @@ def announce_compile(kernels: Sequence | None = None, *, wait: bool = True) -> b
         Whether a line was printed by this call.
     """
     global _announced
+    if kernels is not None and not _recorders and not compile_pending(kernels):
+        return False  # the fast path of every run after the first: compiled or cached, nothing to record
     lines = []
     with _lock:
         for k in kernels or ():
