@@ -216,7 +216,8 @@ def _draw(name: str, ds: Any, folder: Path) -> tuple[list, float]:
 def _compile_ahead(names: Sequence[str], note: Any) -> Iterator[None]:
     """On a fresh cache, compile in a second process the integrators the studies ``names`` will need after the
     first one, while this process compiles that one and runs the studies (:func:`magspring.solve.jit.
-    background_compile`; on 2 cores the first reproduction's compiles then overlap its work)."""
+    background_compile`; on 2 cores the first reproduction's compiles then overlap its work). Not with a Dask
+    scheduler: its workers compile for themselves."""
     from magspring.solve import kernels as K
     from magspring.solve.jit import background_compile, compile_pending
 
@@ -284,7 +285,7 @@ def reproduce(out: str | Path, *, quick: bool = False, only: str | Iterable[str]
     # the figures are drawn in one thread of their own (matplotlib is used from that thread only) while the next
     # study runs: the studies' compiled loops release the GIL, so the drawing fills the cores they leave idle
     with _Display(names, titles, progress) as disp, compile_announcer(disp.note), \
-            _compile_ahead(names if studies is None else (), disp.note), \
+            _compile_ahead(names if studies is None and scheduler is None else (), disp.note), \
             ThreadPoolExecutor(max_workers=1, thread_name_prefix="magspring-figures") as painter:
         announce_compile()  # the first run on a machine compiles the kernels: say so before it looks hung
         try:
