@@ -47,6 +47,7 @@ from magspring.solve.kernels.layout import (
     I_NREJ,
     I_NSTEP,
     I_PROGRESS,
+    I_SETTLE_T,
     I_STATUS,
     I_T,
     NOBS,
@@ -68,6 +69,8 @@ from magspring.solve.kernels.output import (
     _relvel,
     init_accumulators,
     init_batches,
+    sample_omit,
+    sample_state_size,
 )
 from magspring.solve.kernels.rhs import rhs, rhs_hot
 
@@ -259,7 +262,14 @@ def _solution_and_error(y, K, h, atol, rtol, ynew):
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _dense_coefficients(y, ynew, K, h, R):
     """The continuous extension's coefficients R[0..6] (Hairer's rcont2..rcont8; rcont1 is y itself)."""
-    for i in range(y.size):
+    _dense_coefficients_part(y, ynew, K, h, R, 0, y.size)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True)  # (callable from Python: tests call the
+# py_func of the function that calls it)
+def _dense_coefficients_part(y, ynew, K, h, R, i0, i1):
+    """:func:`_dense_coefficients` of the components i0 <= i < i1 only."""
+    for i in range(i0, i1):
         dy = ynew[i] - y[i]
         bspl = h * K[0, i] - dy
         R[0, i] = dy
@@ -290,18 +300,26 @@ def _dense_coefficients(y, ynew, K, h, R):
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _dense8(y, R, theta, out):
     """The 7th-order continuous extension at ``t + theta h`` (Hairer's contd8), into ``out``."""
+    _dense8_part(y, R, theta, out, y.size)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True)  # (callable from Python: tests call the
+# py_func of the function that calls it)
+def _dense8_part(y, R, theta, out, m):
+    """:func:`_dense8` for the first m components only."""
     s = theta
     s1 = 1.0 - theta
-    for i in range(y.size):
+    for i in range(m):
         out[i] = y[i] + s * (R[0, i] + s1 * (R[1, i] + s * (R[2, i] + s1 * (R[3, i] + s * (
             R[4, i] + s1 * (R[5, i] + s * R[6, i]))))))
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def _first_event(model, y, ynew, R, p, tab, rule_stop, ytmp):
+def _first_event(model, y, ynew, R, p, tab, rule_stop, ytmp, m):
     """The earliest terminal event in the step: (kind, theta) with kind 0 bottom contact, 1 top contact, 2 Eq. 9
     radicand, located on the dense output by bisection to round-off (theta in (0, 1]); (-1, 2.0) when no event
-    function is <= 0 at the step's end (no bisection then)."""
+    function is <= 0 at the step's end (no bisection then). The dense output is evaluated for the first m components
+    (at least the gap's: the event functions read no other)."""
     kind = -1
     first = 2.0
     for which in range(3 if rule_stop else 2):
@@ -312,7 +330,7 @@ def _first_event(model, y, ynew, R, p, tab, rule_stop, ytmp):
             mid = 0.5 * (lo + hi)
             if mid <= lo or mid >= hi:
                 break
-            _dense8(y, R, mid, ytmp)
+            _dense8_part(y, R, mid, ytmp, m)
             if _event_value(model, ytmp, p, tab, which) > 0.0:
                 lo = mid
             else:
@@ -352,8 +370,11 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
     ystage = ws[3, :n]
     ytmp = ws[4, :n]
     obs = ws[5, :NOBS]
-    K = ws[6:22, :n]  # stages k1..k16 (K[12] = f(t + h, y_new), the next step's k1)
-    R = ws[22:29, :n]  # dense-output coefficients rcont2..rcont8
+    # whole rows, the first n columns used (C-contiguous for numba, as in _dp54_point)
+    K = ws[6:22]  # stages k1..k16 (K[12] = f(t + h, y_new), the next step's k1)
+    R = ws[22:29]  # dense-output coefficients rcont2..rcont8
+    omit = sample_omit(p, store, sel, obs)
+    nd = sample_state_size(model, n, omit)  # state components an output sample reads
     for i in range(n):
         y[i] = s0[i]
     t = 0.0
@@ -395,7 +416,7 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
     # --- first output at t = 0
     n_out_max = out_t.size if store else 0
     _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, 0,
-            s_settle, bat, filt, sel)
+            s_settle, bat, filt, sel, omit)
     kout = 1
     t_last_out = t_end + 1e-9 * dt_out
     while t < t_end:
@@ -466,9 +487,11 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
         t_stop = t_new
         ev_theta = 2.0
         if dense:
-            _dense_coefficients(y, ynew, K, h, R)
+            # the coefficients of the components the samples read (nr of them so far; all n at an event)
+            _dense_coefficients_part(y, ynew, K, h, R, 0, nd)
+            nr = nd
             # --- events on [t, t_new], located on the dense output
-            ev_kind, ev_theta = _first_event(model, y, ynew, R, p, tab, rule_stop, ytmp)
+            ev_kind, ev_theta = _first_event(model, y, ynew, R, p, tab, rule_stop, ytmp, nd)
             if ev_kind >= 0:
                 t_stop = t + ev_theta * h
             # --- outputs in (t, t_stop]
@@ -481,10 +504,16 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
                 theta = (tk - t) / h
                 if theta > 1.0:
                     theta = 1.0
-                _dense8(y, R, theta, ytmp)
+                nk = n if info[I_SETTLE_T] < 0.0 and tk >= settle else nd  # the window's first sample: all of it
+                if nr < nk:
+                    _dense_coefficients_part(y, ynew, K, h, R, nr, nk)
+                    nr = nk
+                _dense8_part(y, R, theta, ytmp, nk)
                 _record(model, tk, ytmp, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs,
-                        info, kout, s_settle, bat, filt, sel)
+                        info, kout, s_settle, bat, filt, sel, omit)
                 kout += 1
+            if ev_kind >= 0 and nr < n:
+                _dense_coefficients_part(y, ynew, K, h, R, nr, n)
         if ev_kind >= 0:
             t = t_stop
             status = _stop_at_event(model, y, R, ev_kind, ev_theta, t, info)

@@ -120,6 +120,7 @@ def _bindings(model: int, device: bool) -> dict[str, Callable]:
         "rhs_hot": getattr(rhs, f"rhs_{sfx}"),
         "observe": getattr(observe, f"observe_{sfx}"),
         "observe_state": getattr(observe, f"observe_state_{sfx}"),
+        "observe_power": getattr(observe, f"observe_power_{sfx}"),
         "local_omega": getattr(integrators, f"local_omega_{sfx}"),
     }
     if not device:

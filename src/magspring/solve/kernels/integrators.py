@@ -28,6 +28,7 @@ from magspring.solve.kernels.layout import (
     I_NREJ,
     I_NSTEP,
     I_PROGRESS,
+    I_SETTLE_T,
     I_STATUS,
     I_SUBSTEPS,
     I_T,
@@ -67,6 +68,8 @@ from magspring.solve.kernels.output import (
     _relvel,
     init_accumulators,
     init_batches,
+    sample_omit,
+    sample_state_size,
 )
 from magspring.solve.kernels.rhs import rhs, rhs_hot
 
@@ -98,6 +101,16 @@ RK_P = np.array(
 SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
+# the tableau's entries as scalars, for the unrolled stage sums (the same doubles as the arrays above)
+A10 = float(RK_A[1, 0])
+A20, A21 = float(RK_A[2, 0]), float(RK_A[2, 1])
+A30, A31, A32 = float(RK_A[3, 0]), float(RK_A[3, 1]), float(RK_A[3, 2])
+A40, A41, A42, A43 = float(RK_A[4, 0]), float(RK_A[4, 1]), float(RK_A[4, 2]), float(RK_A[4, 3])
+A50, A51, A52, A53, A54 = (float(RK_A[5, 0]), float(RK_A[5, 1]), float(RK_A[5, 2]), float(RK_A[5, 3]),
+                           float(RK_A[5, 4]))
+B0, B1, B2, B3, B4, B5 = (float(v) for v in RK_B)
+E0, E1, E2, E3, E4, E5, E6 = (float(v) for v in RK_E)
+C1, C2, C3, C4 = float(RK_C[1]), float(RK_C[2]), float(RK_C[3]), float(RK_C[4])
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
@@ -109,15 +122,48 @@ def _rms_norm(x, n):
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def _dp54_dense_coefficients(K, Q, n):
+def _dp54_dense_coefficients(K, Q, n, i0=0):
     """DP5(4) dense-output coefficients of the step's stages K (7, n): Q[c, i] = sum_j K[j, i] RK_P[j, c]
-    (scipy's RK45 ``_dense_output_impl``, transposed)."""
-    for i in range(n):
+    (scipy's RK45 ``_dense_output_impl``, transposed), for the components i0 <= i < n."""
+    for i in range(i0, n):
         for c in range(4):
             qq = 0.0
             for j in range(7):
                 qq += K[j, i] * RK_P[j, c]
             Q[c, i] = qq
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _dp54_stage_input(st, t, y, K, h, ystage, ynew):
+    """State at which DP5(4) stage ``st`` (1..6) is evaluated, into ``ystage``; returns its time. Stage 6 is the FSAL
+    evaluation at (t + h, y_new), and y_new goes into ``ynew`` too. The sums are scipy's ``np.dot(K[:s].T, a[:s])``
+    term by term in order (the loop over the tableau's row, unrolled)."""
+    n = y.size
+    if st == 1:
+        for i in range(n):
+            ystage[i] = y[i] + (K[0, i] * A10) * h
+        return t + C1 * h
+    if st == 2:
+        for i in range(n):
+            ystage[i] = y[i] + (K[0, i] * A20 + K[1, i] * A21) * h
+        return t + C2 * h
+    if st == 3:
+        for i in range(n):
+            ystage[i] = y[i] + (K[0, i] * A30 + K[1, i] * A31 + K[2, i] * A32) * h
+        return t + C3 * h
+    if st == 4:
+        for i in range(n):
+            ystage[i] = y[i] + (K[0, i] * A40 + K[1, i] * A41 + K[2, i] * A42 + K[3, i] * A43) * h
+        return t + C4 * h
+    if st == 5:
+        for i in range(n):
+            ystage[i] = y[i] + (K[0, i] * A50 + K[1, i] * A51 + K[2, i] * A52 + K[3, i] * A53 + K[4, i] * A54) * h
+        return t + h  # (c = 1)
+    for i in range(n):
+        yn = y[i] + h * (K[0, i] * B0 + K[1, i] * B1 + K[2, i] * B2 + K[3, i] * B3 + K[4, i] * B4 + K[5, i] * B5)
+        ynew[i] = yn
+        ystage[i] = yn
+    return t + h
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True,
@@ -142,8 +188,12 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     scale = ws[6, :n]
     ytmp = ws[7, :n]
     obs = ws[8, :NOBS]
-    K = ws[9:16, :n]  # stages
-    Q = ws[16:20, :n]  # dense-output coefficients (transposed: Q[c, i])
+    # stages and dense-output coefficients (transposed: Q[c, i]); whole rows (the first n columns used) so that
+    # numba types them C-contiguous (a [:, :n] slice is 'A' layout: strided access, no vectorised loops)
+    K = ws[9:16]
+    Q = ws[16:20]
+    omit = sample_omit(p, store, sel, obs)
+    nd = sample_state_size(model, n, omit)  # state components an output sample reads
     for i in range(n):
         y[i] = s0[i]
     t = 0.0
@@ -182,7 +232,7 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     kout = np.int64(0)  # typed int64, not the literal 0: one compiled _record serves every call
     n_out_max = out_t.size if store else 0
     _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, kout,
-            s_settle, bat, filt, sel)
+            s_settle, bat, filt, sel, omit)
     kout += 1
     status = ST_OK
     rule_stop = int(p[P_DLAW]) == DAMP_EQ9 and int(p[P_RULE]) == RULE_STOP
@@ -218,30 +268,15 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
                 K[0, i] = f[i]
             for st in range(1, 7):
                 # stages 1..5 at t + c h; stage 6 is the FSAL evaluation at (t + h, y_new)
-                if st < 6:
-                    for i in range(n):
-                        dy = 0.0
-                        for j in range(st):
-                            dy += K[j, i] * RK_A[st, j]
-                        ystage[i] = y[i] + dy * h
-                    tst = t + RK_C[st] * h
-                else:
-                    for i in range(n):
-                        acc5 = 0.0
-                        for j in range(6):
-                            acc5 += K[j, i] * RK_B[j]
-                        ynew[i] = y[i] + h * acc5
-                        ystage[i] = ynew[i]
-                    tst = t + h
+                tst = _dp54_stage_input(st, t, y, K, h, ystage, ynew)
                 rhs_hot(model, tst, ystage, work, p, tab, ex, exa, exv, exd)
                 for i in range(n):
                     K[st, i] = work[i]
             nfev += 6
             finite = True
             for i in range(n):
-                e = 0.0
-                for j in range(7):
-                    e += K[j, i] * RK_E[j]
+                e = (K[0, i] * E0 + K[1, i] * E1 + K[2, i] * E2 + K[3, i] * E3 + K[4, i] * E4 + K[5, i] * E5
+                     + K[6, i] * E6)
                 err[i] = e * h
                 scale[i] = atol[i] + max(abs(y[i]), abs(ynew[i])) * rtol
                 if not math.isfinite(ynew[i]) or not math.isfinite(err[i]):
@@ -275,8 +310,9 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
         nstep += 1
         if (nstep & 1023) == 0:
             info[I_PROGRESS] = t_new
-        # the dense-output coefficients (Q = K^T P) only for a step with an output sample or an event in it
-        dense = False
+        # the dense-output coefficients (Q = K^T P) only for a step with an output sample or an event in it, and
+        # only of the components the samples read (nq of them so far; all n for an event)
+        nq = 0
         # --- events on [t, t_new]
         ev_theta = 2.0
         ev_kind = -1
@@ -285,9 +321,9 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
                 continue
             g_new = _event_value(model, ynew, p, tab, which)
             if g_new <= 0.0:
-                if not dense:
-                    _dp54_dense_coefficients(K, Q, n)
-                    dense = True
+                if nq < n:
+                    _dp54_dense_coefficients(K, Q, n, nq)
+                    nq = n
                 lo = 0.0
                 hi = 1.0
                 for _it in range(80):
@@ -315,12 +351,13 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
             theta = (tk - t) / h if h > 0 else 1.0
             if theta > 1.0:
                 theta = 1.0
-            if not dense:
-                _dp54_dense_coefficients(K, Q, n)
-                dense = True
-            _dense(y, Q, h, theta, ytmp)
+            nk = n if info[I_SETTLE_T] < 0.0 and tk >= settle else nd  # the window's first sample: all of it
+            if nq < nk:
+                _dp54_dense_coefficients(K, Q, nk, nq)
+                nq = nk
+            _dense_part(y, Q, h, theta, ytmp, nk)
             _record(model, tk, ytmp, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs,
-                    info, kout, s_settle, bat, filt, sel)
+                    info, kout, s_settle, bat, filt, sel, omit)
             kout += 1
         if ev_kind >= 0:
             _dense(y, Q, h, ev_theta, ytmp)
@@ -364,11 +401,19 @@ def _ulp(t):
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _dense(y, Q, h, theta, out):
+    """DP5(4) dense output at t + theta h (scipy's RK45 ``RkDenseOutput``), every component, into ``out``."""
+    _dense_part(y, Q, h, theta, out, y.size)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True)  # (callable from Python: tests call the
+# py_func of the function that calls it)
+def _dense_part(y, Q, h, theta, out, m):
+    """:func:`_dense` for the first m components only."""
     x1 = theta
     x2 = x1 * theta
     x3 = x2 * theta
     x4 = x3 * theta
-    for i in range(y.size):
+    for i in range(m):
         out[i] = y[i] + h * (Q[0, i] * x1 + Q[1, i] * x2 + Q[2, i] * x3 + Q[3, i] * x4)
 
 
@@ -446,6 +491,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     work = ws[6, :n]
     y_start = ws[7, :n]
     obs = ws[8, :NOBS]
+    omit = sample_omit(p, store, sel, obs)
     for i in range(n):
         y[i] = s0[i]
     nfull = int(math.floor(t_end / h * (1.0 + 1e-12)))
@@ -454,7 +500,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     kout = np.int64(0)  # typed int64, not the literal 0: one compiled _record serves every call
     n_out_max = out_t.size if store else 0
     _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, kout,
-            s_settle, bat, filt, sel)
+            s_settle, bat, filt, sel, omit)
     kout += 1
     status = ST_OK
     rule_stop = int(p[P_DLAW]) == DAMP_EQ9 and int(p[P_RULE]) == RULE_STOP
@@ -577,7 +623,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
         if step < nfull and (step + 1) % decim == 0:
             if not store or kout < n_out_max:
                 _record(model, t, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs,
-                        info, kout, s_settle, bat, filt, sel)
+                        info, kout, s_settle, bat, filt, sel, omit)
                 kout += 1
     info[I_STATUS] = status
     info[I_T] = t

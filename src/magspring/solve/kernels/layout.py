@@ -184,10 +184,22 @@ OMIT_BATCH = 4  # no batch sums (magspring.solve.uncertainty reads them for rand
 OBS_GROUP = np.zeros(NOBS, dtype=np.int64)  # OMIT_* bit of each observable (0: the state group, always computed)
 OBS_GROUP[[O_AREL, O_ABODY, O_PELEC, O_PMECH, O_PIN, O_DAMP, O_PLOAD]] = OMIT_FORCE
 OBS_GROUP[O_AW] = OMIT_FORCE | OMIT_AW
+# OMIT_AUX (set by the kernels themselves, :func:`~magspring.solve.kernels.output.sample_omit`, never by a caller):
+# in a run without the force group, the state-group observables that no summary reads (OBS_AUX: excitation, base
+# velocity and displacement, magnet force, unsprung displacement, coil current and voltage) when no stored signal
+# is one of them; the output samples then compute only POWER_ACC (and the radicand and tyre contact, for the event
+# counters) from the position and velocity components of the state (LEAN_STATE of them: see lean_state_size).
+OMIT_AUX = 8
+OBS_AUX = np.zeros(NOBS, dtype=np.int64)  # 1: an auxiliary observable (OMIT_AUX)
+OBS_AUX[[O_EXC, O_FMAG, O_VBASE, O_ROAD, O_CURRENT, O_VLOAD, O_XU]] = 1
 NACC = 6  # accumulator rows: sum, sum of squares, sum of |.|, max, min, sum of 4th powers (O_AW only)
 # observables whose statistics the kernels accumulate (the summary uses only these; the others stay at 0/+-inf)
 ACC_IDX = np.array([O_GAP, O_VREL, O_AREL, O_ABASE, O_ABODY, O_EXC, O_PELEC, O_PMECH, O_PEQ11, O_PEQ13G, O_PEQ13D,
                     O_PIN, O_PLOAD, O_TYRE, O_AW], dtype=np.int64)
+# the accumulated observables of a lean sample (OMIT_FORCE | OMIT_AUX): ACC_IDX less the force group and OBS_AUX
+POWER_ACC = np.array([k for k in ACC_IDX if OBS_GROUP[k] == 0 and OBS_AUX[k] == 0], dtype=np.int64)
+LEAN_STATE_1DOF = 2  # state components a lean 1-DOF sample reads: S1_X, S1_V
+LEAN_STATE_2DOF = 4  # ... a lean quarter-car sample: S2_XS, S2_VS, S2_XU, S2_VU
 
 # batch means (the standard error of every time average; magspring.solve.uncertainty): the averaging window
 # [settle, t_end] is cut into NB contiguous batches of equal length; per batch the kernels keep the sample count,

@@ -98,6 +98,68 @@ def observe_state(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
         observe_state_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
 
 
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def observe_power(model, t, s, p, tab, ex, exa, exv, exd, obs):
+    """:func:`observe_state` less the auxiliary observables (``OBS_AUX``): only those a lean sample accumulates
+    (``POWER_ACC``: gap, relative velocity, base acceleration, Eq. 11/13 powers, tyre force) and the event counters
+    read (Eq. 9 radicand, tyre contact), each the value :func:`observe_state` gives; it reads only the first
+    ``LEAN_STATE_1DOF`` / ``LEAN_STATE_2DOF`` state components and writes no other entry of ``obs``."""
+    if model == MODEL_1DOF:
+        observe_power_1dof(model, t, s, p, tab, ex, exa, exv, exd, obs)
+    else:
+        observe_power_2dof(model, t, s, p, tab, ex, exa, exv, exd, obs)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def observe_power_1dof(model, t, s, p, tab, ex, exa, exv, exd, obs):
+    """:func:`observe_power` for the 1-DOF models: the force law only for the Eq. 9 damping law (its radicand)."""
+    acc, vel, _dis = excite(t, ex, exa, exv, exd)
+    m = p[P_MASS]
+    x = s[S1_X]
+    y = p[P_Y0] + x
+    v = s[S1_V]
+    obs[O_GAP] = y
+    obs[O_VREL] = v
+    obs[O_ABASE] = -p[P_FSIGN] * acc
+    obs[O_PEQ11] = -m * acc * vel - m * acc * v
+    if int(p[P_DLAW]) == DAMP_EQ9:
+        _f, rad = spring_force(y, p, tab)
+        obs[O_RADIC] = rad
+        r = rad
+        if r < 0.0:
+            r = -r if int(p[P_RULE]) == RULE_ABS else 0.0
+        wn = math.sqrt(r)
+    else:
+        obs[O_RADIC] = 0.0
+        wn = p[P_WN]
+    z = p[P_ZM] + p[P_ZE]
+    e13 = m * p[P_ZE] * wn * wn * wn / (4.0 * z) if z > 0.0 else 0.0
+    obs[O_PEQ13G] = e13 * y * y
+    obs[O_PEQ13D] = e13 * x * x
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def observe_power_2dof(model, t, s, p, tab, ex, exa, exv, exd, obs):
+    """:func:`observe_power` for the quarter car: the tyre, no force law."""
+    acc, vel, dis = excite(t, ex, exa, exv, exd)
+    ms = p[P_MASS]
+    xs = s[S2_XS]
+    xu = s[S2_XU]
+    y = p[P_Y0] + xs - xu
+    v = s[S2_VS] - s[S2_VU]
+    ft, _defl, contact = tyre_force(dis, vel, xu, s[S2_VU], p)
+    obs[O_GAP] = y
+    obs[O_VREL] = v
+    obs[O_ABASE] = acc
+    obs[O_PEQ11] = -ms * acc * vel - ms * acc * v
+    obs[O_TYRE] = ft - p[P_KTYRE] * p[P_XU0]
+    obs[O_CONTACT] = contact
+    z = p[P_ZM] + p[P_ZE]
+    e13 = ms * p[P_ZE] * p[P_WN] ** 3 / (4.0 * z) if z > 0.0 else 0.0
+    obs[O_PEQ13G] = e13 * y * y
+    obs[O_PEQ13D] = e13 * (xs - xu) * (xs - xu)
+
+
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _coil_outputs(s, ii, y, v, p, tab, obs):
     """Coil current [A], load power [W] and load voltage [V] into obs: the current state s[ii] with inductance,

@@ -30,6 +30,8 @@ from magspring.solve.kernels.layout import (
     I_RADNEG_N,
     I_SETTLE_T,
     I_SIZE,
+    LEAN_STATE_1DOF,
+    LEAN_STATE_2DOF,
     MODEL_1DOF,
     MODEL_2DOF,
     NOBS,
@@ -38,7 +40,9 @@ from magspring.solve.kernels.layout import (
     O_CONTACT,
     O_GAP,
     O_RADIC,
+    OBS_AUX,
     OBS_GROUP,
+    OMIT_AUX,
     OMIT_AW,
     OMIT_BATCH,
     OMIT_FORCE,
@@ -47,6 +51,7 @@ from magspring.solve.kernels.layout import (
     P_L,
     P_OMIT,
     P_Y0,
+    POWER_ACC,
     S1_V,
     S1_X,
     S2_VS,
@@ -54,7 +59,7 @@ from magspring.solve.kernels.layout import (
     S2_XS,
     S2_XU,
 )
-from magspring.solve.kernels.observe import observe, observe_state
+from magspring.solve.kernels.observe import observe, observe_power, observe_state
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
@@ -89,6 +94,18 @@ def _accumulate(obs, acc, t, settle, omit):
     ``omit`` (``OMIT_*`` bits; the sum of 4th powers for O_AW only); returns 1 when it counted the sample."""
     if t < settle:
         return 0
+    if omit & OMIT_AUX:  # a lean sample: the fixed list POWER_ACC, no group tests
+        for kk in range(POWER_ACC.size):
+            k = POWER_ACC[kk]
+            o = obs[k]
+            acc[0, k] += o
+            acc[1, k] += o * o
+            acc[2, k] += abs(o)
+            if o > acc[3, k]:
+                acc[3, k] = o
+            if o < acc[4, k]:
+                acc[4, k] = o
+        return 1
     for kk in range(ACC_IDX.size):
         k = ACC_IDX[kk]
         if OBS_GROUP[k] & omit:
@@ -165,11 +182,12 @@ def _weight(x, filt):
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, k,
-            s_settle, bat, filt, sel):
-    """One output sample at (t [s], s): the observables of the groups p[P_OMIT] does not leave out, the event
-    counters, the statistics, the batch sums, and the stored columns sel."""
-    omit = int(p[P_OMIT])
-    if omit & OMIT_FORCE:
+            s_settle, bat, filt, sel, omit):
+    """One output sample at (t [s], s): the observables of the groups ``omit`` (:func:`sample_omit`) does not leave
+    out, the event counters, the statistics, the batch sums, and the stored columns sel."""
+    if omit & OMIT_AUX:
+        observe_power(model, t, s, p, tab, ex, exa, exv, exd, obs)
+    elif omit & OMIT_FORCE:
         observe_state(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
     else:
         observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
@@ -204,6 +222,35 @@ def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, stor
         for j in range(sel.size):
             out_obs[j, k] = obs[sel[j]]
         info[I_NOUT] = k + 1
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def sample_omit(p, store, sel, obs):
+    """The observable groups the output samples of a run leave out (``OMIT_*`` bits [-]): p[P_OMIT], plus OMIT_AUX
+    when the force group is left out and no stored column (``sel``, when ``store``) is an auxiliary observable
+    (``OBS_AUX``); also clears the observable vector ``obs`` (a lean sample writes only its own entries)."""
+    for k in range(NOBS):
+        obs[k] = 0.0
+    omit = int(p[P_OMIT])
+    if omit & OMIT_FORCE:
+        aux = False
+        if store:
+            for j in range(sel.size):
+                if OBS_AUX[sel[j]]:
+                    aux = True
+        if not aux:
+            omit |= OMIT_AUX
+    return omit
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def sample_state_size(model, n, omit):
+    """State components an output sample reads [-]: the positions and velocities alone for a lean sample without
+    batch sums (``OMIT_AUX`` and ``OMIT_BATCH``), else all n; the sample that opens the averaging window reads
+    all n in any case (its state is the window's start)."""
+    if omit & OMIT_AUX and omit & OMIT_BATCH:
+        return LEAN_STATE_1DOF if model == MODEL_1DOF else LEAN_STATE_2DOF
+    return n
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
