@@ -23,6 +23,7 @@ _STATUS = {K.ST_OK: "ok", K.ST_CONTACT: "contact", K.ST_RADICAND: "radicand-nega
 _NAMES = tuple(SIGNALS)
 assert len(_NAMES) == K.NOBS
 _GAP, _TYRE, _WEIGHTED = _NAMES.index("gap"), _NAMES.index("tyre_force"), _NAMES.index("weighted_body_acceleration")
+_EQ11, _EQ13G, _EQ13D = (_NAMES.index(k) for k in ("eq11_power", "eq13_power_gap", "eq13_power_deviation"))
 
 
 def _put_row(name: str, key: str, unit: str, *, signed_mean: bool = True, with_rms: bool = True,
@@ -232,29 +233,31 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
                 "electrical dissipation x matching x MPPT x system (the paper's chain, 0.5 x 0.9 x 0.25)"
             )
     if n > 0:
-        mean_a = acc[0] / n
-        rms_a = np.sqrt(np.maximum(acc[1] / n, 0.0))
-        mean, rms = mean_a.tolist(), rms_a.tolist()
-        mabs = (acc[2] / n).tolist()
-        pk = np.maximum(np.abs(acc[3]), np.abs(acc[4])).tolist()
+        # the per-observable statistics, in Python floats (the same IEEE operations as numpy's on the rows, without
+        # its per-call cost): mean, RMS, mean |.|, peak |.|
+        a_sum, a_sq, a_abs, a_max, a_min = acc[:5].tolist()
+
+        def rms(i):
+            return _sqrt0(a_sq[i] / n)
+
         for i, batched, k_mean, k_abs, k_rms, k_peak in _PUT:  # the per-signal statistics (table _PUT)
-            if K.OBS_GROUP[i] & raw.omit:
+            if _GROUP[i] & raw.omit:
                 continue  # not computed (summary="power")
             batched = batched and bm is not None
             if k_mean is not None:
-                out[k_mean] = mean[i]
+                out[k_mean] = a_sum[i] / n
                 if batched:
                     se[k_mean] = standard_error(bm.mean[:, i])
             if k_abs is not None:
-                out[k_abs] = mabs[i]
+                out[k_abs] = a_abs[i] / n
                 if batched:
                     se[k_abs] = standard_error(bm.mean_abs[:, i])
             if k_rms is not None:
-                out[k_rms] = rms[i]
+                out[k_rms] = r = rms(i)
                 if batched:
-                    se[k_rms] = rms_standard_error(bm.mean_square[:, i], rms_a[i])
+                    se[k_rms] = rms_standard_error(bm.mean_square[:, i], r)
             if k_peak is not None:
-                out[k_peak] = pk[i]
+                out[k_peak] = _peak(a_max[i], a_min[i])
         gi = _GAP
         g_min, g_max = float(acc[4, gi]), float(acc[3, gi])
         out["min_gap_m"] = g_min
@@ -269,11 +272,11 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
             out["peak_magnetic_force_N"] = max(fpk)
         if two:
             ti = _TYRE
-            out["rms_dynamic_tyre_force_N"] = rms[ti]
+            out["rms_dynamic_tyre_force_N"] = rms(ti)
             out["static_tyre_load_N"] = float(p[K.P_KTYRE] * p[K.P_XU0])
-            out["tyre_load_ratio_rms"] = float(rms_a[ti] / (p[K.P_KTYRE] * p[K.P_XU0]))
+            out["tyre_load_ratio_rms"] = float(rms(ti) / (p[K.P_KTYRE] * p[K.P_XU0]))
             if bm is not None:
-                se["rms_dynamic_tyre_force_N"] = rms_standard_error(bm.mean_square[:, ti], rms_a[ti])
+                se["rms_dynamic_tyre_force_N"] = rms_standard_error(bm.mean_square[:, ti], rms(ti))
                 se["tyre_load_ratio_rms"] = se["rms_dynamic_tyre_force_N"] / (p[K.P_KTYRE] * p[K.P_XU0])
             info = raw.info
             out["tyre_liftoff_samples"] = int(info[K.I_LIFTOFF_N])
@@ -282,17 +285,19 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
         wi = _WEIGHTED
         if raw.filt_ok:
             dt = float(raw.dt_out)
-            out["a_w_m_s2"] = rms[wi]
+            rw = rms(wi)
+            out["a_w_m_s2"] = rw
             if bm is not None:
-                se["a_w_m_s2"] = rms_standard_error(bm.mean_square[:, wi], rms_a[wi])
+                se["a_w_m_s2"] = rms_standard_error(bm.mean_square[:, wi], rw)
             out["vdv_m_s175"] = float((acc[5, wi] * dt) ** 0.25)
-            out["crest_factor_weighted"] = pk[wi] / rms[wi] if rms[wi] > 0 else None
+            out["crest_factor_weighted"] = _peak(a_max[wi], a_min[wi]) / rw if rw > 0 else None
         else:
             out["a_w_m_s2"] = None
         if eff is not None:
-            out["mean_eq11_recoverable_W"] = float(mean_a[_NAMES.index("eq11_power")] * eff.total)
-            out["mean_eq13_gap_recoverable_W"] = float(mean_a[_NAMES.index("eq13_power_gap")] * eff.total)
-            out["mean_eq13_deviation_recoverable_W"] = float(mean_a[_NAMES.index("eq13_power_deviation")] * eff.total)
+            tot = eff.total
+            out["mean_eq11_recoverable_W"] = float(a_sum[_EQ11] / n * tot)
+            out["mean_eq13_gap_recoverable_W"] = float(a_sum[_EQ13G] / n * tot)
+            out["mean_eq13_deviation_recoverable_W"] = float(a_sum[_EQ13D] / n * tot)
             if bm is not None:
                 for key, name in (("mean_eq11_recoverable_W", "eq11_power"),
                                   ("mean_eq13_gap_recoverable_W", "eq13_power_gap"),
@@ -325,6 +330,22 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
     if se:  # each error right after its value; omitted where the value is (None) or the error is not finite
         out = {k2: v2 for k, v in out.items() for k2, v2 in _with_se(k, v, se)}
     return out
+
+
+_GROUP = K.OBS_GROUP.tolist()  # the OMIT_* bit of each observable, as Python ints
+
+
+def _sqrt0(v: float) -> float:
+    """``np.sqrt(np.maximum(v, 0.0))`` of one float (NaN stays NaN)."""
+    return math.sqrt(v) if v > 0.0 else (v if v != v else 0.0)
+
+
+def _peak(hi: float, lo: float) -> float:
+    """``np.maximum(np.abs(hi), np.abs(lo))`` of two floats (NaN if either is)."""
+    a, b = abs(hi), abs(lo)
+    if a != a or b != b:
+        return math.nan
+    return a if a >= b else b
 
 
 def _device_states(psys: PackedSystem) -> tuple[int | None, int | None]:

@@ -118,26 +118,27 @@ def omit_mask(summary: str, sel: np.ndarray | None = None, store: bool = False, 
         return batch
     omit = K.OMIT_FORCE | K.OMIT_AW
     if store:
-        stored = np.arange(K.NOBS) if sel is None else np.asarray(sel, dtype=np.int64)
-        for g in K.OBS_GROUP[stored]:
-            omit &= ~int(g)
+        if sel is None:
+            return batch  # every signal stored: every group
+        for i in np.asarray(sel, dtype=np.int64).tolist():
+            omit &= ~_GROUP[i]
         if omit & K.OMIT_AW == 0:
             omit = 0  # a_w filters the body acceleration: it needs the right-hand side too
     return omit | batch
 
 
-def _buffers(store: bool, n_out: int, n_state: int, ncols: int):
+_GROUP = K.OBS_GROUP.tolist()  # the OMIT_* bit of each observable, as Python ints
+
+
+def _buffers(store: bool, n_out: int, ncols: int):
     if store:  # every sample the run reaches is written; _stored keeps only those (no need to zero megabytes)
-        out_t = np.empty(n_out)
-        out_obs = np.empty((ncols, n_out))
-    else:
-        out_t = np.zeros(1)
-        out_obs = np.zeros((max(ncols, 1), 1))
-    return out_t, out_obs, np.zeros((K.NACC, K.NOBS)), np.zeros(K.I_SIZE), np.zeros(n_state), np.zeros(n_state)
+        return np.empty(n_out), np.empty((ncols, n_out))
+    return np.zeros(1), np.zeros((max(ncols, 1), 1))
 
 
 def _run(fn, args, info, duration, progress: bool):
-    announce_compile([fn])
+    if not fn.overloads:  # (compiled in this process: nothing to announce)
+        announce_compile([fn])
     t0 = _time.perf_counter()
     if not progress:
         fn(*args)
@@ -246,8 +247,8 @@ def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration
     """
     sel = _sel(sel)
     n_out = int(np.floor(duration / dt_out + 1e-9)) + 1
-    out_t, out_obs, acc, info, s_final, s_settle = _buffers(store, n_out, sys.n, sel.size)
-    one = _one_point(sys, exc, acc, info, s_final, s_settle, sos, omit)
+    out_t, out_obs = _buffers(store, n_out, sel.size)
+    one = _one_point(sys, exc, sos, omit)
     rows = K.WS_ROWS_DOP if method == "dop853" else K.WS_ROWS
     args = (one["MODEL"], one["P"], one["TAB"], one["EX"], one["EXA"], one["EXV"], one["EXD"], one["S0"],
             float(duration), float(rtol), np.ascontiguousarray(atol, dtype=float)[None, :], float(max_step),
@@ -307,11 +308,13 @@ def _filtered(sos: np.ndarray | None, omit: int) -> bool:
     return sos is not None and not omit & K.OMIT_AW
 
 
-def _one_point(sys: PackedSystem, exc: PackedExcitation, acc, info, s_final, s_settle, sos, omit: int = 0) -> dict:
+def _one_point(sys: PackedSystem, exc: PackedExcitation, sos, omit: int = 0) -> dict:
     """The kernels take batches: a single run is a batch of one point (row views of 2-D/3-D arrays); ``omit`` goes
-    into the copy of p (``P_OMIT``)."""
+    into the copy of p (``P_OMIT``). The arrays the kernel writes are new; those it only reads are copies too (the
+    packed system's arrays are shared between runs, and a read-only array would type a new kernel signature)."""
     p = sys.p[None, :].copy()
     p[0, K.P_OMIT] = omit
+    n = sys.n
     return {
         "MODEL": np.array([sys.model], dtype=np.int64),
         "P": p,
@@ -321,12 +324,12 @@ def _one_point(sys: PackedSystem, exc: PackedExcitation, acc, info, s_final, s_s
         "EXV": exc.exv[None, :].copy(),
         "EXD": exc.exd[None, :].copy(),
         "S0": sys.s0[None, :].copy(),
-        "ACC": acc[None, :, :].copy(),
-        "INFO": info[None, :].copy(),
-        "SF": s_final[None, :].copy(),
-        "SS": s_settle[None, :].copy(),
+        "ACC": np.zeros((1, K.NACC, K.NOBS)),  # (the kernel initialises what it writes)
+        "INFO": np.zeros((1, K.I_SIZE)),
+        "SF": np.zeros((1, n)),
+        "SS": np.zeros((1, n)),
         "BAT": np.zeros((1, K.NB + 1, K.NBCOL)),
-        "FILT": weighting_rows(sos)[None, :, :].copy(),
+        "FILT": weighting_rows(sos)[None, :, :],
     }
 
 
@@ -367,8 +370,8 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
     sel = _sel(sel)
     nsteps = int(np.floor(duration / h * (1 + 1e-12)))
     n_out = nsteps // decim + 1
-    out_t, out_obs, acc, info, s_final, s_settle = _buffers(store, n_out, sys.n, sel.size)
-    one = _one_point(sys, exc, acc, info, s_final, s_settle, sos, omit)
+    out_t, out_obs = _buffers(store, n_out, sel.size)
+    one = _one_point(sys, exc, sos, omit)
     args = (one["MODEL"], one["P"], one["TAB"], one["EX"], one["EXA"], one["EXV"], one["EXD"], one["S0"],
             float(duration), np.array([float(h)]), np.array([int(decim)], dtype=np.int64), float(settle),
             bool(store), out_t, out_obs, one["ACC"], one["INFO"], one["SF"], one["SS"], one["BAT"], one["FILT"], sel,

@@ -460,9 +460,7 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
                 tst = t + _stage_input(st, y, K, h, ystage) * h
             else:
                 tst = t + _stage_input(st, y, K, h, ystage) * h
-            rhs_hot(model, tst, ystage, work, p, tab, ex, exa, exv, exd)
-            for i in range(n):
-                K[st, i] = work[i]
+            rhs_hot(model, tst, ystage, K[st], p, tab, ex, exa, exv, exd)  # (straight into its stage row)
         if not accepted:
             nfev += 11
             nrej += 1

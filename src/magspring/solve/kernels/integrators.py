@@ -101,6 +101,7 @@ RK_P = np.array(
 SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
+MIN_STEP_BOUND = 2.3e-15  # >= 10 ulp(t) / t for every t > 0 (ulp(t) <= t 2^-52): min_step's cheap upper bound
 # the tableau's entries as scalars, for the unrolled stage sums (the same doubles as the arrays above)
 A10 = float(RK_A[1, 0])
 A20, A21 = float(RK_A[2, 0]), float(RK_A[2, 1])
@@ -184,7 +185,6 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     work = ws[2, :n]
     ynew = ws[3, :n]
     ystage = ws[4, :n]
-    err = ws[5, :n]
     scale = ws[6, :n]
     ytmp = ws[7, :n]
     obs = ws[8, :NOBS]
@@ -243,11 +243,14 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
         if nstep >= max_steps:
             status = ST_MAXSTEPS
             break
-        min_step = 10.0 * _ulp(t)
+        # scipy's min_step = 10 ulp(t), computed only when a step comes near it: MIN_STEP_BOUND t >= 10 ulp(t)
+        min_step = MIN_STEP_BOUND * t if t > 0.0 else 10.0 * _ulp(t)
         if h_abs > max_step:
             h_abs = max_step
         elif h_abs < min_step:
-            h_abs = min_step
+            min_step = 10.0 * _ulp(t)
+            if h_abs < min_step:
+                h_abs = min_step
         accepted = False
         rejected = False
         failed = False
@@ -255,8 +258,10 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
         t_new = t
         while not accepted:
             if h_abs < min_step:
-                failed = True
-                break
+                min_step = 10.0 * _ulp(t)
+                if h_abs < min_step:
+                    failed = True
+                    break
             h = h_abs
             t_new = t + h
             if t_new - t_end > 0:
@@ -269,25 +274,20 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
             for st in range(1, 7):
                 # stages 1..5 at t + c h; stage 6 is the FSAL evaluation at (t + h, y_new)
                 tst = _dp54_stage_input(st, t, y, K, h, ystage, ynew)
-                rhs_hot(model, tst, ystage, work, p, tab, ex, exa, exv, exd)
-                for i in range(n):
-                    K[st, i] = work[i]
+                rhs_hot(model, tst, ystage, K[st], p, tab, ex, exa, exv, exd)  # (straight into its stage row)
             nfev += 6
-            finite = True
+            # the error norm, and a finiteness check without a branch per component: x * 0.0 is 0 for finite x,
+            # NaN for inf and NaN, so chk is 0 exactly when every y_new and error component is finite
+            chk = 0.0
+            en = 0.0
             for i in range(n):
                 e = (K[0, i] * E0 + K[1, i] * E1 + K[2, i] * E2 + K[3, i] * E3 + K[4, i] * E4 + K[5, i] * E5
                      + K[6, i] * E6)
-                err[i] = e * h
-                scale[i] = atol[i] + max(abs(y[i]), abs(ynew[i])) * rtol
-                if not math.isfinite(ynew[i]) or not math.isfinite(err[i]):
-                    finite = False
-            if finite:
-                en = 0.0
-                for i in range(n):
-                    en += (err[i] / scale[i]) ** 2
-                error_norm = math.sqrt(en / n)
-            else:
-                error_norm = np.inf
+                ei = e * h
+                yn = ynew[i]
+                chk += yn * 0.0 + ei * 0.0
+                en += (ei / (atol[i] + max(abs(y[i]), abs(yn)) * rtol)) ** 2
+            error_norm = math.sqrt(en / n) if chk == 0.0 else np.inf
             if error_norm < 1.0:
                 if error_norm == 0.0:
                     factor = MAX_FACTOR

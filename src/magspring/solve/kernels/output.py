@@ -88,7 +88,7 @@ def _event_value(model, s, p, tab, which):
     return rad
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _accumulate(obs, acc, t, settle, omit):
     """Add the sample obs (t >= settle) to the statistics acc of the ``ACC_IDX`` observables not in the groups
     ``omit`` (``OMIT_*`` bits; the sum of 4th powers for O_AW only); returns 1 when it counted the sample."""
@@ -253,7 +253,7 @@ def sample_state_size(model, n, omit):
     return n
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _check_finite(s, n):
     for i in range(n):
         if not math.isfinite(s[i]):
@@ -261,7 +261,7 @@ def _check_finite(s, n):
     return True
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _bump_check(model, s, p, t, info):
     if p[P_KB] > 0.0 and info[I_BUMP_T] < 0.0:
         y = _gap(model, s, p)
