@@ -69,6 +69,7 @@ from magspring.solve.kernels.output import (
     _relvel,
     init_accumulators,
     init_batches,
+    record_lean,
     sample_omit,
     sample_state_size,
 )
@@ -507,8 +508,12 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
                     _dense_coefficients_part(y, ynew, K, h, R, nr, nk)
                     nr = nk
                 _dense8_part(y, R, theta, ytmp, nk)
-                _record(model, tk, ytmp, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs,
-                        info, kout, s_settle, bat, filt, sel, omit)
+                if nk < n:  # a lean sample (sample_state_size)
+                    record_lean(model, tk, ytmp, p, tab, ex, exa, exv, exd, obs, acc, settle, store, out_t,
+                                out_obs, info, kout, sel, omit)
+                else:
+                    _record(model, tk, ytmp, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t,
+                            out_obs, info, kout, s_settle, bat, filt, sel, omit)
                 kout += 1
             if ev_kind >= 0 and nr < n:
                 _dense_coefficients_part(y, ynew, K, h, R, nr, n)

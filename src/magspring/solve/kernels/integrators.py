@@ -68,6 +68,7 @@ from magspring.solve.kernels.output import (
     _relvel,
     init_accumulators,
     init_batches,
+    record_lean,
     sample_omit,
     sample_state_size,
 )
@@ -356,8 +357,12 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
                 _dp54_dense_coefficients(K, Q, nk, nq)
                 nq = nk
             _dense_part(y, Q, h, theta, ytmp, nk)
-            _record(model, tk, ytmp, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs,
-                    info, kout, s_settle, bat, filt, sel, omit)
+            if nk < n:  # a lean sample (sample_state_size)
+                record_lean(model, tk, ytmp, p, tab, ex, exa, exv, exd, obs, acc, settle, store, out_t, out_obs,
+                            info, kout, sel, omit)
+            else:
+                _record(model, tk, ytmp, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs,
+                        info, kout, s_settle, bat, filt, sel, omit)
             kout += 1
         if ev_kind >= 0:
             _dense(y, Q, h, ev_theta, ytmp)

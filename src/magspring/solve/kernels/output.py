@@ -196,6 +196,29 @@ def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, stor
         info[I_SETTLE_T] = t
         for j in range(s.size):
             s_settle[j] = s[j]
+    _tally(model, t, p, obs, acc, settle, info, omit)
+    if t >= settle and (omit & OMIT_BATCH) == 0:
+        batch_sample(obs, s, bat, t, omit)
+    if store:
+        _store(t, obs, out_t, out_obs, info, k, sel)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def record_lean(model, t, s, p, tab, ex, exa, exv, exd, obs, acc, settle, store, out_t, out_obs, info, k, sel,
+                omit):
+    """:func:`_record` of a lean sample (``omit`` has OMIT_AUX and OMIT_BATCH) that does not open the averaging
+    window (``info[I_SETTLE_T] >= 0`` or ``t < settle``), with the same results: :func:`observe_power`, the event
+    counters, the statistics and the stored columns; inlined at the integrators' sample loops (fewer arguments,
+    no call)."""
+    observe_power(model, t, s, p, tab, ex, exa, exv, exd, obs)
+    _tally(model, t, p, obs, acc, settle, info, omit)
+    if store:
+        _store(t, obs, out_t, out_obs, info, k, sel)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _tally(model, t, p, obs, acc, settle, info, omit):
+    """A sample's event counters (negative Eq. 9 radicand, tyre lift-offs, end-stop engagements) and statistics."""
     if obs[O_RADIC] < 0.0 and t >= settle:
         info[I_RADNEG_N] += 1
     if t >= settle:
@@ -215,13 +238,15 @@ def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, stor
                 info[I_BUMP_EV] += 1
         info[I_FLAGS] = flags
     info[I_NACC] += _accumulate(obs, acc, t, settle, omit)
-    if t >= settle and (omit & OMIT_BATCH) == 0:
-        batch_sample(obs, s, bat, t, omit)
-    if store:
-        out_t[k] = t
-        for j in range(sel.size):
-            out_obs[j, k] = obs[sel[j]]
-        info[I_NOUT] = k + 1
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _store(t, obs, out_t, out_obs, info, k, sel):
+    """Store sample k: its time and the observables sel."""
+    out_t[k] = t
+    for j in range(sel.size):
+        out_obs[j, k] = obs[sel[j]]
+    info[I_NOUT] = k + 1
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
