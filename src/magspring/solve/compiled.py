@@ -81,7 +81,12 @@ SUMMARIES = ("full", "power")
   magnet force, the Eq. 11/13 powers, base acceleration, relative velocity, tyre force and the event counters, but
   not the statistics that need the right-hand side at every output sample (relative and body acceleration, the
   electrical power's peak, the ISO 2631 a_w / VDV / crest factor and the comfort bands): the kernels then evaluate
-  only the state group of observables at each sample (:data:`~magspring.solve.kernels.layout.OBS_GROUP`).
+  only the state group of observables at each sample (:data:`~magspring.solve.kernels.layout.OBS_GROUP`), and,
+  unless a stored signal is one of them, not even its auxiliary members (``OBS_AUX``: excitation, magnet force,
+  base velocity and displacement, coil current and voltage, unsprung displacement): a *lean* sample computes only
+  what the power summary reads (``POWER_ACC``, the radicand and the tyre contact) from the positions and velocities
+  of the state, interpolating only those components on the dense output (for deterministic input; random input
+  keeps the whole state for its batch starts). Every value it reports or stores is the full run's.
 """
 
 

@@ -1,0 +1,115 @@
+"""Lean output samples (issue 21): a run without the force group whose stored signals are all read by the power
+summary (``OMIT_AUX``, set by the kernels) computes at each sample only those observables, from the position and
+velocity components of the state, and gives exactly the full run's values for everything it reports or stores.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import magspring as ms
+from magspring.result import SIGNALS
+from magspring.solve import kernels as K
+from magspring.solve.compiled import run_adaptive, run_rk4
+from magspring.solve.packing import initial_state, pack_excitation, pack_system
+
+COIL = ms.Coil(k_t=75.0, r_coil=2.0, r_load=2.0)
+SYSTEMS = {
+    "paper": lambda: ms.PaperModel.from_preset("paper-n52", radicand_rule="abs"),
+    "physical": lambda: ms.PhysicalModel.from_preset("paper-n52"),
+    "physical-coil": lambda: ms.PhysicalModel.from_preset("paper-n52", coil=COIL),
+    "quarter-car": lambda: ms.QuarterCar.from_preset("medium-car", device=None),
+}
+SINE = ms.Sinusoid(frequency=3.0, amplitude=4.0)
+BUMPY = ms.Sinusoid(frequency=2.0, displacement=0.01)
+NOISE = ms.WhiteNoise(psd=1e-3, band=200.0, seed=5)
+IDX = {n: i for i, n in enumerate(SIGNALS)}
+# the stored signals a lean run may keep (neither the force group nor OBS_AUX)
+LEAN_SIGNALS = ("gap", "velocity", "base_acceleration", "eq11_power", "eq13_power_gap", "eq13_power_deviation",
+                "eq9_radicand", "tyre_force", "tyre_contact")
+
+
+def _input(name):
+    return BUMPY if name == "quarter-car" else SINE
+
+
+def test_the_lean_groups_are_what_the_power_summary_reads():
+    assert set(K.POWER_ACC.tolist()) == {IDX[n] for n in ("gap", "velocity", "base_acceleration", "eq11_power",
+                                                          "eq13_power_gap", "eq13_power_deviation", "tyre_force")}
+    assert not np.any(K.OBS_GROUP[K.OBS_AUX > 0]), "an auxiliary observable is in the state group only"
+    assert all(K.OBS_GROUP[IDX[n]] == 0 and K.OBS_AUX[IDX[n]] == 0 for n in LEAN_SIGNALS)
+    assert K.OMIT_AUX not in (K.OMIT_FORCE, K.OMIT_AW, K.OMIT_BATCH)
+
+
+@pytest.mark.parametrize("method", ["dp54", "dop853", "rk4"])
+@pytest.mark.parametrize("name", list(SYSTEMS))
+def test_lean_stored_signals_and_summary_are_the_full_runs(name, method):
+    """Stored lean signals, summary, ledger and counters equal the full run's, with an averaging window that opens
+    inside the run (the sample that opens it reads the whole state)."""
+    sysm, exc = SYSTEMS[name](), _input(name)
+    kw = {"method": method, "settle": 0.37, "rtol": 1e-7}
+    full = ms.simulate(sysm, exc, 1.0, **kw)
+    lean = ms.simulate(sysm, exc, 1.0, **kw, summary="power", signals=LEAN_SIGNALS)
+    assert full.status == lean.status == "ok"
+    assert np.array_equal(lean.time, full.time)
+    assert lean.signals and set(lean.signals) <= set(full.signals)
+    for s in lean.signals:
+        assert np.array_equal(lean.signals[s], full.signals[s]), s
+    for k, v in lean.summary.items():
+        assert k in full.summary and full.summary[k] == v, (k, v, full.summary.get(k))
+    assert lean.ledger.as_dict() == full.ledger.as_dict()
+    assert lean.stats["function_evaluations"] == full.stats["function_evaluations"]
+
+
+def test_random_input_in_a_lean_run_keeps_its_batches():
+    """Random input: the lean samples read the whole state (the batch starts need it); the standard errors are the
+    full run's."""
+    sysm = SYSTEMS["physical-coil"]()
+    kw = {"method": "rk4", "settle": 0.5}
+    full = ms.simulate(sysm, NOISE, 2.0, **kw)
+    lean = ms.simulate(sysm, NOISE, 2.0, **kw, summary="power", signals=("gap", "velocity"))
+    assert "mean_electrical_power_W_se" in lean.summary
+    for k, v in lean.summary.items():
+        assert full.summary[k] == v, k
+    assert np.array_equal(lean["gap"], full["gap"])
+
+
+def _packed(sysm, exc, dur):
+    ps = pack_system(sysm)
+    pe = pack_excitation(exc, dur)
+    from dataclasses import replace
+
+    return replace(ps, s0=initial_state(ps, pe)), pe
+
+
+@pytest.mark.parametrize("method", ["dp54", "dop853", "rk4"])
+@pytest.mark.parametrize("stored", [("gap", "velocity"), ("gap", "excitation")])
+def test_auxiliary_observables_are_computed_only_when_stored(method, stored):
+    """Without the force group the kernels leave the auxiliary observables (excitation, magnet force, base velocity
+    and displacement, coil current and voltage, unsprung displacement) out unless a stored signal is one of them:
+    the excitation's accumulators then keep their initial values; the accumulated lean observables, the counters
+    and the final and window-start states are the full run's either way."""
+    ps, pe = _packed(SYSTEMS["physical-coil"](), SINE, 1.0)
+    sel = np.array([IDX[s] for s in stored], dtype=np.int64)
+    kw = {"settle": 0.2, "store": True, "sel": sel}
+
+    def run(omit):
+        if method == "rk4":
+            return run_rk4(ps, pe, 1.0, h=1e-3, decim=4, omit=omit, **kw)
+        return run_adaptive(method, ps, pe, 1.0, rtol=1e-8, atol=1e-11 * ps.scales, max_step=math.inf,
+                            dt_out=1 / 256, max_steps=10**6, omit=omit, **kw)
+
+    full, lean = run(0), run(K.OMIT_FORCE | K.OMIT_AW | K.OMIT_BATCH)
+    ix = K.POWER_ACC
+    assert np.array_equal(lean.acc[:5, ix], full.acc[:5, ix])
+    assert np.array_equal(lean.obs, full.obs)
+    assert np.array_equal(lean.info, full.info)
+    assert np.array_equal(lean.s_final, full.s_final) and np.array_equal(lean.s_settle, full.s_settle)
+    exc_acc = lean.acc[:5, K.O_EXC]
+    if "excitation" in stored:
+        assert np.array_equal(exc_acc, full.acc[:5, K.O_EXC])
+    else:
+        assert np.array_equal(exc_acc, [0.0, 0.0, 0.0, -np.inf, np.inf])
