@@ -142,8 +142,7 @@ def _buffers(store: bool, n_out: int, ncols: int):
 
 
 def _run(fn, args, info, duration, progress: bool):
-    if not fn.overloads:  # (compiled in this process: nothing to announce)
-        announce_compile([fn])
+    announce_compile([fn])
     t0 = _time.perf_counter()
     if not progress:
         fn(*args)
