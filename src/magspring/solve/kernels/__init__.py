@@ -36,6 +36,7 @@ import hashlib
 from pathlib import Path
 
 from magspring.solve.kernels.dop853 import WS_ROWS_DOP
+from magspring.solve.kernels.dp54_tableau import MAX_FACTOR, MIN_FACTOR, RK_A, RK_B, RK_C, RK_E, RK_P, SAFETY
 from magspring.solve.kernels.drivers import WS_ROWS, integrate_dp54, integrate_rk4, workspace
 from magspring.solve.kernels.entries import ENTRIES, entry
 from magspring.solve.kernels.excitation import excite, excite_acc
@@ -53,17 +54,7 @@ from magspring.solve.kernels.forces import (
     spring_stiffness,
     tyre_force,
 )
-from magspring.solve.kernels.integrators import (
-    MAX_FACTOR,
-    MIN_FACTOR,
-    RK_A,
-    RK_B,
-    RK_C,
-    RK_E,
-    RK_P,
-    SAFETY,
-    local_omega,
-)
+from magspring.solve.kernels.integrators import local_omega
 from magspring.solve.kernels.layout import (
     ACC_IDX,
     B_N,

@@ -37,7 +37,7 @@ import math
 
 from numba import njit
 
-from magspring.solve.kernels.integrators import _ulp
+from magspring.solve.kernels.dp54_tableau import _ulp
 from magspring.solve.kernels.layout import (
     DAMP_EQ9,
     I_EVENT_SIDE,
