@@ -521,8 +521,8 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
             t = t_stop
             status = _stop_at_event(model, y, R, ev_kind, ev_theta, t, info)
             break
+        y, ynew = ynew, y  # the accepted solution becomes the state (the buffers swap: no copy)
         for i in range(n):
-            y[i] = ynew[i]
             K[0, i] = K[12, i]
         t = t_new
         h = h_next

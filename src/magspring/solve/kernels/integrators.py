@@ -154,6 +154,8 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     else:
         h1 = (0.01 / max(d1, d2)) ** (1.0 / 5.0)
     h_abs = min(100 * h0, h1, interval, max_step)
+    for i in range(n):
+        K[0, i] = f[i]
     # --- first output at t = 0
     kout = np.int64(0)  # typed int64, not the literal 0: one compiled _record serves every call
     n_out_max = out_t.size if store else 0
@@ -194,9 +196,7 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
                 t_new = t_end
             h = t_new - t
             h_abs = abs(h)
-            # rk_step
-            for i in range(n):
-                K[0, i] = f[i]
+            # rk_step (K[0] holds f(t, y): set before the loop and, at each accepted step, from its FSAL stage)
             for st in range(1, 7):
                 # stages 1..5 at t + c h; stage 6 is the FSAL evaluation at (t + h, y_new)
                 tst = _dp54_stage_input(st, t, y, K, h, ystage, ynew)
@@ -302,9 +302,9 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
                 status = ST_CONTACT
                 info[I_EVENT_SIDE] = -1.0 if ev_kind == 0 else 1.0
             break
+        y, ynew = ynew, y  # the accepted solution becomes the state (the buffers swap: no copy)
         for i in range(n):
-            y[i] = ynew[i]
-            f[i] = K[6, i]
+            K[0, i] = K[6, i]
         t = t_new
         _bump_check(model, y, p, t, info)
         if not _check_finite(y, n):
