@@ -317,13 +317,15 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
     out["equilibrium_gap_m"] = psys.y0
     if int(psys.p[K.P_DLAW]) == K.DAMP_EQ9 and n > 0:
         out["eq9_radicand_negative_fraction"] = float(raw.info[K.I_RADNEG_N] / n)
-    from magspring.metrics.comfort import comfort_band, paper_comfort_band
-
     if "mean_abs_relative_acceleration_m_s2" in out:
+        from magspring.metrics.comfort import paper_comfort_band
+
         v = paper_comfort_band(out["mean_abs_relative_acceleration_m_s2"])
         out["paper_comfort_band"] = v.primary
         out["paper_comfort_bands"] = list(v.labels)
     if out.get("a_w_m_s2") is not None:
+        from magspring.metrics.comfort import comfort_band
+
         v = comfort_band(out["a_w_m_s2"])
         out["iso_comfort_band"] = v.primary
         out["iso_comfort_bands"] = list(v.labels)
