@@ -18,6 +18,24 @@ import math
 import numpy as np
 from numba import njit
 
+from magspring.solve.kernels.dp54_tableau import (
+    E0,
+    E1,
+    E2,
+    E3,
+    E4,
+    E5,
+    E6,
+    MAX_FACTOR,
+    MIN_FACTOR,
+    MIN_STEP_BOUND,
+    SAFETY,
+    _dense,
+    _dense_part,
+    _dp54_dense_coefficients,
+    _dp54_stage_input,
+    _ulp,
+)
 from magspring.solve.kernels.forces import coil_step_omega, device_terms, friction_slope, spring_stiffness
 from magspring.solve.kernels.layout import (
     DAMP_EQ9,
@@ -28,6 +46,7 @@ from magspring.solve.kernels.layout import (
     I_NREJ,
     I_NSTEP,
     I_PROGRESS,
+    I_SETTLE_T,
     I_STATUS,
     I_SUBSTEPS,
     I_T,
@@ -67,57 +86,11 @@ from magspring.solve.kernels.output import (
     _relvel,
     init_accumulators,
     init_batches,
+    record_lean,
+    sample_omit,
+    sample_state_size,
 )
 from magspring.solve.kernels.rhs import rhs, rhs_hot
-
-# Dormand-Prince 5(4) tableau, as in scipy.integrate._ivp.rk.RK45
-RK_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0])
-RK_A = np.array(
-    [
-        [0.0, 0.0, 0.0, 0.0, 0.0],
-        [1 / 5, 0.0, 0.0, 0.0, 0.0],
-        [3 / 40, 9 / 40, 0.0, 0.0, 0.0],
-        [44 / 45, -56 / 15, 32 / 9, 0.0, 0.0],
-        [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0.0],
-        [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656],
-    ]
-)
-RK_B = np.array([35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84])
-RK_E = np.array([-71 / 57600, 0.0, 71 / 16695, -71 / 1920, 17253 / 339200, -22 / 525, 1 / 40])
-RK_P = np.array(
-    [
-        [1.0, -8048581381 / 2820520608, 8663915743 / 2820520608, -12715105075 / 11282082432],
-        [0.0, 0.0, 0.0, 0.0],
-        [0.0, 131558114200 / 32700410799, -68118460800 / 10900136933, 87487479700 / 32700410799],
-        [0.0, -1754552775 / 470086768, 14199869525 / 1410260304, -10690763975 / 1880347072],
-        [0.0, 127303824393 / 49829197408, -318862633887 / 49829197408, 701980252875 / 199316789632],
-        [0.0, -282668133 / 205662961, 2019193451 / 616988883, -1453857185 / 822651844],
-        [0.0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423],
-    ]
-)
-SAFETY = 0.9
-MIN_FACTOR = 0.2
-MAX_FACTOR = 10.0
-
-
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def _rms_norm(x, n):
-    s = 0.0
-    for i in range(n):
-        s += x[i] * x[i]
-    return math.sqrt(s / n)
-
-
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def _dp54_dense_coefficients(K, Q, n):
-    """DP5(4) dense-output coefficients of the step's stages K (7, n): Q[c, i] = sum_j K[j, i] RK_P[j, c]
-    (scipy's RK45 ``_dense_output_impl``, transposed)."""
-    for i in range(n):
-        for c in range(4):
-            qq = 0.0
-            for j in range(7):
-                qq += K[j, i] * RK_P[j, c]
-            Q[c, i] = qq
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True,
@@ -138,12 +111,15 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     work = ws[2, :n]
     ynew = ws[3, :n]
     ystage = ws[4, :n]
-    err = ws[5, :n]
     scale = ws[6, :n]
     ytmp = ws[7, :n]
     obs = ws[8, :NOBS]
-    K = ws[9:16, :n]  # stages
-    Q = ws[16:20, :n]  # dense-output coefficients (transposed: Q[c, i])
+    # stages and dense-output coefficients (transposed: Q[c, i]); whole rows (the first n columns used) so that
+    # numba types them C-contiguous (a [:, :n] slice is 'A' layout: strided access, no vectorised loops)
+    K = ws[9:16]
+    Q = ws[16:20]
+    omit = sample_omit(p, store, sel, obs)
+    nd = sample_state_size(model, n, omit)  # state components an output sample reads
     for i in range(n):
         y[i] = s0[i]
     t = 0.0
@@ -178,11 +154,13 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     else:
         h1 = (0.01 / max(d1, d2)) ** (1.0 / 5.0)
     h_abs = min(100 * h0, h1, interval, max_step)
+    for i in range(n):
+        K[0, i] = f[i]
     # --- first output at t = 0
     kout = np.int64(0)  # typed int64, not the literal 0: one compiled _record serves every call
     n_out_max = out_t.size if store else 0
     _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, kout,
-            s_settle, bat, filt, sel)
+            s_settle, bat, filt, sel, omit)
     kout += 1
     status = ST_OK
     rule_stop = int(p[P_DLAW]) == DAMP_EQ9 and int(p[P_RULE]) == RULE_STOP
@@ -193,11 +171,14 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
         if nstep >= max_steps:
             status = ST_MAXSTEPS
             break
-        min_step = 10.0 * _ulp(t)
+        # scipy's min_step = 10 ulp(t), computed only when a step comes near it: MIN_STEP_BOUND t >= 10 ulp(t)
+        min_step = MIN_STEP_BOUND * t if t > 0.0 else 10.0 * _ulp(t)
         if h_abs > max_step:
             h_abs = max_step
         elif h_abs < min_step:
-            h_abs = min_step
+            min_step = 10.0 * _ulp(t)
+            if h_abs < min_step:
+                h_abs = min_step
         accepted = False
         rejected = False
         failed = False
@@ -205,54 +186,34 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
         t_new = t
         while not accepted:
             if h_abs < min_step:
-                failed = True
-                break
+                min_step = 10.0 * _ulp(t)
+                if h_abs < min_step:
+                    failed = True
+                    break
             h = h_abs
             t_new = t + h
             if t_new - t_end > 0:
                 t_new = t_end
             h = t_new - t
             h_abs = abs(h)
-            # rk_step
-            for i in range(n):
-                K[0, i] = f[i]
+            # rk_step (K[0] holds f(t, y): set before the loop and, at each accepted step, from its FSAL stage)
             for st in range(1, 7):
                 # stages 1..5 at t + c h; stage 6 is the FSAL evaluation at (t + h, y_new)
-                if st < 6:
-                    for i in range(n):
-                        dy = 0.0
-                        for j in range(st):
-                            dy += K[j, i] * RK_A[st, j]
-                        ystage[i] = y[i] + dy * h
-                    tst = t + RK_C[st] * h
-                else:
-                    for i in range(n):
-                        acc5 = 0.0
-                        for j in range(6):
-                            acc5 += K[j, i] * RK_B[j]
-                        ynew[i] = y[i] + h * acc5
-                        ystage[i] = ynew[i]
-                    tst = t + h
-                rhs_hot(model, tst, ystage, work, p, tab, ex, exa, exv, exd)
-                for i in range(n):
-                    K[st, i] = work[i]
+                tst = _dp54_stage_input(st, t, y, K, h, ystage, ynew)
+                rhs_hot(model, tst, ystage, K[st], p, tab, ex, exa, exv, exd)  # (straight into its stage row)
             nfev += 6
-            finite = True
+            # the error norm, and a finiteness check without a branch per component: x * 0.0 is 0 for finite x,
+            # NaN for inf and NaN, so chk is 0 exactly when every y_new and error component is finite
+            chk = 0.0
+            en = 0.0
             for i in range(n):
-                e = 0.0
-                for j in range(7):
-                    e += K[j, i] * RK_E[j]
-                err[i] = e * h
-                scale[i] = atol[i] + max(abs(y[i]), abs(ynew[i])) * rtol
-                if not math.isfinite(ynew[i]) or not math.isfinite(err[i]):
-                    finite = False
-            if finite:
-                en = 0.0
-                for i in range(n):
-                    en += (err[i] / scale[i]) ** 2
-                error_norm = math.sqrt(en / n)
-            else:
-                error_norm = np.inf
+                e = (K[0, i] * E0 + K[1, i] * E1 + K[2, i] * E2 + K[3, i] * E3 + K[4, i] * E4 + K[5, i] * E5
+                     + K[6, i] * E6)
+                ei = e * h
+                yn = ynew[i]
+                chk += yn * 0.0 + ei * 0.0
+                en += (ei / (atol[i] + max(abs(y[i]), abs(yn)) * rtol)) ** 2
+            error_norm = math.sqrt(en / n) if chk == 0.0 else np.inf
             if error_norm < 1.0:
                 if error_norm == 0.0:
                     factor = MAX_FACTOR
@@ -275,8 +236,9 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
         nstep += 1
         if (nstep & 1023) == 0:
             info[I_PROGRESS] = t_new
-        # the dense-output coefficients (Q = K^T P) only for a step with an output sample or an event in it
-        dense = False
+        # the dense-output coefficients (Q = K^T P) only for a step with an output sample or an event in it, and
+        # only of the components the samples read (nq of them so far; all n for an event)
+        nq = 0
         # --- events on [t, t_new]
         ev_theta = 2.0
         ev_kind = -1
@@ -285,9 +247,9 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
                 continue
             g_new = _event_value(model, ynew, p, tab, which)
             if g_new <= 0.0:
-                if not dense:
-                    _dp54_dense_coefficients(K, Q, n)
-                    dense = True
+                if nq < n:
+                    _dp54_dense_coefficients(K, Q, n, nq)
+                    nq = n
                 lo = 0.0
                 hi = 1.0
                 for _it in range(80):
@@ -315,12 +277,17 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
             theta = (tk - t) / h if h > 0 else 1.0
             if theta > 1.0:
                 theta = 1.0
-            if not dense:
-                _dp54_dense_coefficients(K, Q, n)
-                dense = True
-            _dense(y, Q, h, theta, ytmp)
-            _record(model, tk, ytmp, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs,
-                    info, kout, s_settle, bat, filt, sel)
+            nk = n if info[I_SETTLE_T] < 0.0 and tk >= settle else nd  # the window's first sample: all of it
+            if nq < nk:
+                _dp54_dense_coefficients(K, Q, nk, nq)
+                nq = nk
+            _dense_part(y, Q, h, theta, ytmp, nk)
+            if nk < n:  # a lean sample (sample_state_size)
+                record_lean(model, tk, ytmp, p, tab, ex, exa, exv, exd, obs, acc, settle, store, out_t, out_obs,
+                            info, kout, sel, omit)
+            else:
+                _record(model, tk, ytmp, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs,
+                        info, kout, s_settle, bat, filt, sel, omit)
             kout += 1
         if ev_kind >= 0:
             _dense(y, Q, h, ev_theta, ytmp)
@@ -335,9 +302,9 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
                 status = ST_CONTACT
                 info[I_EVENT_SIDE] = -1.0 if ev_kind == 0 else 1.0
             break
+        y, ynew = ynew, y  # the accepted solution becomes the state (the buffers swap: no copy)
         for i in range(n):
-            y[i] = ynew[i]
-            f[i] = K[6, i]
+            K[0, i] = K[6, i]
         t = t_new
         _bump_check(model, y, p, t, info)
         if not _check_finite(y, n):
@@ -351,25 +318,6 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     for i in range(n):
         s_final[i] = y[i]
     return status
-
-
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def _ulp(t):
-    """``|nextafter(t, +inf) - t|`` for t >= 0 (scipy's min_step uses 10 times this)."""
-    if t == 0.0:
-        return 5e-324
-    _m, e = math.frexp(t)
-    return math.ldexp(1.0, e - 53)
-
-
-@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def _dense(y, Q, h, theta, out):
-    x1 = theta
-    x2 = x1 * theta
-    x3 = x2 * theta
-    x4 = x3 * theta
-    for i in range(y.size):
-        out[i] = y[i] + h * (Q[0, i] * x1 + Q[1, i] * x2 + Q[2, i] * x3 + Q[3, i] * x4)
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
@@ -446,6 +394,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     work = ws[6, :n]
     y_start = ws[7, :n]
     obs = ws[8, :NOBS]
+    omit = sample_omit(p, store, sel, obs)
     for i in range(n):
         y[i] = s0[i]
     nfull = int(math.floor(t_end / h * (1.0 + 1e-12)))
@@ -454,7 +403,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     kout = np.int64(0)  # typed int64, not the literal 0: one compiled _record serves every call
     n_out_max = out_t.size if store else 0
     _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, kout,
-            s_settle, bat, filt, sel)
+            s_settle, bat, filt, sel, omit)
     kout += 1
     status = ST_OK
     rule_stop = int(p[P_DLAW]) == DAMP_EQ9 and int(p[P_RULE]) == RULE_STOP
@@ -577,7 +526,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
         if step < nfull and (step + 1) % decim == 0:
             if not store or kout < n_out_max:
                 _record(model, t, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs,
-                        info, kout, s_settle, bat, filt, sel)
+                        info, kout, s_settle, bat, filt, sel, omit)
                 kout += 1
     info[I_STATUS] = status
     info[I_T] = t

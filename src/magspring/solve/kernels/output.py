@@ -30,6 +30,8 @@ from magspring.solve.kernels.layout import (
     I_RADNEG_N,
     I_SETTLE_T,
     I_SIZE,
+    LEAN_STATE_1DOF,
+    LEAN_STATE_2DOF,
     MODEL_1DOF,
     MODEL_2DOF,
     NOBS,
@@ -38,7 +40,9 @@ from magspring.solve.kernels.layout import (
     O_CONTACT,
     O_GAP,
     O_RADIC,
+    OBS_AUX,
     OBS_GROUP,
+    OMIT_AUX,
     OMIT_AW,
     OMIT_BATCH,
     OMIT_FORCE,
@@ -47,6 +51,7 @@ from magspring.solve.kernels.layout import (
     P_L,
     P_OMIT,
     P_Y0,
+    POWER_ACC,
     S1_V,
     S1_X,
     S2_VS,
@@ -54,7 +59,7 @@ from magspring.solve.kernels.layout import (
     S2_XS,
     S2_XU,
 )
-from magspring.solve.kernels.observe import observe, observe_state
+from magspring.solve.kernels.observe import observe, observe_power, observe_state
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
@@ -83,12 +88,24 @@ def _event_value(model, s, p, tab, which):
     return rad
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _accumulate(obs, acc, t, settle, omit):
     """Add the sample obs (t >= settle) to the statistics acc of the ``ACC_IDX`` observables not in the groups
     ``omit`` (``OMIT_*`` bits; the sum of 4th powers for O_AW only); returns 1 when it counted the sample."""
     if t < settle:
         return 0
+    if omit & OMIT_AUX:  # a lean sample: the fixed list POWER_ACC, no group tests
+        for kk in range(POWER_ACC.size):
+            k = POWER_ACC[kk]
+            o = obs[k]
+            acc[0, k] += o
+            acc[1, k] += o * o
+            acc[2, k] += abs(o)
+            if o > acc[3, k]:
+                acc[3, k] = o
+            if o < acc[4, k]:
+                acc[4, k] = o
+        return 1
     for kk in range(ACC_IDX.size):
         k = ACC_IDX[kk]
         if OBS_GROUP[k] & omit:
@@ -165,11 +182,12 @@ def _weight(x, filt):
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, k,
-            s_settle, bat, filt, sel):
-    """One output sample at (t [s], s): the observables of the groups p[P_OMIT] does not leave out, the event
-    counters, the statistics, the batch sums, and the stored columns sel."""
-    omit = int(p[P_OMIT])
-    if omit & OMIT_FORCE:
+            s_settle, bat, filt, sel, omit):
+    """One output sample at (t [s], s): the observables of the groups ``omit`` (:func:`sample_omit`) does not leave
+    out, the event counters, the statistics, the batch sums, and the stored columns sel."""
+    if omit & OMIT_AUX:
+        observe_power(model, t, s, p, tab, ex, exa, exv, exd, obs)
+    elif omit & OMIT_FORCE:
         observe_state(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
     else:
         observe(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
@@ -178,6 +196,29 @@ def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, stor
         info[I_SETTLE_T] = t
         for j in range(s.size):
             s_settle[j] = s[j]
+    _tally(model, t, p, obs, acc, settle, info, omit)
+    if t >= settle and (omit & OMIT_BATCH) == 0:
+        batch_sample(obs, s, bat, t, omit)
+    if store:
+        _store(t, obs, out_t, out_obs, info, k, sel)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def record_lean(model, t, s, p, tab, ex, exa, exv, exd, obs, acc, settle, store, out_t, out_obs, info, k, sel,
+                omit):
+    """:func:`_record` of a lean sample (``omit`` has OMIT_AUX and OMIT_BATCH) that does not open the averaging
+    window (``info[I_SETTLE_T] >= 0`` or ``t < settle``), with the same results: :func:`observe_power`, the event
+    counters, the statistics and the stored columns; inlined at the integrators' sample loops (fewer arguments,
+    no call)."""
+    observe_power(model, t, s, p, tab, ex, exa, exv, exd, obs)
+    _tally(model, t, p, obs, acc, settle, info, omit)
+    if store:
+        _store(t, obs, out_t, out_obs, info, k, sel)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _tally(model, t, p, obs, acc, settle, info, omit):
+    """A sample's event counters (negative Eq. 9 radicand, tyre lift-offs, end-stop engagements) and statistics."""
     if obs[O_RADIC] < 0.0 and t >= settle:
         info[I_RADNEG_N] += 1
     if t >= settle:
@@ -197,16 +238,47 @@ def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, stor
                 info[I_BUMP_EV] += 1
         info[I_FLAGS] = flags
     info[I_NACC] += _accumulate(obs, acc, t, settle, omit)
-    if t >= settle and (omit & OMIT_BATCH) == 0:
-        batch_sample(obs, s, bat, t, omit)
-    if store:
-        out_t[k] = t
-        for j in range(sel.size):
-            out_obs[j, k] = obs[sel[j]]
-        info[I_NOUT] = k + 1
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _store(t, obs, out_t, out_obs, info, k, sel):
+    """Store sample k: its time and the observables sel."""
+    out_t[k] = t
+    for j in range(sel.size):
+        out_obs[j, k] = obs[sel[j]]
+    info[I_NOUT] = k + 1
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def sample_omit(p, store, sel, obs):
+    """The observable groups the output samples of a run leave out (``OMIT_*`` bits [-]): p[P_OMIT], plus OMIT_AUX
+    when the force group is left out and no stored column (``sel``, when ``store``) is an auxiliary observable
+    (``OBS_AUX``); also clears the observable vector ``obs`` (a lean sample writes only its own entries)."""
+    for k in range(NOBS):
+        obs[k] = 0.0
+    omit = int(p[P_OMIT])
+    if omit & OMIT_FORCE:
+        aux = False
+        if store:
+            for j in range(sel.size):
+                if OBS_AUX[sel[j]]:
+                    aux = True
+        if not aux:
+            omit |= OMIT_AUX
+    return omit
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def sample_state_size(model, n, omit):
+    """State components an output sample reads [-]: the positions and velocities alone for a lean sample without
+    batch sums (``OMIT_AUX`` and ``OMIT_BATCH``), else all n; the sample that opens the averaging window reads
+    all n in any case (its state is the window's start)."""
+    if omit & OMIT_AUX and omit & OMIT_BATCH:
+        return LEAN_STATE_1DOF if model == MODEL_1DOF else LEAN_STATE_2DOF
+    return n
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _check_finite(s, n):
     for i in range(n):
         if not math.isfinite(s[i]):
@@ -214,7 +286,7 @@ def _check_finite(s, n):
     return True
 
 
-@njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _bump_check(model, s, p, t, info):
     if p[P_KB] > 0.0 and info[I_BUMP_T] < 0.0:
         y = _gap(model, s, p)
