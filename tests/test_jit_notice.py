@@ -51,9 +51,12 @@ def test_a_warm_process_says_nothing(capsys):
                     method=method)
     capsys.readouterr()  # a cold cache announced the compile above; from here on the process is warm
     jit._reset_for_tests()
-    assert not jit.compile_pending()
-    assert jit.announce_compile() is False
-    assert jit.COMPILE_MESSAGE not in capsys.readouterr().err
+    from magspring.solve import kernels as K
+
+    used = [K.entry(m, K.MODEL_1DOF, True) for m in ("dp54", "rk4")]  # (the other entries may be uncached here)
+    assert not jit.compile_pending(used)
+    assert jit.announce_compile(used) is False
+    assert "compiling" not in capsys.readouterr().err
 
 
 def test_simulate_names_the_one_kernel_it_compiles_once(fresh_notice, capsys):
