@@ -134,12 +134,21 @@ def realised_road_bound(distance, elevation, *, speed: float, tyre_stiffness: fl
     n1, n2 = f1 / v, f2 / v
     nper = int(min(z.size, max(256, math.ceil(4.0 / (n1 * dx)))))  # resolution n1 / 4 at the band's low end
     from scipy import signal  # lazily: importing scipy.signal costs ~0.5 s
-    n, gd = signal.welch(z, fs=1.0 / dx, nperseg=nper, detrend="linear")  # one-sided, per cycle/m [m^3]
+    # one-sided, per cycle/m [m^3]; each segment's least-squares line removed in closed form (scipy's "linear"
+    # detrend solves a least-squares problem per segment: 3/4 of the call's time, the same line up to round-off)
+    n, gd = signal.welch(z, fs=1.0 / dx, nperseg=nper, detrend=_remove_line)
     sel = (n >= n1) & (n <= min(n2, 0.5 / dx))
     if not sel.any():
         raise InputError(f"the profile (dx {dx:g} m, {x.size} stations) resolves no spatial frequency in "
                          f"[{n1:.3g}, {n2:.3g}] cycle/m; use a longer or finer profile")
     return math.pi**2 * kt * v * float(np.mean(n[sel] ** 2 * gd[sel]))
+
+
+def _remove_line(y: np.ndarray) -> np.ndarray:
+    """``y`` [any unit] less its least-squares straight line along the last axis (scipy's ``detrend="linear"``)."""
+    t = np.arange(y.shape[-1], dtype=float)
+    t -= t.mean()
+    return y - y.mean(axis=-1, keepdims=True) - t * ((y @ t) / (t @ t))[..., None]
 
 
 def white_noise_bound(*, mass: float, psd: float) -> float:

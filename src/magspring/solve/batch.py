@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from typing import Any
@@ -44,7 +44,7 @@ from magspring.solve.packing import (
 )
 from magspring.solve.uncertainty import stochastic_input
 
-__all__ = ["BatchPoint", "run_batch"]
+__all__ = ["BatchPoint", "run_batch", "run_batches"]
 
 
 @dataclass(frozen=True)
@@ -79,6 +79,7 @@ class _Prepared:
 
 def _prepare(pt: BatchPoint, duration: float, method: str, rtol: float, output_rate: float | None,
              atol_scale: float, cache: dict) -> _Prepared:
+    """Pack one point; ``cache`` keeps the packed systems and excitations its points share (one pack each)."""
     try:
         key = ("sys", pt.system)
         psys = cache.get(key)
@@ -111,7 +112,13 @@ def _prepare(pt: BatchPoint, duration: float, method: str, rtol: float, output_r
         dt_out = h * decim
     check_run_size(duration, dt_out, m, h=h if m == "rk4" else None, f_excitation=_forcing_frequency(pt.excitation),
                    f_fast=f_fast, sample_dt=sample_dt, store=False)
-    pexc = pack_excitation(pt.excitation, duration)
+    # points that drive the same excitation object (a road under many suspensions) share one packed record; the
+    # kernels only read it (the key holds the object itself, so its id cannot be reused while the cache lives)
+    xkey = ("exc", id(pt.excitation), duration)
+    hit = cache.get(xkey)
+    if hit is None:
+        hit = cache[xkey] = (pt.excitation, pack_excitation(pt.excitation, duration))
+    pexc = hit[1]
     psys = replace(psys, s0=initial_state(psys, pexc))
     if pexc.duration_limit is not None and duration > pexc.duration_limit * (1 + 1e-9) + 1e-12:
         raise InputError(
@@ -183,8 +190,117 @@ def _run_chunk(prep: list[_Prepared], duration: float, rtol: float, settle: floa
            np.zeros(0, dtype=np.int64), int(max_steps),
            K.workspace(n, K.WS_ROWS_DOP if prep[0].method == "dop853" else K.WS_ROWS))
     return [RawRun(np.zeros(0), np.zeros((0, 0)), ACC[k], INFO[k], SF[k], SS[k], 0.0, prep[k].dt_out,
-                   prep[k].sos is not None and not omit & K.OMIT_AW, np.zeros(0, dtype=np.int64), BAT[k], omits[k])
+                   prep[k].sos is not None and not omit & K.OMIT_AW, np.zeros(0, dtype=np.int64),
+                   None if omits[k] & K.OMIT_BATCH else BAT[k], omits[k])
             for k in range(npts)]
+
+
+_OPTIONS = ("method", "rtol", "output_rate", "settle", "max_step", "max_steps", "chunk_size", "near_contact", "summary",
+            "standard_errors")
+"""The per-batch keyword arguments of :func:`run_batch` that :func:`run_batches` takes in each job."""
+
+
+@dataclass
+class _Job:
+    """One batch planned for execution: its points packed, its chunks (point indices) and its results."""
+
+    pts: list[BatchPoint]
+    prep: list[_Prepared]
+    dur: float
+    rtol: float
+    settle: float
+    max_step: float
+    max_steps: int
+    omit: int
+    near_contact: float
+    tasks: list[list[int]]
+    out: list
+
+
+def _plan(points, duration: float, nw: int, *, method: str = "auto", rtol: float = 1e-8,
+          output_rate: float | None = None, settle: float = 0.0, max_step: float = math.inf,
+          max_steps: int = 50_000_000, chunk_size: int | None = None, near_contact: float = NEAR_CONTACT_GAP,
+          summary: str = "full", standard_errors: bool = True, cache: dict | None = None) -> _Job:
+    """Check the arguments of one batch, pack its points and cut them into chunks (:func:`run_batch`); ``cache``
+    (:func:`_prepare`'s) may be shared by the batches of one :func:`run_batches` call."""
+    check_choice("method", method, METHODS)
+    dur = check_positive("duration", duration, "[s]")
+    rt = check_positive("rtol", rtol, "[-]")
+    st = check_nonnegative("settle", settle, "[s]")
+    if st >= dur:
+        raise InputError(f"settle ({st} s) must be shorter than the duration ({dur} s)")
+    nc = check_nonnegative("near_contact", near_contact, "[m]")
+    check_choice("summary", summary, SUMMARIES)
+    omit = omit_mask(summary) | (0 if standard_errors else K.OMIT_BATCH)
+    pts = [p if isinstance(p, BatchPoint) else BatchPoint(*p) for p in points]
+    cache = {} if cache is None else cache  # systems and excitations shared by many points are packed once
+    prep = [_prepare(p, dur, method, rt, output_rate, 1e-3, cache) for p in pts]
+    # group points that share a kernel configuration (integrator, state size, model, device tables), keep their order
+    groups: dict[tuple, list[int]] = {}
+    for i, p in enumerate(prep):
+        groups.setdefault((p.method, p.psys.n, p.psys.model, p.psys.p[K.P_DEV] > 0.0), []).append(i)
+    # ~48 chunks per worker: the last chunk to finish leaves the other threads idle for at most ~1/48 of the run
+    cs = chunk_size or max(1, min(64, math.ceil(len(pts) / (48 * nw))))
+    # small chunks taken in turn balance the threads when the cost varies across the grid; each chunk strides
+    # through its group so that neighbouring (similar-cost) points spread over the chunks
+    tasks = []
+    for idx in groups.values():
+        nch = math.ceil(len(idx) / cs)
+        tasks.extend(idx[c::nch] for c in range(nch))
+    return _Job(pts, prep, dur, rt, st, max_step, max_steps, omit, nc, tasks, [None] * len(pts))
+
+
+def _cost(p: _Prepared, duration: float) -> float:
+    """Relative cost of one point for the scheduling of :func:`run_batches` [-]: its RK4 steps plus its output
+    samples (about as dear as a step each), or for the adaptive methods twice its output samples."""
+    if p.method == "rk4" and p.h > 0:
+        return duration / p.h * (1.0 + 1.0 / p.decim)
+    return 2.0 * duration / p.dt_out
+
+
+def _execute(jobs: list[_Job], nw: int, on_chunk: Callable[[int, int], None] | None, longest_first: bool) -> None:
+    """Run every chunk of ``jobs`` on one pool of ``nw`` threads, filling each job's ``out``."""
+    work_items = [(j, ix) for j, job in enumerate(jobs) for ix in job.tasks]
+    if longest_first:  # one pool for batches of unequal cost: the dearest chunks first (LPT) keep the threads busy
+        work_items.sort(key=lambda w: -sum(_cost(jobs[w[0]].prep[i], jobs[w[0]].dur) for i in w[1]))
+    total = sum(len(job.pts) for job in jobs)
+    done = 0
+
+    def result(job: _Job, i: int, raw: RawRun) -> SimulationResult:
+        pr = job.prep[i]
+        info = {"wk_filter": pr.note, "batched": True}
+        if pr.method == "rk4":
+            info.update({"step_s": pr.h, "output_decimation": pr.decim})
+        else:
+            info.update({"rtol": job.rtol})
+        return build_result(job.pts[i].system, pr.psys, pr.pexc, raw, pr.method, job.dur, job.settle, pr.dt_out,
+                            info, near_contact=job.near_contact)
+
+    def work(item: tuple[int, list[int]]):
+        # the results are assembled in the worker, right after its compiled call: this Python work (which holds
+        # the GIL) then overlaps the other threads' compiled loops (which release it) instead of running alone
+        # after all of them (on the Fig. 5 grid the calling thread's serial share of the CPU time fell from 8.8 %
+        # to 1.5 %: an Amdahl bound of 1.97x for 2 threads instead of 1.84x; benchmarks/bench_scaling.py)
+        j, ix = item
+        job = jobs[j]
+        raws = _run_chunk([job.prep[i] for i in ix], job.dur, job.rtol, job.settle, job.max_step, job.max_steps,
+                          job.omit)
+        return j, ix, [result(job, i, raw) for i, raw in zip(ix, raws, strict=True)]
+
+    with ThreadPoolExecutor(max_workers=nw) as pool:
+        for j, ix, chunk in pool.map(work, work_items):
+            for i, r in zip(ix, chunk, strict=True):
+                jobs[j].out[i] = r
+            done += len(ix)
+            if on_chunk is not None:
+                on_chunk(done, total)
+
+
+def _workers(workers: int | None) -> int:
+    nw = int(workers or os.cpu_count() or 1)
+    if nw < 1:
+        raise InputError(f"workers must be >= 1, got {workers!r}")
+    return nw
 
 
 def run_batch(
@@ -202,6 +318,7 @@ def run_batch(
     on_chunk: Callable[[int, int], None] | None = None,
     near_contact: float = NEAR_CONTACT_GAP,
     summary: str = "full",
+    standard_errors: bool = True,
 ) -> list[SimulationResult]:
     """Simulate many points; return one trajectory-free :class:`SimulationResult` per point, in order.
 
@@ -232,70 +349,72 @@ def run_batch(
         Called as ``on_chunk(done, total)`` after each chunk (progress bars) [-].
     near_contact : float, optional
         Near-contact threshold [m] (as :func:`magspring.simulate`; default 1 mm).
-    summary : {"full", "power"}, optional
+    summary : {"full", "power", "unweighted"}, optional
         What each point's summary covers (:data:`magspring.solve.compiled.SUMMARIES`) [-]: ``"power"`` (the mean
-        powers, ledger, gaps and event counts) skips the right-hand side at the output samples.
+        powers, ledger, gaps and event counts) skips the right-hand side at the output samples; ``"unweighted"``
+        skips the ISO 2631 weighting filter (no a_w, VDV, crest factor or ISO comfort band).
+    standard_errors : bool, optional
+        Whether random input gets the batch-means standard errors of its time averages (``*_se`` keys,
+        :mod:`magspring.solve.uncertainty`) [-]; False skips their batch sums (the values are unchanged).
 
     Returns
     -------
     list of SimulationResult
         Summary metrics, ledger, status and message of every point (``time`` and ``signals`` empty).
     """
-    check_choice("method", method, METHODS)
-    dur = check_positive("duration", duration, "[s]")
-    rt = check_positive("rtol", rtol, "[-]")
-    st = check_nonnegative("settle", settle, "[s]")
-    if st >= dur:
-        raise InputError(f"settle ({st} s) must be shorter than the duration ({dur} s)")
-    nc = check_nonnegative("near_contact", near_contact, "[m]")
-    check_choice("summary", summary, SUMMARIES)
-    omit = omit_mask(summary)
-    pts = [p if isinstance(p, BatchPoint) else BatchPoint(*p) for p in points]
-    if not pts:
+    nw = _workers(workers)
+    job = _plan(points, duration, nw, method=method, rtol=rtol, output_rate=output_rate, settle=settle,
+                max_step=max_step, max_steps=max_steps, chunk_size=chunk_size, near_contact=near_contact,
+                summary=summary, standard_errors=standard_errors)
+    if not job.pts:
         return []
-    nw = int(workers or os.cpu_count() or 1)
-    if nw < 1:
-        raise InputError(f"workers must be >= 1, got {workers!r}")
-    cache: dict = {}  # systems shared by many points (e.g. a frequency x amplitude grid) are packed once
-    prep = [_prepare(p, dur, method, rt, output_rate, 1e-3, cache) for p in pts]
-    # group points that share a kernel configuration (integrator, state size, model, device tables), keep their order
-    groups: dict[tuple, list[int]] = {}
-    for i, p in enumerate(prep):
-        groups.setdefault((p.method, p.psys.n, p.psys.model, p.psys.p[K.P_DEV] > 0.0), []).append(i)
-    # ~48 chunks per worker: the last chunk to finish leaves the other threads idle for at most ~1/48 of the run
-    cs = chunk_size or max(1, min(64, math.ceil(len(pts) / (48 * nw))))
-    # small chunks taken in turn balance the threads when the cost varies across the grid; each chunk strides
-    # through its group so that neighbouring (similar-cost) points spread over the chunks
-    tasks = []
-    for idx in groups.values():
-        nch = math.ceil(len(idx) / cs)
-        tasks.extend(idx[c::nch] for c in range(nch))
-    out: list[SimulationResult | None] = [None] * len(pts)
-    done = 0
+    _execute([job], nw, on_chunk, longest_first=False)
+    return job.out  # every slot is filled: each point is in exactly one task
 
-    def result(i: int, raw: RawRun) -> SimulationResult:
-        pr = prep[i]
-        info = {"wk_filter": pr.note, "batched": True}
-        if pr.method == "rk4":
-            info.update({"step_s": pr.h, "output_decimation": pr.decim})
-        else:
-            info.update({"rtol": rt})
-        return build_result(pts[i].system, pr.psys, pr.pexc, raw, pr.method, dur, st, pr.dt_out, info,
-                            near_contact=nc)
 
-    def work(ix: list[int]):
-        # the results are assembled in the worker, right after its compiled call: this Python work (which holds
-        # the GIL) then overlaps the other threads' compiled loops (which release it) instead of running alone
-        # after all of them (on the Fig. 5 grid the calling thread's serial share of the CPU time fell from 8.8 %
-        # to 1.5 %: an Amdahl bound of 1.97x for 2 threads instead of 1.84x; benchmarks/bench_scaling.py)
-        raws = _run_chunk([prep[i] for i in ix], dur, rt, st, max_step, max_steps, omit)
-        return ix, [result(i, raw) for i, raw in zip(ix, raws, strict=True)]
+def run_batches(
+    jobs: Sequence[tuple[Sequence[BatchPoint | tuple[Any, Any]], float, Mapping[str, Any]]],
+    *,
+    workers: int | None = None,
+    on_chunk: Callable[[int, int], None] | None = None,
+) -> list[list[SimulationResult]]:
+    """Run several batches (each with its own duration and options) on one pool of threads.
 
-    with ThreadPoolExecutor(max_workers=nw) as pool:
-        for ix, chunk in pool.map(work, tasks):
-            for i, r in zip(ix, chunk, strict=True):
-                out[i] = r
-            done += len(ix)
-            if on_chunk is not None:
-                on_chunk(done, len(pts))
-    return out  # type: ignore[return-value]  # every slot is filled: each point is in exactly one task
+    Each job ``(points, duration, options)`` gives exactly what ``run_batch(points, duration, **options)`` gives
+    (the same packing, kernels and summaries: every point is integrated on its own, so the results do not depend on
+    which chunk or thread ran it). What differs is the scheduling: the chunks of every job share one pool, dearest
+    first (estimated from each point's steps and output samples), so batches of a few points of unequal cost (a
+    road at several speeds, each speed its own duration) keep every thread busy instead of running one after the
+    other, each leaving threads idle.
+
+    Parameters
+    ----------
+    jobs : sequence of (points, duration, options)
+        ``points`` as :func:`run_batch`'s [-], ``duration`` its simulated time [s] and ``options`` a mapping of
+        :func:`run_batch`'s per-batch keywords (``method``, ``rtol``, ``output_rate``, ``settle``, ``max_step``,
+        ``max_steps``, ``chunk_size``, ``near_contact``, ``summary``, ``standard_errors``) [-].
+    workers : int, optional
+        Threads (default: the number of CPUs) [-].
+    on_chunk : callable, optional
+        Called as ``on_chunk(done, total)`` after each chunk, counting the points of every job [-].
+
+    Returns
+    -------
+    list of list of SimulationResult
+        One list per job, in order, as :func:`run_batch` returns it [-].
+
+    Raises
+    ------
+    InputError
+        For an option :func:`run_batch` does not take per batch, or any argument :func:`run_batch` refuses.
+    """
+    nw = _workers(workers)
+    planned, cache = [], {}  # one packing of each system and excitation (and duration) for every job
+    for points, duration, options in jobs:
+        bad = sorted(set(options) - set(_OPTIONS))
+        if bad:
+            raise InputError(f"run_batches job options {bad} are not per-batch options of run_batch; use "
+                             f"{', '.join(_OPTIONS)} (workers and on_chunk are arguments of run_batches)")
+        planned.append(_plan(points, duration, nw, **options, cache=cache))
+    _execute([j for j in planned if j.pts], nw, on_chunk, longest_first=True)
+    return [j.out for j in planned]

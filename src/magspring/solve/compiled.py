@@ -73,7 +73,7 @@ class RawRun:
     omit: int = 0  # OMIT_* groups not computed
 
 
-SUMMARIES = ("full", "power")
+SUMMARIES = ("full", "power", "unweighted")
 """What a run's summary covers (``simulate(..., summary=)``, ``run_batch(..., summary=)``) [-]:
 
 * ``"full"``: every metric (the default);
@@ -81,7 +81,9 @@ SUMMARIES = ("full", "power")
   magnet force, the Eq. 11/13 powers, base acceleration, relative velocity, tyre force and the event counters, but
   not the statistics that need the right-hand side at every output sample (relative and body acceleration, the
   electrical power's peak, the ISO 2631 a_w / VDV / crest factor and the comfort bands): the kernels then evaluate
-  only the state group of observables at each sample (:data:`~magspring.solve.kernels.layout.OBS_GROUP`).
+  only the state group of observables at each sample (:data:`~magspring.solve.kernels.layout.OBS_GROUP`);
+* ``"unweighted"``: every metric of ``"full"`` but the ISO 2631 Wk-weighted ones (a_w, its VDV and crest factor,
+  the ISO comfort band): the kernels skip the weighting filter (``OMIT_AW``), every other statistic is the same.
 """
 
 
@@ -91,7 +93,7 @@ def omit_mask(summary: str, sel: np.ndarray | None = None, store: bool = False, 
 
     Parameters
     ----------
-    summary : {"full", "power"}
+    summary : {"full", "power", "unweighted"}
         What the summary covers (:data:`SUMMARIES`) [-].
     sel : numpy.ndarray, optional
         Observable index of each stored signal [-] (None: all of them).
@@ -116,7 +118,7 @@ def omit_mask(summary: str, sel: np.ndarray | None = None, store: bool = False, 
     batch = 0 if stochastic else K.OMIT_BATCH
     if summary == "full":
         return batch
-    omit = K.OMIT_FORCE | K.OMIT_AW
+    omit = K.OMIT_AW if summary == "unweighted" else K.OMIT_FORCE | K.OMIT_AW
     if store:
         stored = np.arange(K.NOBS) if sel is None else np.asarray(sel, dtype=np.int64)
         for g in K.OBS_GROUP[stored]:

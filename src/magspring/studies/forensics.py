@@ -61,7 +61,8 @@ from magspring.studies.forensics_readings import (
 from magspring.studies.forensics_roads import (
     _SIM_KEYS,
     OUTPUT_RATE,
-    _run_variants,
+    _run_all,
+    _variant_jobs,
     decay_rate,
     stiffened_model,
     tangent_natural_frequency,
@@ -263,13 +264,15 @@ def table3_forensics(
     settle = max(5.0 / decay_rate(s) for s in systems)
     ctx: dict[str, Any] = {"seed": int(seed)}
     roads_needed = sorted({it.road for it in its}, key=list(ROAD_READINGS).index)
-    runs: dict[tuple[str, float | None, float], tuple[list[dict], dict]] = {}
+    # every road signal at every speed, then all their runs on one pool of threads (dearest first)
+    planned = {}
     for road in roads_needed:
         for spc in (sps if road in FEATURE_ROADS else (None,)):
             lam = 1.0 / FEATURE_DENSITY if spc is None else spc
             for s in sp:
-                runs[road, spc, s] = _run_variants(systems, road, lam, table, s / 3.6, duration, settle, ctx,
-                                                   workers)
+                planned[road, spc, s] = _variant_jobs(systems, road, lam, table, s / 3.6, duration, settle, ctx)
+    runs: dict[tuple[str, float | None, float], tuple[list[dict], dict]] = dict(
+        zip(planned, _run_all(systems, list(planned.values()), workers), strict=True))
 
     combos = []
     for it in its:

@@ -5,8 +5,9 @@
 * :func:`stiffened_model` and :func:`with_damping_rule` build the suspensions the widened search tries: the paper
   model's magnet stack scaled to a target small-amplitude natural frequency, and Eq. 9's damping or a stated
   damping ratio;
-* :func:`_run_variants` simulates one road signal at one speed for every suspension of the grid with
-  :func:`magspring.solve.batch.run_batch` and returns every power and acceleration reading of each run.
+* :func:`_variant_jobs` builds one road signal at one speed and the batches that run every suspension of the grid
+  on it; :func:`_run_all` runs the batches of every signal on one pool of threads
+  (:func:`magspring.solve.batch.run_batches`) and returns every power and acceleration reading of each run.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import contextlib
 import math
 import warnings
 from collections.abc import Callable, Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -297,17 +298,31 @@ def _output_rate(frequency: float) -> float:
     return rate
 
 
-def _run_variants(systems: Sequence[Any], road: str, spacing: float, table, speed: float, duration: float | None,
-                  settle: float, ctx: dict, workers: int | None) -> tuple[list[dict], dict]:
-    """Simulate one road signal at one speed [m/s] for every system; return per-system metrics and the signal's.
+_RUN_OPTIONS: dict[str, Any] = {"summary": "unweighted", "standard_errors": False}
+"""What every forensics run computes: the full summary but the ISO 2631 weighting filter and the batch sums of the
+standard errors, which no reading takes (the readings are the mean powers and the mean, RMS and peak relative
+accelerations: unchanged, bit for bit, by leaving those two out; tests/test_batches.py)."""
+
+
+@dataclass
+class _SignalRuns:
+    """The runs of one road signal at one speed: the batches (one per output rate) of :func:`_variant_jobs`."""
+
+    sig: Any
+    dur: float
+    settle: float
+    groups: list[list[int]]
+    jobs: list[tuple[list, float, dict]]
+
+
+def _variant_jobs(systems: Sequence[Any], road: str, spacing: float, table, speed: float, duration: float | None,
+                  settle: float, ctx: dict) -> _SignalRuns:
+    """Build one road signal at one speed [m/s] and the batches that run every system on it.
 
     The systems are batched by output rate (:func:`_output_rate` of the larger of the system's natural frequency
-    and the feature frequency; one :func:`run_batch` per rate); every run averages over the same window
-    ``[min(settle, duration / 2), duration]``. Runs that end early (contact, non-finite) give NaN.
+    and the feature frequency; one batch per rate); every run averages over the same window
+    ``[min(settle, duration / 2), duration]``.
     """
-    from magspring.solve.batch import run_batch
-    from magspring.solve.packing import pack_excitation
-
     sig = _ROAD_BUILDERS[road](table, speed, duration, ctx, spacing)
     dur = sig.duration if duration is None else min(float(duration), sig.duration)
     st = min(settle, 0.5 * dur)
@@ -315,10 +330,20 @@ def _run_variants(systems: Sequence[Any], road: str, spacing: float, table, spee
     groups: dict[float, list[int]] = {}
     for i, s in enumerate(systems):
         groups.setdefault(_output_rate(max(tangent_natural_frequency(s), f_sig)), []).append(i)
+    jobs = [([(systems[i], sig) for i in idx], dur, {"output_rate": rate, "settle": st, **_RUN_OPTIONS})
+            for rate, idx in groups.items()]
+    return _SignalRuns(sig, dur, st, list(groups.values()), jobs)
+
+
+def _variant_results(systems: Sequence[Any], runs: _SignalRuns, results: list) -> tuple[list[dict], dict]:
+    """Per-system metrics and the signal's own from the results of :func:`_variant_jobs`'s batches (in order).
+
+    Runs that end early (contact, non-finite) give NaN.
+    """
+    from magspring.solve.packing import pack_excitation
+
     out: list[dict] = [{} for _ in systems]
-    for rate, idx in groups.items():
-        with _quiet_units():
-            res = run_batch([(systems[i], sig) for i in idx], dur, output_rate=rate, settle=st, workers=workers)
+    for idx, res in zip(runs.groups, results, strict=True):
         for i, r in zip(idx, res, strict=True):
             ok = r.status == "ok"
             d: dict[str, Any] = {"status": r.status}
@@ -327,6 +352,7 @@ def _run_variants(systems: Sequence[Any], road: str, spacing: float, table, spee
             pk = r.summary.get("peak_relative_acceleration_m_s2", math.nan) if ok else math.nan
             d["peak_accel"] = float(pk)
             out[i] = d
+    sig, dur, st = runs.sig, runs.dur, runs.settle
     pex = pack_excitation(sig, dur)
     t = float(sig.t0) + float(sig.dt) * np.arange(pex.exa.size)
     win = (t >= st) & (t <= dur + 1e-9)
@@ -336,3 +362,20 @@ def _run_variants(systems: Sequence[Any], road: str, spacing: float, table, spee
               if has else math.nan,
               "peak_base_acceleration": float(np.max(np.abs(pex.exa[win]))) if has else math.nan}
     return out, common
+
+
+def _run_all(systems: Sequence[Any], runs: Sequence[_SignalRuns], workers: int | None) -> list[tuple[list[dict], dict]]:
+    """Run the batches of every signal of ``runs`` on one pool of threads (:func:`magspring.solve.batch.run_batches`:
+    the dearest runs first, so the few, unequal runs of each signal do not leave threads idle); per signal, the
+    result of :func:`_variant_results`."""
+    from magspring.solve.batch import run_batches
+
+    jobs = [job for r in runs for job in r.jobs]
+    with _quiet_units():
+        res = run_batches(jobs, workers=workers)
+    out, k = [], 0
+    for r in runs:
+        out.append(_variant_results(systems, r, res[k:k + len(r.jobs)]))
+        k += len(r.jobs)
+    return out
+

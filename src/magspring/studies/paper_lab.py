@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 import numpy as np
@@ -231,8 +232,12 @@ def fig7_white_noise(*, duration: float = 500.0, seed: int = 1, zoom: tuple[floa
     noise = WhiteNoise.from_g2(9.8e-4, 2000.0, seed=seed)
     rec = noise.sample(dur)
     keep = ("excitation", "relative_acceleration", "eq11_power", "electrical_power")
-    runs = {"paper": simulate(paper_model(), rec, dur, signals=keep),
-            "physical": simulate(physical_model(), rec, dur, signals=keep)}
+    # the two runs on two threads (the compiled loops release the GIL): each result is what a run alone gives; no
+    # a_w is read, so the runs skip the ISO 2631 weighting filter
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        runs = dict(zip(("paper", "physical"),
+                        pool.map(lambda m: simulate(m, rec, dur, signals=keep, summary="unweighted"),
+                                 (paper_model(), physical_model())), strict=True))
     t = runs["paper"].time
     zsel = (t >= z0) & (t <= z1)
     nb = max(10, int(bins))

@@ -15,7 +15,7 @@ import xarray as xr
 from magspring.errors import InputError
 from magspring.metrics.bound import propulsion_power, realised_road_bound, road_bound
 from magspring.solve.api import simulate
-from magspring.solve.batch import run_batch
+from magspring.solve.batch import run_batches
 from magspring.studies.paper_common import (
     CHAIN,
     SE_ESTIMATOR,
@@ -278,12 +278,17 @@ def table3_speed_sweep(*, speeds=TABLE3_SPEEDS, length: float | None = None, wor
         exc = rd.profile.at_speed(v_kmh / 3.6, unit="m/s")
         pts.append(((paper_model(), exc), (qc, exc)))
         durs.append(exc.duration)
-    # the road is driven once at every speed: durations differ, so each speed is its own batch of two
     out = {k: np.full(sp.size, np.nan) for k in ("pa", "pp", "qa", "qacc", "qp", "qd", "pl", "ql")}
     se = {k: np.full(sp.size, np.nan) for k in ("pa", "pp", "qa", "qacc", "qp", "qd")}
     status = {"paper": [], "physical": []}
-    for i, (pair, dur) in enumerate(zip(pts, durs, strict=True)):
-        r_p, r_q = run_batch(list(pair), dur, settle=min(2.0, 0.1 * dur), workers=workers)
+    # the road is driven once at every speed: durations differ, so each run is its own batch, all of them on one
+    # pool of threads (dearest first); the paper model's a_w is not read, so its runs skip the weighting filter
+    jobs = [job for (pm, qq), dur in zip(pts, durs, strict=True)
+            for job in (([pm], dur, {"settle": min(2.0, 0.1 * dur), "summary": "unweighted"}),
+                        ([qq], dur, {"settle": min(2.0, 0.1 * dur)}))]
+    results = run_batches(jobs, workers=workers)
+    for i in range(sp.size):
+        (r_p,), (r_q,) = results[2 * i], results[2 * i + 1]
         out["pa"][i] = _num(r_p.summary.get("mean_abs_relative_acceleration_m_s2"))
         out["pp"][i] = _paper_power(r_p.summary)
         out["qa"][i] = _num(r_q.summary.get("a_w_m_s2"))
@@ -370,6 +375,7 @@ def fig13_mass_sweep(*, masses=(100.0, 200.0, 400.0, 800.0, 1200.0, 1600.0, 2000
     shape = (sp.size, ms_.size)
     pa, pp, qa, qp, bd = (np.full(shape, np.nan) for _ in range(5))
     pa_se, pp_se, qa_se, qp_se = (np.full(shape, np.nan) for _ in range(4))
+    jobs, wheres = [], []
     for i, v in enumerate(sp):
         exc = rd.profile.at_speed(v / 3.6, unit="m/s")
         dur = exc.duration
@@ -390,7 +396,12 @@ def fig13_mass_sweep(*, masses=(100.0, 200.0, 400.0, 800.0, 1200.0, 1600.0, 2000
             except (InputError, ValueError):
                 pass
             bd[i, j] = road_bound(gd0=rd.gd_mean, speed=v / 3.6, tyre_stiffness=quarter_car().tyre_stiffness)
-        res = run_batch(pts, dur, settle=min(2.0, 0.1 * dur), workers=workers)
+        # the paper model's a_w is not read: its runs skip the weighting filter (their own batch)
+        for kind, opts in (("p", {"summary": "unweighted"}), ("q", {})):
+            sel = [k for k, w in enumerate(where) if w[0] == kind]
+            jobs.append(([pts[k] for k in sel], dur, {"settle": min(2.0, 0.1 * dur), **opts}))
+            wheres.append((i, [where[k] for k in sel]))
+    for (i, where), res in zip(wheres, run_batches(jobs, workers=workers), strict=True):
         for (kind, j), r in zip(where, res, strict=True):
             if kind == "p":
                 pa[i, j] = _num(r.summary.get("mean_abs_relative_acceleration_m_s2"))

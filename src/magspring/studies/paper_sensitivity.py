@@ -46,7 +46,7 @@ import xarray as xr
 
 from magspring._validate import check_positive
 from magspring.errors import InputError
-from magspring.solve.batch import run_batch
+from magspring.solve.batch import run_batches
 from magspring.studies.paper_common import _attrs, _num, _paper_choices, _paper_power, _var, paper_model, quarter_car
 from magspring.studies.paper_road import TABLE3_SPEEDS, _road, _road_choices
 
@@ -185,14 +185,23 @@ def _eq9_zeta(model, zeta: float) -> float:
     return c9 / (2.0 * math.sqrt(float(sp.stiffness(y0)) * model.mass))
 
 
-def _law(rd, speeds, workers) -> dict[str, np.ndarray]:
-    """Mean |y''| and RMS y'' of the paper model (Eq. 9 damping, and tangent damping) and of the road vs speed."""
-    out = {k: np.full(len(speeds), np.nan) for k in ("eq9", "tangent", "road", "eq9_rms", "tangent_rms", "road_rms")}
-    for i, v in enumerate(speeds):
+def _law_jobs(rd, speeds) -> list[tuple[list, float, dict]]:
+    """The batches of :func:`_law`: per speed, the paper model with Eq. 9 damping and with tangent damping."""
+    jobs = []
+    for v in speeds:
         exc = rd.profile.at_speed(v / 3.6, unit="m/s")
         dur = exc.duration
-        r9, rt = run_batch([(paper_model(), exc), (paper_model(damping_law="tangent"), exc)], dur,
-                           settle=min(2.0, 0.1 * dur), workers=workers)
+        # only means of |y''| and RMS: neither the weighting filter nor the standard errors' batch sums
+        jobs.append(([(paper_model(), exc), (paper_model(damping_law="tangent"), exc)], dur,
+                     {"settle": min(2.0, 0.1 * dur), "summary": "unweighted", "standard_errors": False}))
+    return jobs
+
+
+def _law(results, n: int) -> dict[str, np.ndarray]:
+    """Mean |y''| and RMS y'' of the paper model (Eq. 9 damping, and tangent damping) and of the road vs speed,
+    from the results of :func:`_law_jobs`'s batches."""
+    out = {k: np.full(n, np.nan) for k in ("eq9", "tangent", "road", "eq9_rms", "tangent_rms", "road_rms")}
+    for i, (r9, rt) in enumerate(results):
         out["eq9"][i] = _num(r9.summary.get("mean_abs_relative_acceleration_m_s2"))
         out["tangent"][i] = _num(rt.summary.get("mean_abs_relative_acceleration_m_s2"))
         out["road"][i] = _num(r9.summary.get("mean_abs_base_acceleration_m_s2"))
@@ -256,22 +265,14 @@ def band_sensitivity(*, speeds: Sequence[float] = (50.0,), band_edges: Sequence[
     keys = ("power", "recoverable_power", "accel", "a_w", "road_accel")
     out = {k: np.full(shape, np.nan) for k in keys}
     coord = {k: [] for k in ("band_low", "band_high", "dx", "shortest_wavelength", "points_per_wavelength")}
+    jobs = []  # every case at every speed, then the speed law: all their batches on one pool of threads
     for i, c in enumerate(cases):
         rd = _road(length, seed, band=c["band"], dx=c["dx"], cache=i == 0)  # the base road is Table 3's
         n1, n2 = rd.profile.meta["band_cycle_per_m"]
-        for j, v in enumerate(sp):
+        for v in sp:
             exc = rd.profile.at_speed(v / 3.6, unit="m/s", **c["at_speed"])
             dur = exc.duration
-            res = run_batch([(paper_model(), exc), (quarter_car(), exc)], dur, settle=min(2.0, 0.1 * dur),
-                            workers=workers)
-            for m, r in enumerate(res):
-                s = r.summary
-                out["power"][i, m, j] = _paper_power(s) if m == 0 else _num(s.get("mean_load_power_W"))
-                out["recoverable_power"][i, m, j] = (_paper_power(s) if m == 0
-                                                     else _num(s.get("mean_recoverable_power_W")))
-                out["accel"][i, m, j] = _num(s.get("mean_abs_relative_acceleration_m_s2"))
-                out["a_w"][i, m, j] = _num(s.get("a_w_m_s2"))
-                out["road_accel"][i, m, j] = _num(s.get("mean_abs_base_acceleration_m_s2"))
+            jobs.append(([(paper_model(), exc), (quarter_car(), exc)], dur, {"settle": min(2.0, 0.1 * dur)}))
         coord["band_low"].append(float(n1))
         coord["band_high"].append(float(n2))
         coord["dx"].append(float(rd.profile.dx))
@@ -279,7 +280,19 @@ def band_sensitivity(*, speeds: Sequence[float] = (50.0,), band_edges: Sequence[
         coord["points_per_wavelength"].append(int(exc.meta["points_per_wavelength"]))
     base_rd = _road(length, seed)
     law_v = np.asarray(law_speeds, dtype=float)
-    law = _law(base_rd, law_v, workers)
+    jobs += _law_jobs(base_rd, law_v)
+    results = run_batches(jobs, workers=workers)
+    for i in range(len(cases)):
+        for j in range(sp.size):
+            for m, r in enumerate(results[i * sp.size + j]):
+                s = r.summary
+                out["power"][i, m, j] = _paper_power(s) if m == 0 else _num(s.get("mean_load_power_W"))
+                out["recoverable_power"][i, m, j] = (_paper_power(s) if m == 0
+                                                     else _num(s.get("mean_recoverable_power_W")))
+                out["accel"][i, m, j] = _num(s.get("mean_abs_relative_acceleration_m_s2"))
+                out["a_w"][i, m, j] = _num(s.get("a_w_m_s2"))
+                out["road_accel"][i, m, j] = _num(s.get("mean_abs_base_acceleration_m_s2"))
+    law = _law(results[len(cases) * sp.size:], law_v.size)
     model = paper_model()
     fn = model.effective_spring.natural_frequency(model.mass, g=model.g)
     zeta = float(model.describe()["zeta"])
