@@ -205,18 +205,7 @@ def pays_study(*, vehicle: str = "compact-ev", cycles: tuple[str, ...] = ("udds"
     body = float(veh.corner_loads()[CORNER])
     wheel, k_tyre = float(veh.unsprung_mass_front), float(veh.tyre_stiffness_front)
     corner = corner_design(body, wheel, k_tyre, housing="wheel")
-    # each cycle's front-left track, drawn as trip() draws it
-    wheelbase = float(getattr(veh, "wheelbase", None) or DEFAULT_WHEELBASE)
-    tracks = [corner_tracks(road, float(c.distance), seed=int(seed), wheelbase=wheelbase, dx=float(dx))[0][CORNER]
-              for c in cycs]
-    # the paper-stack corner's cycle runs do not depend on the design search: they run meanwhile, on their own threads
-    bg = ThreadPoolExecutor(max_workers=min(len(cycs), 2))
-    try:
-        base_runs = [bg.submit(_corner_run, corner.car, cycs[j], tracks[j], int(seed)) for j in range(len(cycs))]
-        design, searched = _best_design(body, wheel, k_tyre, road, search)
-        runs = [f.result() for f in base_runs]
-    finally:
-        bg.shutdown(wait=True, cancel_futures=True)
+    design, searched = _best_design(body, wheel, k_tyre, road, search)
     if design is None:
         d_car = d_budget = None
         d_copper = math.nan
@@ -227,9 +216,15 @@ def pays_study(*, vehicle: str = "compact-ev", cycles: tuple[str, ...] = ("udds"
         d_copper = float(sum(c.mass for c in d_budget.components if c.name == "coil"))
         design_message = f"housing on the {design.energy['housing']}: {design.message}"
 
-    if d_car is not None:  # the best design's cycle runs (after the paper stack's: runs[i * n_c + j])
-        with ThreadPoolExecutor(max_workers=min(len(cycs), 2)) as pool:
-            runs += list(pool.map(lambda j: _corner_run(d_car, cycs[j], tracks[j], int(seed)), range(len(cycs))))
+    # each cycle's front-left track, drawn as trip() draws it
+    wheelbase = float(getattr(veh, "wheelbase", None) or DEFAULT_WHEELBASE)
+    tracks = [corner_tracks(road, float(c.distance), seed=int(seed), wheelbase=wheelbase, dx=float(dx))[0][CORNER]
+              for c in cycs]
+
+    cars = (corner.car, d_car) if d_car is not None else (corner.car,)
+    jobs = [(car, j) for car in cars for j in range(len(cycs))]
+    with ThreadPoolExecutor(max_workers=min(len(jobs), 2)) as pool:
+        runs = list(pool.map(lambda job: _corner_run(job[0], cycs[job[1]], tracks[job[1]], int(seed)), jobs))
 
     n_c = len(cycs)
     shape = (len(PAYS_SUSPENSIONS), n_c)
