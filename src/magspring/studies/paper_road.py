@@ -6,7 +6,6 @@ The road is the bundled *synthetic* Brisbane-like IRI table turned into an ISO 8
 
 from __future__ import annotations
 
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Any
 
@@ -159,10 +158,8 @@ def _road_runs(speed_kmh: float, *, length: float | None, store: bool, masses=No
     keep = ("excitation", "relative_acceleration", "body_acceleration", "eq11_power", "load_power",
             "electrical_power")
     kw = {"store": store, "settle": settle, "signals": keep if store else None}
-    with ThreadPoolExecutor(max_workers=2) as pool:  # the two runs on two threads (the compiled loops release the GIL)
-        runs = dict(zip(("paper", "physical"), pool.map(lambda m: simulate(m, exc, dur, **kw),
-                                                        (paper_model(), quarter_car())), strict=True))
-    return rd, exc, dur, runs
+    return rd, exc, dur, {"paper": simulate(paper_model(), exc, dur, **kw),
+                          "physical": simulate(quarter_car(), exc, dur, **kw)}
 
 
 _SE_MISSING = ("NaN where the run has no standard error: it stopped early (see the status) or its value is NaN")
