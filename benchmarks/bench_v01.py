@@ -30,14 +30,16 @@ V01_FORENSICS: dict = {}
 combination), not the full run's grid."""
 
 
-def _time(name: str, kwargs: dict, rounds: int) -> tuple[float, float]:
+def _time(name: str, kwargs: dict, rounds: int) -> tuple[float, float, float]:
+    """Min and median wall time [s] of ``rounds`` runs, and the process CPU time of the fastest [s]."""
     spec = STUDIES[name]
-    ts = []
+    ts, cpu = [], []
     for _ in range(rounds):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         spec.func(**kwargs)
         ts.append(time.perf_counter() - t0)
-    return min(ts), statistics.median(ts)
+        cpu.append(time.process_time() - c0)
+    return min(ts), statistics.median(ts), cpu[ts.index(min(ts))]
 
 
 def main() -> None:
@@ -53,16 +55,18 @@ def main() -> None:
     total_min = total_med = 0.0
     print("v0.1 studies at their v0.1 sizes (warm):")
     for n, kw in jobs:
-        mn, md = _time(n, kw, a.rounds)
+        mn, md, cpu = _time(n, kw, a.rounds)
         total_min += mn
         total_med += md
-        print(f"  {n:12s} min {mn:6.2f} s  median {md:6.2f} s")
+        # CPU / wall: how many cores the study kept busy (near 2 on an idle 2-core machine for a parallel study;
+        # lower under load from other processes, or where the study runs serial Python)
+        print(f"  {n:12s} min {mn:6.2f} s  median {md:6.2f} s  (CPU {cpu:6.2f} s, {cpu / max(mn, 1e-9):4.2f} cores)")
     print(f"  total        min {total_min:6.2f} s  median {total_med:6.2f} s   (target: <= 10 s on 2 cores)")
     print("since v0.1 (the full reproduction runs these too):")
     for n, kw in jobs_added:
-        mn, md = _time(n, kw, 1)
+        mn, _md, cpu = _time(n, kw, 1)
         label = "forensics, today's full grid" if n == "forensics" else n
-        print(f"  {label:30s} {mn:6.2f} s")
+        print(f"  {label:30s} {mn:6.2f} s  (CPU {cpu:6.2f} s, {cpu / max(mn, 1e-9):4.2f} cores)")
     print(f"done, load average {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 
