@@ -272,7 +272,9 @@ def band_sensitivity(*, speeds: Sequence[float] = (50.0,), band_edges: Sequence[
         for v in sp:
             exc = rd.profile.at_speed(v / 3.6, unit="m/s", **c["at_speed"])
             dur = exc.duration
-            jobs.append(([(paper_model(), exc), (quarter_car(), exc)], dur, {"settle": min(2.0, 0.1 * dur)}))
+            # no standard error is read here: the runs skip the batch sums
+            jobs.append(([(paper_model(), exc), (quarter_car(), exc)], dur,
+                         {"settle": min(2.0, 0.1 * dur), "standard_errors": False}))
         coord["band_low"].append(float(n1))
         coord["band_high"].append(float(n2))
         coord["dx"].append(float(rd.profile.dx))
