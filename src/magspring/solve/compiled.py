@@ -73,7 +73,7 @@ class RawRun:
     omit: int = 0  # OMIT_* groups not computed
 
 
-SUMMARIES = ("full", "power")
+SUMMARIES = ("full", "power", "unweighted")
 """What a run's summary covers (``simulate(..., summary=)``, ``run_batch(..., summary=)``) [-]:
 
 * ``"full"``: every metric (the default);
@@ -87,6 +87,8 @@ SUMMARIES = ("full", "power")
   what the power summary reads (``POWER_ACC``, the radicand and the tyre contact) from the positions and velocities
   of the state, interpolating only those components on the dense output (for deterministic input; random input
   keeps the whole state for its batch starts). Every value it reports or stores is the full run's.
+* ``"unweighted"``: every metric of ``"full"`` but the ISO 2631 Wk-weighted ones (a_w, its VDV and crest factor,
+  the ISO comfort band): the kernels skip the weighting filter (``OMIT_AW``), every other statistic is the same.
 """
 
 
@@ -96,7 +98,7 @@ def omit_mask(summary: str, sel: np.ndarray | None = None, store: bool = False, 
 
     Parameters
     ----------
-    summary : {"full", "power"}
+    summary : {"full", "power", "unweighted"}
         What the summary covers (:data:`SUMMARIES`) [-].
     sel : numpy.ndarray, optional
         Observable index of each stored signal [-] (None: all of them).
@@ -121,7 +123,7 @@ def omit_mask(summary: str, sel: np.ndarray | None = None, store: bool = False, 
     batch = 0 if stochastic else K.OMIT_BATCH
     if summary == "full":
         return batch
-    omit = K.OMIT_FORCE | K.OMIT_AW
+    omit = K.OMIT_AW if summary == "unweighted" else K.OMIT_FORCE | K.OMIT_AW
     if store:
         if sel is None:
             return batch  # every signal stored: every group
