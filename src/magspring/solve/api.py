@@ -98,11 +98,13 @@ def simulate(
         fixed magnet (``summary["gap_margin_m"]``, over the averaging window, on the output samples) is below it
         gets ``summary["near_contact"] = True``, the flag ``"near-contact"`` in ``result.flags`` and a message
         that names the distance and the peak magnet force; its status stays ``"ok"``.
-    summary : {"full", "power"}, optional
+    summary : {"full", "power", "unweighted"}, optional
         What the summary covers (:data:`magspring.solve.compiled.SUMMARIES`) [-]: ``"full"`` (default) every
         metric; ``"power"`` the mean powers, ledger, gaps, Eq. 11/13 powers and event counts, without the
         acceleration, a_w and comfort metrics, so that the compiled integrators skip the right-hand side at the
-        output samples unless a stored signal needs it (pair it with ``store=False`` or a short ``signals=``).
+        output samples unless a stored signal needs it (pair it with ``store=False`` or a short ``signals=``);
+        ``"unweighted"`` every metric but the ISO 2631 Wk-weighted ones (a_w, VDV, crest factor, ISO comfort
+        band), skipping the weighting filter.
 
     Returns
     -------
