@@ -35,7 +35,7 @@ import sys
 import threading
 import time
 import warnings
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 __all__ = ["ENV_SWITCH", "BackgroundCompile", "compile_entry", "enabled", "entry_names", "lock_numba_cache"]
@@ -166,15 +166,13 @@ class BackgroundCompile:
     ----------
     names : sequence of str
         Entry names (:func:`entry_names`) in the order the job will need them [-]; unknown names raise ValueError.
-    on_done : callable, optional
-        Called as ``on_done(name, seconds, ok)`` in a reader thread when the child reports an entry [-].
 
     Notes
     -----
     Use it as a context manager, or call :meth:`close`: the child is terminated when the job no longer needs it.
     """
 
-    def __init__(self, names: Sequence[str], *, on_done: Callable[[str, float, bool], None] | None = None) -> None:
+    def __init__(self, names: Sequence[str]) -> None:
         known = set(entry_names())
         bad = [n for n in names if n not in known]
         if bad:
@@ -185,7 +183,6 @@ class BackgroundCompile:
         self._done: dict[str, bool] = {}
         self._eof = False
         self._cond = threading.Condition()
-        self._on_done = on_done
         lock_numba_cache()
         pkg_root = str(Path(__file__).resolve().parents[2])  # the folder magspring was imported from
         env = dict(os.environ)
@@ -200,34 +197,13 @@ class BackgroundCompile:
         assert self._proc.stdout is not None
         for line in self._proc.stdout:
             parts = line.split()
-            if len(parts) >= 3 and parts[0] in ("done", "failed"):
-                name, ok = parts[1], parts[0] == "done"
-                try:
-                    secs = float(parts[2])
-                except ValueError:
-                    secs = float("nan")
+            if len(parts) >= 2 and parts[0] in ("done", "failed"):
                 with self._cond:
-                    self._done[name] = ok
+                    self._done[parts[1]] = parts[0] == "done"
                     self._cond.notify_all()
-                if self._on_done is not None:
-                    self._on_done(name, secs, ok)
         with self._cond:
             self._eof = True
             self._cond.notify_all()
-
-    def covers(self, name: str) -> bool:
-        """Whether ``name`` is one of the child's entries.
-
-        Parameters
-        ----------
-        name : str
-            An entry name [-].
-
-        Returns
-        -------
-        bool
-        """
-        return name in self.names
 
     def pending(self, name: str) -> bool:
         """Whether the child will still report ``name`` (one of its entries, not reported yet, child alive).

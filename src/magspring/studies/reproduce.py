@@ -50,10 +50,10 @@ STUDY_KERNELS: dict[str, tuple[str, ...]] = {
     "pays": (_RK4_2, _RK4_2T),
 }
 """Study name -> the specialised integrator entries (:data:`magspring.solve.kernels.ENTRIES`) its run calls, in the
-order they should be compiled for it [-]. ``magspring reproduce`` compiles the ones a fresh cache lacks in a second process
-while the first studies run (:func:`magspring.solve.jit.background_compile`); tests/test_background_compile.py runs
-every study and compares with the kernels it asked for, so a stale entry here shows as a failing test, not as a
-silently slower first run."""
+order they should be compiled for it [-]. ``magspring reproduce`` compiles the ones a fresh cache lacks in a second
+process while the first studies run (:func:`magspring.solve.jit.background_compile`); the end-to-end reproduce test
+(tests/test_reproduce.py) runs every study and compares with the kernels it asked for, so a stale entry here shows
+as a failing test, not as a silently slower first run."""
 
 
 def kernels_for(names: Iterable[str]) -> list[str]:
