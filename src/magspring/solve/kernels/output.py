@@ -89,6 +89,18 @@ def _event_value(model, s, p, tab, which):
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _add_sample(acc, k, o):
+    """Add the value o of observable k to its sum, sum of squares, sum of magnitudes, maximum and minimum in acc."""
+    acc[0, k] += o
+    acc[1, k] += o * o
+    acc[2, k] += abs(o)
+    if o > acc[3, k]:
+        acc[3, k] = o
+    if o < acc[4, k]:
+        acc[4, k] = o
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _accumulate(obs, acc, t, settle, omit):
     """Add the sample obs (t >= settle) to the statistics acc of the ``ACC_IDX`` observables not in the groups
     ``omit`` (``OMIT_*`` bits; the sum of 4th powers for O_AW only); returns 1 when it counted the sample."""
@@ -96,28 +108,14 @@ def _accumulate(obs, acc, t, settle, omit):
         return 0
     if omit & OMIT_AUX:  # a lean sample: the fixed list POWER_ACC, no group tests
         for kk in range(POWER_ACC.size):
-            k = POWER_ACC[kk]
-            o = obs[k]
-            acc[0, k] += o
-            acc[1, k] += o * o
-            acc[2, k] += abs(o)
-            if o > acc[3, k]:
-                acc[3, k] = o
-            if o < acc[4, k]:
-                acc[4, k] = o
+            _add_sample(acc, POWER_ACC[kk], obs[POWER_ACC[kk]])
         return 1
     for kk in range(ACC_IDX.size):
         k = ACC_IDX[kk]
         if OBS_GROUP[k] & omit:
             continue
         o = obs[k]
-        acc[0, k] += o
-        acc[1, k] += o * o
-        acc[2, k] += abs(o)
-        if o > acc[3, k]:
-            acc[3, k] = o
-        if o < acc[4, k]:
-            acc[4, k] = o
+        _add_sample(acc, k, o)
         if k == O_AW:  # the VDV's 4th powers
             o2 = o * o
             acc[5, k] += o2 * o2
