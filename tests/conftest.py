@@ -42,3 +42,30 @@ def linear_response(t, a, w, m=M, k=K_LIN, c=C_LIN):
     xp = (X * np.exp(1j * w * t)).real
     xh = np.exp(-z * wn * t) * (A * np.cos(wd * t) + B * np.sin(wd * t))
     return xp + xh
+
+
+def same_values(a, b) -> bool:
+    """Exact equality of two results' values, NaN equal to NaN: floats, dicts, lists/tuples and arrays, compared
+    element by element; anything else must have the same type and compare equal.
+    (import as ``from conftest import same_values``)"""
+    if isinstance(a, float) and isinstance(b, float):
+        return a == b or (math.isnan(a) and math.isnan(b))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(same_values(a[k], b[k]) for k in a)
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(same_values(x, y) for x, y in zip(a, b, strict=True))
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        return np.array_equal(np.asarray(a), np.asarray(b), equal_nan=True)
+    return type(a) is type(b) and a == b
+
+
+def run_packed(method, ps, pe, omit, **kw):
+    """One packed 1 s run of ``method`` ("rk4": h 1 ms, every 4th step sampled; else rtol 1e-8, 256 Hz output) with
+    the observable groups ``omit`` left out [-]; ``kw`` goes to the compiled runner (settle, store, sel).
+    (import as ``from conftest import run_packed``)"""
+    from magspring.solve.compiled import run_adaptive, run_rk4
+
+    if method == "rk4":
+        return run_rk4(ps, pe, 1.0, h=1e-3, decim=4, omit=omit, **kw)
+    return run_adaptive(method, ps, pe, 1.0, rtol=1e-8, atol=1e-11 * ps.scales, max_step=math.inf, dt_out=1 / 256,
+                        max_steps=10**6, omit=omit, **kw)

@@ -3,22 +3,9 @@ threads; the order of points, chunks and threads must not change a single bit)."
 
 import math
 
-import numpy as np
-
 import magspring as ms
+from conftest import same_values
 from magspring.solve.batch import run_batch
-
-
-def _same(a, b) -> bool:
-    if isinstance(a, float) and isinstance(b, float):
-        return a == b or (math.isnan(a) and math.isnan(b))
-    if isinstance(a, dict) and isinstance(b, dict):
-        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
-    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
-        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
-    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
-        return np.array_equal(np.asarray(a), np.asarray(b), equal_nan=True)
-    return a == b
 
 
 def test_threads_and_chunks_give_the_one_thread_results_exactly():
@@ -35,7 +22,7 @@ def test_threads_and_chunks_give_the_one_thread_results_exactly():
         many = run_batch(pts, 2.0, workers=workers, chunk_size=chunk, **kw)
         for k, (a, b) in enumerate(zip(one, many, strict=True)):
             assert a.status == b.status and a.message == b.message, k
-            assert _same(a.summary, b.summary), (k, workers, chunk)
-            assert _same(a.stats.get("function_evaluations"), b.stats.get("function_evaluations")), k
+            assert same_values(a.summary, b.summary), (k, workers, chunk)
+            assert same_values(a.stats.get("function_evaluations"), b.stats.get("function_evaluations")), k
             assert a.ledger.residual_rel == b.ledger.residual_rel or (
                 math.isnan(a.ledger.residual_rel) and math.isnan(b.ledger.residual_rel)), k

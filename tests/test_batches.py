@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import magspring as ms
+from conftest import same_values
 from magspring.errors import InputError
 from magspring.solve.batch import run_batch, run_batches
 from magspring.solve.compiled import omit_mask
@@ -24,16 +25,6 @@ PAPER = ms.PaperModel.from_preset("paper-n52", radicand_rule="abs")
 PHYS = ms.PhysicalModel.from_preset("paper-n52")
 NOISE = ms.WhiteNoise(psd=1e-3, band=200.0, seed=3)
 AW_KEYS = ("a_w_m_s2", "vdv_m_s175", "crest_factor_weighted", "iso_comfort_band", "iso_comfort_bands")
-
-
-def _same(a, b) -> bool:
-    if isinstance(a, float) and isinstance(b, float):
-        return a == b or (math.isnan(a) and math.isnan(b))
-    if isinstance(a, dict) and isinstance(b, dict):
-        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
-    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
-        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
-    return type(a) is type(b) and a == b
 
 
 def _jobs():
@@ -56,7 +47,7 @@ def test_run_batches_gives_each_job_what_run_batch_gives_it_alone():
         alone = run_batch(pts, dur, workers=1, **opts)
         for a, b in zip(alone, res, strict=True):
             assert a.status == b.status and a.message == b.message
-            assert _same(a.summary, b.summary)
+            assert same_values(a.summary, b.summary)
             assert a.stats.get("function_evaluations") == b.stats.get("function_evaluations")
             assert a.ledger.residual_rel == b.ledger.residual_rel or (
                 math.isnan(a.ledger.residual_rel) and math.isnan(b.ledger.residual_rel))
@@ -80,17 +71,17 @@ def test_unweighted_summary_is_the_full_one_without_the_weighted_metrics():
     for a, b in zip(full, lean, strict=True):
         assert a.summary["a_w_m_s2"] > 0 and "vdv_m_s175" in a.summary
         kept = {k: v for k, v in a.summary.items() if not k.startswith(AW_KEYS)}
-        assert _same(kept, {k: v for k, v in b.summary.items() if not k.startswith(AW_KEYS)})
+        assert same_values(kept, {k: v for k, v in b.summary.items() if not k.startswith(AW_KEYS)})
         assert not any(k.startswith(AW_KEYS) for k in b.summary)  # None values are left out of a summary
     one = ms.simulate(PAPER, NOISE, 2.0, settle=0.5, store=False, summary="unweighted")
-    assert _same(one.summary, lean[0].summary)
+    assert same_values(one.summary, lean[0].summary)
 
 
 def test_no_standard_errors_keeps_every_value():
     full, lean = (run_batch([(PHYS, NOISE)], 2.0, workers=1, settle=0.5, standard_errors=se)[0] for se in (True, False))
     assert "mean_electrical_power_W_se" in full.summary
     assert not any(k.endswith("_se") for k in lean.summary)
-    assert _same({k: v for k, v in full.summary.items() if not k.endswith("_se")}, lean.summary)
+    assert same_values({k: v for k, v in full.summary.items() if not k.endswith("_se")}, lean.summary)
 
 
 def test_forensics_readings_are_the_full_summarys():
@@ -107,4 +98,4 @@ def test_forensics_readings_are_the_full_summarys():
         full_jobs = [(p, d, {k: v for k, v in o.items() if k not in fr._RUN_OPTIONS}) for p, d, o in runs.jobs]
         full, _ = fr._variant_results(systems, runs, run_batches(full_jobs, workers=1))
         assert all(r["status"] == "ok" for r in full)
-        assert _same(lean, full)
+        assert same_values(lean, full)

@@ -5,15 +5,13 @@ velocity components of the state, and gives exactly the full run's values for ev
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
 
 import magspring as ms
+from conftest import run_packed
 from magspring.result import SIGNALS
 from magspring.solve import kernels as K
-from magspring.solve.compiled import run_adaptive, run_rk4
 from magspring.solve.packing import initial_state, pack_excitation, pack_system
 
 COIL = ms.Coil(k_t=75.0, r_coil=2.0, r_load=2.0)
@@ -96,13 +94,8 @@ def test_auxiliary_observables_are_computed_only_when_stored(method, stored):
     sel = np.array([IDX[s] for s in stored], dtype=np.int64)
     kw = {"settle": 0.2, "store": True, "sel": sel}
 
-    def run(omit):
-        if method == "rk4":
-            return run_rk4(ps, pe, 1.0, h=1e-3, decim=4, omit=omit, **kw)
-        return run_adaptive(method, ps, pe, 1.0, rtol=1e-8, atol=1e-11 * ps.scales, max_step=math.inf,
-                            dt_out=1 / 256, max_steps=10**6, omit=omit, **kw)
-
-    full, lean = run(0), run(K.OMIT_FORCE | K.OMIT_AW | K.OMIT_BATCH)
+    full = run_packed(method, ps, pe, 0, **kw)
+    lean = run_packed(method, ps, pe, K.OMIT_FORCE | K.OMIT_AW | K.OMIT_BATCH, **kw)
     ix = K.POWER_ACC
     assert np.array_equal(lean.acc[:5, ix], full.acc[:5, ix])
     assert np.array_equal(lean.obs, full.obs)

@@ -14,11 +14,12 @@ import numpy as np
 import pytest
 
 import magspring as ms
+from conftest import run_packed
 from magspring.errors import InputError
 from magspring.result import SIGNALS
 from magspring.solve import kernels as K
 from magspring.solve.batch import run_batch
-from magspring.solve.compiled import omit_mask, run_adaptive, run_rk4
+from magspring.solve.compiled import omit_mask
 from magspring.solve.packing import initial_state, pack_excitation, pack_system
 
 COIL = ms.Coil(k_t=75.0, r_coil=2.0, r_load=2.0)
@@ -101,13 +102,8 @@ def test_omitted_observables_are_not_computed(method):
     sel = np.arange(K.NOBS, dtype=np.int64)
     kw = {"settle": 0.0, "store": True, "sel": sel}
 
-    def run(omit):
-        if method == "rk4":
-            return run_rk4(ps, pe, 1.0, h=1e-3, decim=4, omit=omit, **kw)
-        return run_adaptive(method, ps, pe, 1.0, rtol=1e-8, atol=1e-11 * ps.scales, max_step=math.inf,
-                            dt_out=1 / 256, max_steps=10**6, omit=omit, **kw)
-
-    full, lean = run(0), run(K.OMIT_FORCE | K.OMIT_AW | K.OMIT_BATCH)
+    full = run_packed(method, ps, pe, 0, **kw)
+    lean = run_packed(method, ps, pe, K.OMIT_FORCE | K.OMIT_AW | K.OMIT_BATCH, **kw)
     omitted = np.flatnonzero(K.OBS_GROUP)
     kept = [k for k in K.ACC_IDX if K.OBS_GROUP[k] == 0]
     init = np.array([0.0, 0.0, 0.0, -np.inf, np.inf, 0.0])
