@@ -88,6 +88,7 @@ from magspring.solve.kernels.output import (
     init_batches,
     record_lean,
     sample_omit,
+    sample_rhs_reusable,
     sample_state_size,
 )
 from magspring.solve.kernels.rhs import rhs, rhs_hot
@@ -381,6 +382,11 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     Contact and the Eq. 9 stop rule are checked at every step; the crossing time is located on the cubic Hermite
     interpolant of the gap between the step's end points (from gap and relative velocity at both ends). When
     ``t_end`` is not a multiple of ``h`` the last step is shortened so that the run ends exactly at ``t_end``.
+
+    An output sample that evaluates the right-hand side (the force group of observables) does so at the state and
+    time where the next step begins: that step's first stage takes the sample's value (the same bits,
+    :func:`~.output.sample_rhs_reusable`) instead of evaluating it again. ``info[I_NFEV]`` counts the stages, 4 per
+    substep, the reused ones included.
     """
     n = s0.size
     init_accumulators(acc, info)
@@ -405,6 +411,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
     _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, kout,
             s_settle, bat, filt, sel, omit)
     kout += 1
+    k1_ready = sample_rhs_reusable(0.0, ex, omit)  # work holds f(0, y): the first stage's value
     status = ST_OK
     rule_stop = int(p[P_DLAW]) == DAMP_EQ9 and int(p[P_RULE]) == RULE_STOP
     t = 0.0
@@ -457,7 +464,10 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
                         for i in range(n):
                             tmp[i] = y[i] + 0.5 * h * k2[i]
                         tt = ts + 0.5 * h
-                    rhs_hot(model, tt, tmp, work, p, tab, ex, exa, exv, exd)
+                    if k1_ready:  # stage 1 at the sample just recorded (sub 0 of a first attempt): its value
+                        k1_ready = False
+                    else:
+                        rhs_hot(model, tt, tmp, work, p, tab, ex, exa, exv, exd)
                     kk = k1 if stage == 0 else (k2 if stage == 1 else (k3 if stage == 2 else k4))
                     for i in range(n):
                         kk[i] = work[i]
@@ -528,6 +538,7 @@ def _rk4_point(model, p, tab, ex, exa, exv, exd, s0, t_end, h, decim, settle, st
                 _record(model, t, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs,
                         info, kout, s_settle, bat, filt, sel, omit)
                 kout += 1
+                k1_ready = sample_rhs_reusable(t, ex, omit)
     info[I_STATUS] = status
     info[I_T] = t
     info[I_NSTEP] = nsub_total

@@ -58,6 +58,10 @@ from magspring.solve.kernels.layout import (
     S2_VU,
     S2_XS,
     S2_XU,
+    X_DT,
+    X_KIND,
+    X_N,
+    X_T0,
 )
 from magspring.solve.kernels.observe import observe, observe_power, observe_state
 
@@ -274,6 +278,23 @@ def sample_state_size(model, n, omit):
     if omit & OMIT_AUX and omit & OMIT_BATCH:
         return LEAN_STATE_1DOF if model == MODEL_1DOF else LEAN_STATE_2DOF
     return n
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def sample_rhs_reusable(t, ex, omit):
+    """Whether the output sample just recorded at time t [s] (:func:`_record`) left in ``work`` the right-hand side
+    the integrator's stage would compute at (t, the same state), bit for bit: the sample evaluated it (the force
+    group is not omitted, ``omit`` [-]) with the acceleration of :func:`~.excitation.excite`, which equals
+    :func:`~.excitation.excite_acc`'s inside the sampled record (both interpolate the same way) but not beyond its
+    ends, where the two clamp differently."""
+    if omit & OMIT_FORCE:
+        return False
+    kind = int(ex[X_KIND])
+    if kind == 2 or kind == 3:
+        x = (t - ex[X_T0]) / ex[X_DT]
+        i = math.floor(x)
+        return 0 <= i < int(ex[X_N]) - 1
+    return True
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
