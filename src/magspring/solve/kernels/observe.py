@@ -75,7 +75,7 @@ from magspring.solve.kernels.layout import (
     S2_XS,
     S2_XU,
 )
-from magspring.solve.kernels.rhs import _rhs_1dof_aux, _rhs_2dof
+from magspring.solve.kernels.rhs import _rhs_1dof_aux, _rhs_2dof_parts
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False)
@@ -161,13 +161,14 @@ def observe_power_2dof(model, t, s, p, tab, ex, exa, exv, exd, obs):
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def _coil_outputs(s, ii, y, v, p, tab, obs):
+def _coil_outputs(s, ii, kt, v, p, obs):
     """Coil current [A], load power [W] and load voltage [V] into obs: the current state s[ii] with inductance,
-    else K_t(y) v / R_tot; without a coil circuit (R_tot = 0) the load power is the electrical power obs[O_PELEC]."""
+    else K_t v / R_tot (kt: the coupling K_t(y) [N/A] at the gap, :func:`_coil_coupling`); without a coil circuit
+    (R_tot = 0) the load power is the electrical power obs[O_PELEC]."""
     if p[P_IND] > 0.0:
         i = s[ii]
     elif p[P_RTOT] > 0.0:
-        i = _coupling(y, p, tab) * v / p[P_RTOT]
+        i = kt * v / p[P_RTOT]
     else:
         i = 0.0
     obs[O_CURRENT] = i
@@ -179,9 +180,18 @@ def _coil_outputs(s, ii, y, v, p, tab, obs):
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def _state_1dof(acc, vel, dis, fmag, rad, s, p, tab, obs):
+def _coil_coupling(y, p, tab):
+    """K_t(y) [N/A] at gap y [m] where :func:`_coil_outputs` reads it (no inductance, a coil circuit), else 0."""
+    if p[P_IND] <= 0.0 and p[P_RTOT] > 0.0:
+        return _coupling(y, p, tab)
+    return 0.0
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _state_1dof(acc, vel, dis, fmag, rad, kt, s, p, tab, obs):
     """The 1-DOF state group into obs, from the excitation (acc [m/s^2], vel [m/s], dis [m]), the magnet force
-    fmag [N] and the Eq. 9 radicand rad [1/s^2] at the gap; reads obs[O_PELEC] (set before, or 0)."""
+    fmag [N], the Eq. 9 radicand rad [1/s^2] and the coil coupling kt [N/A] at the gap (the right-hand side's, or
+    :func:`_coil_coupling`); reads obs[O_PELEC] (set before, or 0)."""
     m = p[P_MASS]
     x = s[S1_X]
     y = p[P_Y0] + x
@@ -206,7 +216,7 @@ def _state_1dof(acc, vel, dis, fmag, rad, s, p, tab, obs):
     e13 = m * p[P_ZE] * wn * wn * wn / (4.0 * z) if z > 0.0 else 0.0
     obs[O_PEQ13G] = e13 * y * y
     obs[O_PEQ13D] = e13 * x * x
-    _coil_outputs(s, S1_I, y, v, p, tab, obs)
+    _coil_outputs(s, S1_I, kt, v, p, obs)
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
@@ -215,7 +225,7 @@ def observe_1dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     for k in range(NOBS):
         obs[k] = 0.0
     acc, vel, dis = excite(t, ex, exa, exv, exd)
-    fmag, rad, c = _rhs_1dof_aux(s, work, p, tab, acc)
+    fmag, rad, c, kt = _rhs_1dof_aux(s, work, p, tab, acc)
     arel = work[S1_V]
     obs[O_AREL] = arel
     obs[O_ABODY] = arel + -p[P_FSIGN] * acc
@@ -223,7 +233,7 @@ def observe_1dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     obs[O_PMECH] = work[S1_EM]
     obs[O_PIN] = work[S1_WIN]
     obs[O_DAMP] = c
-    _state_1dof(acc, vel, dis, fmag, rad, s, p, tab, obs)
+    _state_1dof(acc, vel, dis, fmag, rad, kt, s, p, tab, obs)
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
@@ -232,21 +242,21 @@ def observe_state_1dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     for k in range(NOBS):
         obs[k] = 0.0
     acc, vel, dis = excite(t, ex, exa, exv, exd)
-    fmag, rad = spring_force(p[P_Y0] + s[S1_X], p, tab)
-    _state_1dof(acc, vel, dis, fmag, rad, s, p, tab, obs)
+    y = p[P_Y0] + s[S1_X]
+    fmag, rad = spring_force(y, p, tab)
+    _state_1dof(acc, vel, dis, fmag, rad, _coil_coupling(y, p, tab), s, p, tab, obs)
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def _state_2dof(acc, vel, dis, s, p, tab, obs):
-    """The quarter car's state group into obs, from the road (acc [m/s^2], vel [m/s], dis [m]); reads obs[O_PELEC]
-    (set before, or 0)."""
+def _state_2dof(acc, vel, dis, fmag, ft, contact, kt, s, p, obs):
+    """The quarter car's state group into obs, from the road (acc [m/s^2], vel [m/s], dis [m]), the net magnetic
+    force fmag [N], the tyre force ft [N] and contact [-] and the coil coupling kt [N/A] (the right-hand side's, or
+    :func:`observe_state_2dof`'s); reads obs[O_PELEC] (set before, or 0)."""
     ms = p[P_MASS]
     xs = s[S2_XS]
     xu = s[S2_XU]
     y = p[P_Y0] + xs - xu
     v = s[S2_VS] - s[S2_VU]
-    fmag, _rad = spring_force(y, p, tab)
-    ft, _defl, contact = tyre_force(dis, vel, xu, s[S2_VU], p)
     obs[O_GAP] = y
     obs[O_VREL] = v
     obs[O_ABASE] = acc
@@ -258,7 +268,7 @@ def _state_2dof(acc, vel, dis, s, p, tab, obs):
     obs[O_CONTACT] = contact
     obs[O_XU] = xu
     obs[O_ROAD] = dis
-    _coil_outputs(s, S2_I, y, v, p, tab, obs)
+    _coil_outputs(s, S2_I, kt, v, p, obs)
     z = p[P_ZM] + p[P_ZE]
     e13 = ms * p[P_ZE] * p[P_WN] ** 3 / (4.0 * z) if z > 0.0 else 0.0
     obs[O_PEQ13G] = e13 * y * y
@@ -270,8 +280,7 @@ def observe_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     """:func:`observe` for the 2-DOF quarter car (``model`` is not read; the specialised entries bind it)."""
     for k in range(NOBS):
         obs[k] = 0.0
-    acc, vel, dis = excite(t, ex, exa, exv, exd)
-    _rhs_2dof(t, s, work, p, tab, ex, exa, exv, exd)
+    acc, vel, dis, fmag, ft, contact, kt, ceddy = _rhs_2dof_parts(t, s, work, p, tab, ex, exa, exv, exd)
     obs[O_AREL] = work[S2_VS] - work[S2_VU]
     obs[O_ABODY] = work[S2_VS]
     obs[O_PELEC] = work[S2_EE]
@@ -279,11 +288,9 @@ def observe_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     obs[O_PIN] = work[S2_WIN]
     obs[O_DAMP] = p[P_CM] + p[P_CE]
     if p[P_DEV] > 0.0:
-        y = p[P_Y0] + s[S2_XS] - s[S2_XU]
-        kt, ceddy, _ff = device_terms(y, s[S2_VS] - s[S2_VU], p, tab)
         ce = 0.0 if p[P_IND] > 0.0 else (kt * kt * p[P_GTOT] if p[P_KTT] > 0.0 else p[P_CE])
         obs[O_DAMP] = p[P_CM] + ce + ceddy
-    _state_2dof(acc, vel, dis, s, p, tab, obs)
+    _state_2dof(acc, vel, dis, fmag, ft, contact, kt, s, p, obs)
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
@@ -292,7 +299,11 @@ def observe_state_2dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     for k in range(NOBS):
         obs[k] = 0.0
     acc, vel, dis = excite(t, ex, exa, exv, exd)
-    _state_2dof(acc, vel, dis, s, p, tab, obs)
+    xu = s[S2_XU]
+    y = p[P_Y0] + s[S2_XS] - xu
+    fmag, _rad = spring_force(y, p, tab)
+    ft, _defl, contact = tyre_force(dis, vel, xu, s[S2_VU], p)
+    _state_2dof(acc, vel, dis, fmag, ft, contact, _coil_coupling(y, p, tab), s, p, obs)
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)

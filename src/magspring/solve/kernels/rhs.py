@@ -105,7 +105,8 @@ def _rhs_1dof(t, s, ds, p, tab, ex, exa):
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _rhs_1dof_aux(s, ds, p, tab, a_exc):
     """1-DOF right-hand side for the excitation acceleration a_exc [m/s^2] (as it enters the equation, before
-    the sign P_FSIGN); returns (net magnetic force [N], Eq. 9 radicand [1/s^2], damping [N s/m])."""
+    the sign P_FSIGN); returns (net magnetic force [N], Eq. 9 radicand [1/s^2], damping [N s/m], coil coupling
+    K_t [N/A]), which the output samples reuse (:func:`~.observe.observe_1dof`)."""
     m = p[P_MASS]
     y = p[P_Y0] + s[S1_X]
     v = s[S1_V]
@@ -147,11 +148,20 @@ def _rhs_1dof_aux(s, ds, p, tab, a_exc):
     ds[S1_EM] = pm
     ds[S1_EE] = pe
     ds[S1_EB] = (abs(fb) - p[P_KB] * pen) * prate if pen > 0.0 else 0.0
-    return fmag, rad, c
+    return fmag, rad, c, kt
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd):
+    _rhs_2dof_parts(t, s, ds, p, tab, ex, exa, exv, exd)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def _rhs_2dof_parts(t, s, ds, p, tab, ex, exa, exv, exd):
+    """The quarter car's right-hand side into ds; returns what the output samples reuse
+    (:func:`~.observe.observe_2dof`): the road (acceleration [m/s^2], velocity [m/s], displacement [m]), the net
+    magnetic force [N], the tyre force [N] and contact [-], the coil coupling K_t [N/A] and the eddy damping
+    [N s/m]."""
     ms = p[P_MASS]
     mu = p[P_MU]
     gy = p[P_GY]
@@ -163,8 +173,8 @@ def _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd):
     v = vs - vu
     fmag, _rad = spring_force(y, p, tab)
     fb, pen, prate = bump(y, v, p)
-    _acc, vel, dis = excite(t, ex, exa, exv, exd)
-    ft, defl, _contact = tyre_force(dis, vel, xu, vu, p)
+    acc, vel, dis = excite(t, ex, exa, exv, exd)
+    ft, defl, contact = tyre_force(dis, vel, xu, vu, p)
     fsusp = fmag + fb - p[P_CM] * v  # suspension force on the sprung mass (up)
     dev = p[P_DEV] > 0.0
     if dev:
@@ -199,3 +209,4 @@ def _rhs_2dof(t, s, ds, p, tab, ex, exa, exv, exd):
     rate = vel - vu
     elastic = defl > 0.0 or p[P_LIFTOFF] < 0.5
     ds[S2_ET] = ft * rate - (p[P_KTYRE] * defl * rate if elastic else 0.0)
+    return acc, vel, dis, fmag, ft, contact, kt, ceddy
