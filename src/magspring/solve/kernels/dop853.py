@@ -51,6 +51,7 @@ from magspring.solve.kernels.layout import (
     I_STATUS,
     I_T,
     NOBS,
+    OMIT_AUX,
     P_DLAW,
     P_RULE,
     RULE_STOP,
@@ -375,7 +376,8 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
     K = ws[6:22]  # stages k1..k16 (K[12] = f(t + h, y_new), the next step's k1)
     R = ws[22:29]  # dense-output coefficients rcont2..rcont8
     omit = sample_omit(p, store, sel, obs)
-    nd = sample_state_size(model, n, omit)  # state components an output sample reads
+    nd = sample_state_size(model, n, omit, p)  # state components an output sample reads
+    lean = (omit & OMIT_AUX) != 0  # the samples compute only the power summary's observables (record_lean)
     for i in range(n):
         y[i] = s0[i]
     t = 0.0
@@ -508,7 +510,7 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
                     _dense_coefficients_part(y, ynew, K, h, R, nr, nk)
                     nr = nk
                 _dense8_part(y, R, theta, ytmp, nk)
-                if nk < n:  # a lean sample (sample_state_size)
+                if lean and nk < n:  # a lean sample that does not open the window (sample_state_size)
                     record_lean(model, tk, ytmp, p, tab, ex, exa, exv, exd, obs, acc, settle, store, out_t,
                                 out_obs, info, kout, sel, omit)
                 else:

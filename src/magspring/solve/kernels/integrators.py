@@ -52,6 +52,7 @@ from magspring.solve.kernels.layout import (
     I_T,
     MODEL_1DOF,
     NOBS,
+    OMIT_AUX,
     P_DEV,
     P_DLAW,
     P_FRT,
@@ -120,7 +121,8 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     K = ws[9:16]
     Q = ws[16:20]
     omit = sample_omit(p, store, sel, obs)
-    nd = sample_state_size(model, n, omit)  # state components an output sample reads
+    nd = sample_state_size(model, n, omit, p)  # state components an output sample reads
+    lean = (omit & OMIT_AUX) != 0  # the samples compute only the power summary's observables (record_lean)
     for i in range(n):
         y[i] = s0[i]
     t = 0.0
@@ -283,7 +285,7 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
                 _dp54_dense_coefficients(K, Q, nk, nq)
                 nq = nk
             _dense_part(y, Q, h, theta, ytmp, nk)
-            if nk < n:  # a lean sample (sample_state_size)
+            if lean and nk < n:  # a lean sample that does not open the window (sample_state_size)
                 record_lean(model, tk, ytmp, p, tab, ex, exa, exv, exd, obs, acc, settle, store, out_t, out_obs,
                             info, kout, sel, omit)
             else:

@@ -47,13 +47,16 @@ from magspring.solve.kernels.layout import (
     OMIT_BATCH,
     OMIT_FORCE,
     P_CLR,
+    P_IND,
     P_KB,
     P_L,
     P_OMIT,
     P_Y0,
     POWER_ACC,
+    S1_I,
     S1_V,
     S1_X,
+    S2_I,
     S2_VS,
     S2_VU,
     S2_XS,
@@ -271,12 +274,16 @@ def sample_omit(p, store, sel, obs):
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def sample_state_size(model, n, omit):
-    """State components an output sample reads [-]: the positions and velocities alone for a lean sample without
-    batch sums (``OMIT_AUX`` and ``OMIT_BATCH``), else all n; the sample that opens the averaging window reads
-    all n in any case (its state is the window's start)."""
-    if omit & OMIT_AUX and omit & OMIT_BATCH:
-        return LEAN_STATE_1DOF if model == MODEL_1DOF else LEAN_STATE_2DOF
+def sample_state_size(model, n, omit, p):
+    """State components an output sample reads [-], the first ones of the state: without batch sums (``OMIT_BATCH``,
+    whose batch starts keep the state) the positions and velocities alone (``LEAN_STATE_1DOF`` /
+    ``LEAN_STATE_2DOF``: the energy integrals are not observables), or up to the coil current (``S1_I`` / ``S2_I``)
+    where a full sample (no ``OMIT_AUX``) reads that state (an inductance, ``p[P_IND] > 0``); else all n. The
+    sample that opens the averaging window reads all n in any case (its state is the window's start)."""
+    if omit & OMIT_BATCH:
+        if omit & OMIT_AUX or p[P_IND] <= 0.0:
+            return LEAN_STATE_1DOF if model == MODEL_1DOF else LEAN_STATE_2DOF
+        return (S1_I if model == MODEL_1DOF else S2_I) + 1
     return n
 
 
