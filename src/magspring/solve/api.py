@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import threading
+import weakref
 from dataclasses import replace
 from functools import lru_cache
 from typing import Any
@@ -17,6 +19,7 @@ from magspring.solve import kernels as K
 from magspring.solve.assemble import _NAMES, build_result
 from magspring.solve.compiled import SUMMARIES, omit_mask, run_dop853, run_dp54, run_rk4
 from magspring.solve.packing import (
+    PackedExcitation,
     initial_state,
     pack_excitation,
     shared_pack,
@@ -148,10 +151,7 @@ def simulate(
     else:
         if isinstance(signals, str):
             signals = [signals]
-        bad = [x for x in signals if x not in SIGNALS]
-        if bad:
-            raise InputError(f"unknown signal(s) {bad}; valid signals: {', '.join(SIGNALS)}")
-        sel = np.array([_NAMES.index(x) for x in signals], dtype=np.int64)
+        sel = _selection(tuple(signals))
     psys = shared_pack(system)  # memoised per system object (read only here)
     if isinstance(excitation, WhiteNoise) and output_rate is not None and excitation.band > output_rate / 2:
         raise InputError(
@@ -179,7 +179,7 @@ def simulate(
         dt_out = h * decim
     check_run_size(dur, dt_out, method, h=h, f_excitation=_forcing_frequency(excitation), f_fast=f_fast,
                    sample_dt=sample_dt, store=store, n_signals=K.NOBS if sel is None else int(sel.size))
-    pexc = pack_excitation(excitation, dur)
+    pexc = _packed_sine(excitation) if type(excitation) is Sinusoid else pack_excitation(excitation, dur)
     if psys.model != K.MODEL_1DOF:  # the 1-DOF models start from the packed state (initial_state is a copy of it)
         psys = replace(psys, s0=initial_state(psys, pexc))
     if pexc.duration_limit is not None and dur > pexc.duration_limit * (1 + 1e-9) + 1e-12:
@@ -222,6 +222,40 @@ def simulate(
         solver_info = {"rtol": rt, "atol": atol_vec.tolist(), "solver": "scipy.integrate.solve_ivp RK45"}
     solver_info["wk_filter"] = wk_note
     return build_result(system, psys, pexc, raw, method, dur, st, dt_out, solver_info, near_contact=nc)
+
+
+@lru_cache(maxsize=256)
+def _selection(signals: tuple) -> np.ndarray:
+    """Observable index of each stored signal, memoised per tuple of names (the kernels only read it)."""
+    bad = [x for x in signals if x not in SIGNALS]
+    if bad:
+        raise InputError(f"unknown signal(s) {bad}; valid signals: {', '.join(SIGNALS)}")
+    return np.array([_NAMES.index(x) for x in signals], dtype=np.int64)
+
+
+_SINES: dict[int, tuple[Any, PackedExcitation]] = {}
+_SINES_LOCK = threading.Lock()
+_SINES_SIZE = 256  # sinusoids remembered
+
+
+def _packed_sine(excitation: Sinusoid) -> PackedExcitation:
+    """:func:`pack_excitation` of a sinusoid (frozen; its packing does not depend on the duration), memoised per
+    object like :func:`magspring.solve.packing.shared_pack`: shared by its runs, which only read it (the kernels
+    read the header, :func:`build_result` copies the metadata)."""
+    key = id(excitation)
+    hit = _SINES.get(key)
+    if hit is not None and hit[0]() is excitation:
+        return hit[1]
+    packed = pack_excitation(excitation, 0.0)
+    try:
+        ref = weakref.ref(excitation, lambda r, k=key: _SINES.pop(k, None) if _SINES.get(k, (None,))[0] is r else None)
+    except TypeError:  # not weak-referenceable: no memo
+        return packed
+    with _SINES_LOCK:
+        while len(_SINES) >= _SINES_SIZE:
+            _SINES.pop(next(iter(_SINES)), None)
+        _SINES[key] = (ref, packed)
+    return packed
 
 
 def auto_method(excitation: Excitation, psys, rtol: float) -> str:

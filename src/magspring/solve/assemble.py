@@ -7,7 +7,10 @@ whichever integrator ran (compiled DP5(4) or RK4, or the scipy reference).
 from __future__ import annotations
 
 import math
-from typing import Any
+from bisect import bisect_left
+from functools import cache
+from itertools import pairwise
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -59,20 +62,20 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     Summary keys that do not apply to a run (no contact: no ``contact_time_s``; no Wk filter: no ``a_w_m_s2``;
     a non-finite ledger residual...) are omitted, never None, so JSON output has no null values.
     """
-    from magspring import __version__
-
     info = raw.info
     code = int(info[K.I_STATUS])
     if code == K.ST_CONTACT and not abs(float(info[K.I_EVENT_V])) < 1e4:
         code = K.ST_NONFINITE  # a "contact" at an absurd speed is a numerical blow-up, not a contact
         info[K.I_STATUS] = code
     status = _STATUS.get(code, "non-finite")
-    t_end = float(info[K.I_T])
+    il = info.tolist()
+    t_end = il[K.I_T]
     summary = summarize(system, psys, raw, settle, t_end, stochastic=stochastic_input(pexc.kind, pexc.meta))
     ledger = ledger_from(psys, pexc, raw, t_end)
     res_rel = ledger.residual_rel
-    summary.update({"status": status, "duration_s": t_end,
-                    "ledger_residual_rel": res_rel if math.isfinite(res_rel) else None})
+    summary["status"] = status
+    summary["duration_s"] = t_end
+    summary["ledger_residual_rel"] = res_rel if math.isfinite(res_rel) else None
     msg = _message(status, info, t_end, duration)
     flags: list[str] = []
     margin = summary.get("gap_margin_m")
@@ -89,26 +92,40 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
             msg += (f"; came within {margin * 1e3:.3g} mm of contact with the {side} magnet{force} - below the "
                     f"near-contact threshold of {near_contact * 1e3:g} mm")
     extra, device_flags = device_summary(system, summary)  # demagnetisation margin reached, coil current and heat
-    summary.update(extra)
+    if extra:
+        summary.update(extra)
     for flag, text in device_flags:
         flags.append(flag)
         msg += f"; {text}"
+    # drop what does not apply: None, and non-finite floats (``v - v`` is 0 for a finite float, NaN otherwise)
     summary = {k: v for k, v in summary.items()
-               if (math.isfinite(v) if type(v) is float else v is not None and (type(v) in _PLAIN or not _missing(v)))}
+               if (v - v == 0.0 if type(v) is float else v is not None and (type(v) in _PLAIN or not _missing(v)))}
     if raw.time.size:  # rows of the stored block: no copy
         skip = _irrelevant(psys)
         obs = raw.obs
         signals = {_NAMES[j]: obs[c] for c, j in enumerate(raw.sel.tolist()) if _NAMES[j] not in skip}
     else:
         signals = {}
-    stats = {"steps": int(info[K.I_NSTEP]), "rejected_steps": int(info[K.I_NREJ]),
-             "function_evaluations": int(info[K.I_NFEV]), "wall_time_s": raw.wall_s,
+    stats = {"steps": int(il[K.I_NSTEP]), "rejected_steps": int(il[K.I_NREJ]),
+             "function_evaluations": int(il[K.I_NFEV]), "wall_time_s": raw.wall_s,
              "output_interval_s": dt_out, **solver_info}
-    meta = {"magspring_version": __version__, "method": method, **fresh_meta(psys.meta), **pexc.meta,
+    meta = {"magspring_version": _version(), "method": method, **fresh_meta(psys.meta), **pexc.meta,
             "settle_s": settle, "requested_duration_s": duration}
     return SimulationResult(status=status, message=msg, time=raw.time, signals=signals, summary=summary,
                             ledger=ledger, system=system, method=method, stats=stats, meta=meta,
                             flags=tuple(flags))
+
+
+_VERSION: list[str] = []
+
+
+def _version() -> str:
+    """``magspring.__version__`` (imported on first use: the package imports this module)."""
+    if not _VERSION:
+        from magspring import __version__
+
+        _VERSION.append(__version__)
+    return _VERSION[0]
 
 
 def _missing(v: Any) -> bool:
@@ -155,6 +172,14 @@ def _message(status: str, info: np.ndarray, t_end: float, duration: float) -> st
     return f"the state became non-finite at t = {t_end:.6g} s (divergence)"
 
 
+def _window(raw: RawRun, ts: float, t_end: float) -> tuple[list[float], float]:
+    """Changes of the state over the averaging window (Python floats, ``s_final - s_settle``) and its length [s];
+    zeros and 0 when the run never reached the window (its start ``ts`` [s] is -1)."""
+    if ts < 0:
+        return [0.0] * raw.s_final.size, 0.0
+    return [a - b for a, b in zip(raw.s_final.tolist(), raw.s_settle.tolist(), strict=True)], max(t_end - ts, 0.0)
+
+
 def _window_means(raw: RawRun, psys: PackedSystem, t_end: float) -> tuple[np.ndarray, float]:
     ts = float(raw.info[K.I_SETTLE_T])
     if ts < 0:
@@ -170,171 +195,263 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
     beside it, ``<key>_se`` in the key's unit (:mod:`magspring.solve.uncertainty`: NB = 20 contiguous batches
     of the averaging window, SE = sample std of the batch means / sqrt(NB); an RMS by the delta method on its mean
     square). Deterministic input, or a run whose batches are not all filled (it stopped early), gets none.
+
+    The arithmetic is on Python floats (``tolist`` of the kernel's arrays): the same IEEE operations as numpy's on
+    its scalars, without their per-operation cost; the two values that are numpy scalars (the load and
+    recoverable powers of a system with a coil, scaled by ``p[P_RLOAD] / p[P_RTOT]``) stay numpy scalars.
     """
-    acc = raw.acc
+    info = raw.info.tolist()
     bm = batch_means(raw, t_end) if stochastic else None
-    n = float(raw.info[K.I_NACC])
+    n = info[K.I_NACC]
     out: dict[str, Any] = {"samples_averaged": int(n)}
-    two = psys.model == K.MODEL_2DOF
-    ds, tw = _window_means(raw, psys, t_end)
+    c = _constants(psys)
+    two = c.two
+    ds, tw = _window(raw, info[K.I_SETTLE_T], t_end)
     if two:
-        iw, im, ie, ib, it = K.S2_WIN, K.S2_EM, K.S2_EE, K.S2_EB, K.S2_ET
+        iw, im, ie, it = K.S2_WIN, K.S2_EM, K.S2_EE, K.S2_ET
     else:
-        iw, im, ie, ib, it = K.S1_WIN, K.S1_EM, K.S1_EE, K.S1_EB, None
-    def rate(i):
-        return float(ds[i] / tw) if (i is not None and tw > 0) else None
-
-    se: dict[str, float] = {}  # standard errors, added as <key>_se where the key's value is kept
-
-    def rate_se(key, idx, scale=1.0):
-        if bm is not None:
-            se[key] = abs(scale) * standard_error(bm.rates[:, list(idx)].sum(axis=1))
-
-    pe = rate(ie)
-    out["mean_input_power_W"] = rate(iw)
-    out["mean_electrical_power_W"] = pe
-    out["mean_mechanical_power_W"] = rate(im)
-    rate_se("mean_input_power_W", [iw])
-    rate_se("mean_electrical_power_W", [ie])
-    rate_se("mean_mechanical_power_W", [im])
-    ied, ifr = _device_states(psys)
-    if ied is not None:
-        out["mean_eddy_power_W"] = rate(ied)
-        out["mean_friction_power_W"] = rate(ifr)
-        rate_se("mean_eddy_power_W", [ied])
-        rate_se("mean_friction_power_W", [ifr])
-    diss = [rate(i) for i in (im, ie, ib, it, ied, ifr) if i is not None]
-    out["mean_dissipated_power_W"] = float(sum(diss)) if None not in diss else None
-    # the same total under the name the road bound is stated for: suspension (mechanical + electrical + end stops,
-    # and with device tables eddy and friction losses) and tyre damping; on an ISO 8608 road its mean cannot
-    # exceed metrics.bound.road_bound
-    out["mean_total_dissipation_W"] = out["mean_dissipated_power_W"]
-    idiss = [i for i in (im, ie, ib, it, ied, ifr) if i is not None]
-    rate_se("mean_dissipated_power_W", idiss)
-    rate_se("mean_total_dissipation_W", idiss)
-    if it is not None:
-        out["mean_tyre_dissipation_W"] = rate(it)
-        rate_se("mean_tyre_dissipation_W", [it])
-    p = psys.p
-    load_frac = p[K.P_RLOAD] / p[K.P_RTOT] if p[K.P_RTOT] > 0 else 1.0
-    out["mean_load_power_W"] = pe * load_frac if pe is not None else None
-    rate_se("mean_load_power_W", [ie], load_frac)
+        iw, im, ie, it = K.S1_WIN, K.S1_EM, K.S1_EE, None
+    ied, ifr = c.ied, c.ifr
+    idiss = c.idiss  # the dissipation states (mechanical, electrical, stops, tyre, eddy, friction)
+    if tw > 0:
+        pe = ds[ie] / tw
+        out["mean_input_power_W"] = ds[iw] / tw
+        out["mean_electrical_power_W"] = pe
+        out["mean_mechanical_power_W"] = ds[im] / tw
+        if ied is not None:
+            out["mean_eddy_power_W"] = ds[ied] / tw
+            out["mean_friction_power_W"] = ds[ifr] / tw
+        # the same total under the name the road bound is stated for: suspension (mechanical + electrical + end
+        # stops, and with device tables eddy and friction losses) and tyre damping; on an ISO 8608 road its mean
+        # cannot exceed metrics.bound.road_bound
+        out["mean_dissipated_power_W"] = out["mean_total_dissipation_W"] = float(sum([ds[i] / tw for i in idiss]))
+        if it is not None:
+            out["mean_tyre_dissipation_W"] = ds[it] / tw
+        out["mean_load_power_W"] = pe * c.load_frac
+    else:
+        pe = None
+        out["mean_input_power_W"] = out["mean_electrical_power_W"] = out["mean_mechanical_power_W"] = None
+        if ied is not None:
+            out["mean_eddy_power_W"] = out["mean_friction_power_W"] = None
+        out["mean_dissipated_power_W"] = out["mean_total_dissipation_W"] = None
+        if it is not None:
+            out["mean_tyre_dissipation_W"] = None
+        out["mean_load_power_W"] = None
     eff = getattr(system, "efficiency", None)
     if eff is not None:
-        if p[K.P_RTOT] > 0:
+        if c.coil:
             out["mean_recoverable_power_W"] = (out["mean_load_power_W"] * eff.mppt * eff.system
                                                if pe is not None else None)
-            rate_se("mean_recoverable_power_W", [ie], load_frac * eff.mppt * eff.system)
             out["recoverable_power_definition"] = "load power x MPPT x system efficiency (coil sets the split)"
         else:
             out["mean_recoverable_power_W"] = pe * eff.total if pe is not None else None
-            rate_se("mean_recoverable_power_W", [ie], eff.total)
             out["recoverable_power_definition"] = (
                 "electrical dissipation x matching x MPPT x system (the paper's chain, 0.5 x 0.9 x 0.25)"
             )
+    se: dict[str, float] = {}  # standard errors, added as <key>_se where the key's value is kept
+    if bm is not None:
+        _rate_errors(se, bm, iw, im, ie, it, ied, ifr, idiss, c, eff)
+    acc = raw.acc
     if n > 0:
-        # the per-observable statistics, in Python floats (the same IEEE operations as numpy's on the rows, without
-        # its per-call cost): mean, RMS, mean |.|, peak |.|
+        # the per-observable statistics: mean, RMS, mean |.|, peak |.|
         a_sum, a_sq, a_abs, a_max, a_min = acc[:5].tolist()
-
-        def rms(i):
-            return _sqrt0(a_sq[i] / n)
-
-        for i, batched, k_mean, k_abs, k_rms, k_peak in _PUT:  # the per-signal statistics (table _PUT)
-            if _GROUP[i] & raw.omit:
-                continue  # not computed (summary="power")
-            batched = batched and bm is not None
+        for i, batched, k_mean, k_abs, k_rms, k_peak in _put_rows(raw.omit):  # the per-signal statistics (_PUT)
             if k_mean is not None:
                 out[k_mean] = a_sum[i] / n
-                if batched:
-                    se[k_mean] = standard_error(bm.mean[:, i])
             if k_abs is not None:
                 out[k_abs] = a_abs[i] / n
-                if batched:
-                    se[k_abs] = standard_error(bm.mean_abs[:, i])
             if k_rms is not None:
-                out[k_rms] = r = rms(i)
-                if batched:
-                    se[k_rms] = rms_standard_error(bm.mean_square[:, i], r)
+                out[k_rms] = _sqrt0(a_sq[i] / n)
             if k_peak is not None:
                 out[k_peak] = _peak(a_max[i], a_min[i])
+            if batched and bm is not None:
+                if k_mean is not None:
+                    se[k_mean] = standard_error(bm.mean[:, i])
+                if k_abs is not None:
+                    se[k_abs] = standard_error(bm.mean_abs[:, i])
+                if k_rms is not None:
+                    se[k_rms] = rms_standard_error(bm.mean_square[:, i], out[k_rms])
         gi = _GAP
-        g_min, g_max = float(acc[4, gi]), float(acc[3, gi])
+        g_min, g_max = a_min[gi], a_max[gi]
         out["min_gap_m"] = g_min
         out["max_gap_m"] = g_max
         y0 = psys.y0
         out["max_travel_m"] = float(max(g_max - y0, y0 - g_min))
-        L = p[K.P_L]
-        out["gap_margin_m"] = float(min(acc[4, gi], L - acc[3, gi]))
+        L = c.L
+        out["gap_margin_m"] = float(min(g_min, L - g_max))
         # the net spring force is monotonic in the gap, so its largest magnitude is at one of the extreme gaps
-        fpk = [abs(float(K.spring_force(g, p, psys.tab)[0])) for g in (g_min, g_max) if 0.0 < g < L]
+        fpk = [abs(float(K.spring_force(g, psys.p, psys.tab)[0])) for g in (g_min, g_max) if 0.0 < g < L]
         if fpk and all(math.isfinite(f) for f in fpk):
             out["peak_magnetic_force_N"] = max(fpk)
         if two:
             ti = _TYRE
-            out["rms_dynamic_tyre_force_N"] = rms(ti)
-            out["static_tyre_load_N"] = float(p[K.P_KTYRE] * p[K.P_XU0])
-            out["tyre_load_ratio_rms"] = float(rms(ti) / (p[K.P_KTYRE] * p[K.P_XU0]))
+            r_t = _sqrt0(a_sq[ti] / n)
+            out["rms_dynamic_tyre_force_N"] = r_t
+            out["static_tyre_load_N"] = c.static_tyre
+            out["tyre_load_ratio_rms"] = r_t / c.static_tyre
             if bm is not None:
-                se["rms_dynamic_tyre_force_N"] = rms_standard_error(bm.mean_square[:, ti], rms(ti))
-                se["tyre_load_ratio_rms"] = se["rms_dynamic_tyre_force_N"] / (p[K.P_KTYRE] * p[K.P_XU0])
-            info = raw.info
+                se["rms_dynamic_tyre_force_N"] = rms_standard_error(bm.mean_square[:, ti], r_t)
+                se["tyre_load_ratio_rms"] = se["rms_dynamic_tyre_force_N"] / c.static_tyre
             out["tyre_liftoff_samples"] = int(info[K.I_LIFTOFF_N])
-            out["tyre_liftoff_first_s"] = float(info[K.I_LIFTOFF_T]) if info[K.I_LIFTOFF_T] >= 0 else None
+            out["tyre_liftoff_first_s"] = info[K.I_LIFTOFF_T] if info[K.I_LIFTOFF_T] >= 0 else None
             out["tyre_liftoff_events"] = int(info[K.I_LIFTOFF_EV])
         wi = _WEIGHTED
         if raw.filt_ok:
-            dt = float(raw.dt_out)
-            rw = rms(wi)
+            rw = _sqrt0(a_sq[wi] / n)
             out["a_w_m_s2"] = rw
             if bm is not None:
                 se["a_w_m_s2"] = rms_standard_error(bm.mean_square[:, wi], rw)
-            out["vdv_m_s175"] = float((acc[5, wi] * dt) ** 0.25)
+            out["vdv_m_s175"] = float((acc[5, wi] * float(raw.dt_out)) ** 0.25)
             out["crest_factor_weighted"] = _peak(a_max[wi], a_min[wi]) / rw if rw > 0 else None
         else:
             out["a_w_m_s2"] = None
         if eff is not None:
             tot = eff.total
-            out["mean_eq11_recoverable_W"] = float(a_sum[_EQ11] / n * tot)
-            out["mean_eq13_gap_recoverable_W"] = float(a_sum[_EQ13G] / n * tot)
-            out["mean_eq13_deviation_recoverable_W"] = float(a_sum[_EQ13D] / n * tot)
+            out["mean_eq11_recoverable_W"] = a_sum[_EQ11] / n * tot
+            out["mean_eq13_gap_recoverable_W"] = a_sum[_EQ13G] / n * tot
+            out["mean_eq13_deviation_recoverable_W"] = a_sum[_EQ13D] / n * tot
             if bm is not None:
-                for key, name in (("mean_eq11_recoverable_W", "eq11_power"),
-                                  ("mean_eq13_gap_recoverable_W", "eq13_power_gap"),
-                                  ("mean_eq13_deviation_recoverable_W", "eq13_power_deviation")):
-                    se[key] = standard_error(bm.mean[:, _NAMES.index(name)]) * eff.total
-    ev_t = float(raw.info[K.I_EVENT_T])
-    out["contact_time_s"] = ev_t if int(raw.info[K.I_STATUS]) == K.ST_CONTACT else None
-    out["contact_speed_m_per_s"] = abs(float(raw.info[K.I_EVENT_V])) if out["contact_time_s"] is not None else None
-    out["contact_side"] = (("bottom" if raw.info[K.I_EVENT_SIDE] < 0 else "top")
-                           if out["contact_time_s"] is not None else None)
-    out["radicand_negative_time_s"] = ev_t if int(raw.info[K.I_STATUS]) == K.ST_RADICAND else None
-    out["bump_stop_first_s"] = float(raw.info[K.I_BUMP_T]) if raw.info[K.I_BUMP_T] >= 0 else None
+                for key, j in (("mean_eq11_recoverable_W", _EQ11), ("mean_eq13_gap_recoverable_W", _EQ13G),
+                               ("mean_eq13_deviation_recoverable_W", _EQ13D)):
+                    se[key] = standard_error(bm.mean[:, j]) * eff.total
+    ev_t = info[K.I_EVENT_T]
+    code = int(info[K.I_STATUS])
+    if code == K.ST_CONTACT:
+        out["contact_time_s"] = ev_t
+        out["contact_speed_m_per_s"] = abs(info[K.I_EVENT_V])
+        out["contact_side"] = "bottom" if info[K.I_EVENT_SIDE] < 0 else "top"
+    else:
+        out["contact_time_s"] = out["contact_speed_m_per_s"] = out["contact_side"] = None
+    out["radicand_negative_time_s"] = ev_t if code == K.ST_RADICAND else None
+    out["bump_stop_first_s"] = info[K.I_BUMP_T] if info[K.I_BUMP_T] >= 0 else None
     # contact events in the averaging window, counted on the output samples (an engagement shorter than one output
     # interval can be missed; bump_stop_first_s is from every integration step)
-    out["bump_stop_samples"] = int(raw.info[K.I_BUMP_N])
-    out["bump_stop_events"] = int(raw.info[K.I_BUMP_EV])
+    out["bump_stop_samples"] = int(info[K.I_BUMP_N])
+    out["bump_stop_events"] = int(info[K.I_BUMP_EV])
     out["equilibrium_gap_m"] = psys.y0
-    if int(psys.p[K.P_DLAW]) == K.DAMP_EQ9 and n > 0:
-        out["eq9_radicand_negative_fraction"] = float(raw.info[K.I_RADNEG_N] / n)
+    if c.eq9 and n > 0:
+        out["eq9_radicand_negative_fraction"] = info[K.I_RADNEG_N] / n
     if "mean_abs_relative_acceleration_m_s2" in out:
-        from magspring.metrics.comfort import paper_comfort_band
-
-        v = paper_comfort_band(out["mean_abs_relative_acceleration_m_s2"])
-        out["paper_comfort_band"] = v.primary
-        out["paper_comfort_bands"] = list(v.labels)
+        primary, labels = _band("paper", out["mean_abs_relative_acceleration_m_s2"])
+        out["paper_comfort_band"] = primary
+        out["paper_comfort_bands"] = list(labels)
     if out.get("a_w_m_s2") is not None:
-        from magspring.metrics.comfort import comfort_band
-
-        v = comfort_band(out["a_w_m_s2"])
-        out["iso_comfort_band"] = v.primary
-        out["iso_comfort_bands"] = list(v.labels)
+        primary, labels = _band("iso", out["a_w_m_s2"])
+        out["iso_comfort_band"] = primary
+        out["iso_comfort_bands"] = list(labels)
     if se:  # each error right after its value; omitted where the value is (None) or the error is not finite
         out = {k2: v2 for k, v in out.items() for k2, v2 in _with_se(k, v, se)}
     return out
 
 
 _GROUP = K.OBS_GROUP.tolist()  # the OMIT_* bit of each observable, as Python ints
+
+
+class _Constants(NamedTuple):
+    """What the summary and the ledger read from a packed system's ``p``, as Python values (one ``tolist``)."""
+
+    two: bool  # the quarter car
+    ied: int | None  # eddy-loss state (device tables), else None
+    ifr: int | None  # friction-loss state
+    idiss: tuple[int, ...]  # the dissipation states: mechanical, electrical, stops, (tyre), (eddy, friction)
+    coil: bool  # p[P_RTOT] > 0
+    load_frac: Any  # p[P_RLOAD] / p[P_RTOT] (a numpy scalar, as the summary has always reported it), or 1.0
+    L: float  # travel [m]
+    static_tyre: float  # static tyre load k_t x_u0 [N] (quarter car)
+    eq9: bool  # the paper's Eq. 9 damping law
+    law: int  # force law code
+
+
+def _constants(psys: PackedSystem) -> _Constants:
+    """The :class:`_Constants` of ``psys`` (computed on each call: a caller's own packing may be changed in place)."""
+    p = psys.p
+    pl = p.tolist()
+    two = psys.model == K.MODEL_2DOF
+    if pl[K.P_DEV] > 0:
+        ied, ifr = int(pl[K.P_SED]), int(pl[K.P_SFR])
+    else:
+        ied = ifr = None
+    if two:
+        idiss = (K.S2_EM, K.S2_EE, K.S2_EB, K.S2_ET)
+    else:
+        idiss = (K.S1_EM, K.S1_EE, K.S1_EB)
+    if ied is not None:
+        idiss = (*idiss, ied, ifr)
+    coil = pl[K.P_RTOT] > 0
+    return _Constants(two, ied, ifr, idiss, coil, p[K.P_RLOAD] / p[K.P_RTOT] if coil else 1.0, pl[K.P_L],
+                      float(p[K.P_KTYRE] * p[K.P_XU0]), int(pl[K.P_DLAW]) == K.DAMP_EQ9, int(pl[K.P_LAW]))
+
+
+def _rate_errors(se: dict, bm, iw: int, im: int, ie: int, it: int | None, ied: int | None, ifr: int | None,
+                 idiss: tuple[int, ...], c: _Constants, eff) -> None:
+    """The standard errors of the mean powers (random input): each rate's batch means, scaled."""
+    def rate_se(key, idx, scale=1.0):
+        se[key] = abs(scale) * standard_error(bm.rates[:, list(idx)].sum(axis=1))
+
+    rate_se("mean_input_power_W", [iw])
+    rate_se("mean_electrical_power_W", [ie])
+    rate_se("mean_mechanical_power_W", [im])
+    if ied is not None:
+        rate_se("mean_eddy_power_W", [ied])
+        rate_se("mean_friction_power_W", [ifr])
+    rate_se("mean_dissipated_power_W", idiss)
+    rate_se("mean_total_dissipation_W", idiss)
+    if it is not None:
+        rate_se("mean_tyre_dissipation_W", [it])
+    load_frac = c.load_frac
+    rate_se("mean_load_power_W", [ie], load_frac)
+    if eff is not None:
+        if c.coil:
+            rate_se("mean_recoverable_power_W", [ie], load_frac * eff.mppt * eff.system)
+        else:
+            rate_se("mean_recoverable_power_W", [ie], eff.total)
+
+
+@cache
+def _put_rows(omit: int) -> tuple[tuple, ...]:
+    """The rows of :data:`_PUT` whose observable group the kernel computed (``omit``: its ``OMIT_*`` bits)."""
+    return tuple(row for row in _PUT if not _GROUP[row[0]] & omit)
+
+
+def _band(scale: str, value: float) -> tuple[str, tuple[str, ...]]:
+    """``(primary, labels)`` of :func:`magspring.metrics.comfort.paper_comfort_band` (``scale="paper"``) or
+    :func:`~magspring.metrics.comfort.comfort_band` (``"iso"``) for an acceleration ``value`` [m/s^2].
+
+    The bands are intervals between a few limits, so a verdict is the same at each limit and on each open interval
+    between two limits: the table (:func:`_band_table`) holds the function's own verdict at every limit and at one
+    point inside every interval; a value outside ``[first limit, inf)`` or NaN goes to the function itself."""
+    tab = _BAND_TABLES.get(scale)
+    if tab is None:
+        tab = _BAND_TABLES[scale] = _band_table(scale)
+    limits, at, between, fn = tab
+    if value >= limits[0] and value < math.inf:
+        i = bisect_left(limits, value)
+        return at[i] if i < len(limits) and limits[i] == value else between[i]
+    v = fn(value)
+    return v.primary, v.labels
+
+
+_BAND_TABLES: dict[str, tuple] = {}
+
+
+def _band_table(scale: str) -> tuple:
+    """The verdicts of :func:`_band`: (limits, verdict at each limit, verdict inside each interval, function)."""
+    from magspring.metrics import comfort
+    from magspring.metrics.exposure import ISO_COMFORT_BANDS, PAPER_COMFORT_BANDS
+
+    fn, bands = ((comfort.paper_comfort_band, PAPER_COMFORT_BANDS) if scale == "paper"
+                 else (comfort.comfort_band, ISO_COMFORT_BANDS))
+    limits = sorted({x for b in bands for x in (b.lower, b.upper) if math.isfinite(x)})
+
+    def verdict(v):
+        r = fn(v)
+        return r.primary, r.labels
+
+    at = [verdict(x) for x in limits]
+    # between[i]: the open interval below limits[i] (i >= 1), between[len]: above the last limit
+    between = [None] + [verdict(0.5 * (a + b)) for a, b in pairwise(limits)]
+    between.append(verdict(2.0 * limits[-1] + 1.0))
+    return limits, at, between, fn
 
 
 def _sqrt0(v: float) -> float:
@@ -366,28 +483,29 @@ def _with_se(key: str, value: Any, se: dict[str, float]) -> list[tuple[str, Any]
 
 def ledger_from(psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, t_end: float) -> EnergyLedger:
     """Energy ledger over the averaging window from the energy states and the stored energy at both ends."""
-    ds, tw = _window_means(raw, psys, t_end)
+    ts = float(raw.info[K.I_SETTLE_T])
+    ds, tw = _window(raw, ts, t_end)
     if tw <= 0:
         return EnergyLedger(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    ts = float(raw.info[K.I_SETTLE_T])
-    law = int(psys.p[K.P_LAW])
+    p = psys.p
+    law = int(p[K.P_LAW])
     singular = law in (K.LAW_PAPER, K.LAW_DIPOLE)
+    one = psys.model == K.MODEL_1DOF
+    L = float(p[K.P_L])
 
     def stored(s, t):
         if singular:
-            y = float(psys.y0 + (s[0] if psys.model == K.MODEL_1DOF else s[0] - s[2]))
-            if not 0.0 < y < float(psys.p[K.P_L]):
+            y = float(psys.y0 + (s[0] if one else s[0] - s[2]))
+            if not 0.0 < y < L:
                 return math.inf  # the dipole laws' potential is infinite at contact
-        e = float(K.stored_energy(psys.model, s, psys.p, psys.tab))
-        if psys.model == K.MODEL_2DOF:
-            e += float(K.tyre_elastic_energy(s, psys.p, t, pexc.ex, pexc.exa, pexc.exv, pexc.exd))
+        e = float(K.stored_energy(psys.model, s, p, psys.tab))
+        if not one:
+            e += float(K.tyre_elastic_energy(s, p, t, pexc.ex, pexc.exa, pexc.exv, pexc.exd))
         return e
 
     change = stored(raw.s_final, t_end) - stored(raw.s_settle, ts)
     ied, ifr = _device_states(psys)
-    dev = {} if ied is None else {"eddy": float(ds[ied]), "friction": float(ds[ifr])}
-    if psys.model == K.MODEL_2DOF:
-        return EnergyLedger(float(ds[K.S2_WIN]), float(ds[K.S2_EM]), float(ds[K.S2_EE]), float(ds[K.S2_EB]),
-                            float(ds[K.S2_ET]), change, tw, **dev)
-    return EnergyLedger(float(ds[K.S1_WIN]), float(ds[K.S1_EM]), float(ds[K.S1_EE]), float(ds[K.S1_EB]), 0.0,
-                        change, tw, **dev)
+    dev = {} if ied is None else {"eddy": ds[ied], "friction": ds[ifr]}
+    if not one:
+        return EnergyLedger(ds[K.S2_WIN], ds[K.S2_EM], ds[K.S2_EE], ds[K.S2_EB], ds[K.S2_ET], change, tw, **dev)
+    return EnergyLedger(ds[K.S1_WIN], ds[K.S1_EM], ds[K.S1_EE], ds[K.S1_EB], 0.0, change, tw, **dev)

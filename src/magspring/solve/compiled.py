@@ -5,6 +5,7 @@ Each run calls the entry specialised for its integrator, model and device tables
 
 from __future__ import annotations
 
+import math
 import threading
 import time as _time
 from dataclasses import dataclass, field
@@ -252,7 +253,7 @@ def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration
     RawRun
     """
     sel = _sel(sel)
-    n_out = int(np.floor(duration / dt_out + 1e-9)) + 1
+    n_out = math.floor(duration / dt_out + 1e-9) + 1
     out_t, out_obs = _buffers(store, n_out, sel.size)
     one = _one_point(sys, exc, sos, omit)
     rows = K.WS_ROWS_DOP if method == "dop853" else K.WS_ROWS
@@ -316,27 +317,45 @@ def _filtered(sos: np.ndarray | None, omit: int) -> bool:
 
 def _one_point(sys: PackedSystem, exc: PackedExcitation, sos, omit: int = 0) -> dict:
     """The kernels take batches: a single run is a batch of one point (row views of 2-D/3-D arrays); ``omit`` goes
-    into the copy of p (``P_OMIT``). The arrays the kernel writes are new; those it only reads are copies too (the
-    packed system's arrays are shared between runs, and a read-only array would type a new kernel signature)."""
+    into the copy of p (``P_OMIT``). The arrays the kernel writes are new; those it only reads are views of the
+    packed arrays where these are writable and contiguous (shared between runs, never written), else copies (a
+    read-only array would type a new kernel signature)."""
     p = sys.p[None, :].copy()
     p[0, K.P_OMIT] = omit
     n = sys.n
     return {
-        "MODEL": np.array([sys.model], dtype=np.int64),
+        "MODEL": _model_row(sys.model),
         "P": p,
         "TAB": np.ascontiguousarray(sys.tab[None, :, :]),
-        "EX": exc.ex[None, :].copy(),
-        "EXA": exc.exa[None, :].copy(),
-        "EXV": exc.exv[None, :].copy(),
-        "EXD": exc.exd[None, :].copy(),
+        "EX": _read_row(exc.ex),
+        "EXA": _read_row(exc.exa),
+        "EXV": _read_row(exc.exv),
+        "EXD": _read_row(exc.exd),
         "S0": sys.s0[None, :].copy(),
         "ACC": np.zeros((1, K.NACC, K.NOBS)),  # (the kernel initialises what it writes)
         "INFO": np.zeros((1, K.I_SIZE)),
         "SF": np.zeros((1, n)),
         "SS": np.zeros((1, n)),
         "BAT": np.zeros((1, K.NB + 1, K.NBCOL)),
-        "FILT": weighting_rows(sos)[None, :, :],
+        "FILT": weighting_rows(sos)[None, :, :],  # (the kernel keeps the filter's state in it)
     }
+
+
+def _read_row(a: np.ndarray) -> np.ndarray:
+    """A (1, n) row of a 1-D array the kernel only reads: a view when the array is writable and contiguous."""
+    f = a.flags
+    return a[None, :] if f.c_contiguous and f.writeable else np.array(a, dtype=float)[None, :]
+
+
+_MODEL_ROWS: dict[int, np.ndarray] = {}
+
+
+def _model_row(model: int) -> np.ndarray:
+    """The one-point MODEL array of a model code (shared: the kernels only read it)."""
+    row = _MODEL_ROWS.get(model)
+    if row is None:
+        row = _MODEL_ROWS[model] = np.array([model], dtype=np.int64)
+    return row
 
 
 def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: float, decim: int, settle: float,

@@ -26,8 +26,11 @@ Coil
 from __future__ import annotations
 
 import math
+import threading
 from functools import lru_cache
 from typing import Any
+
+from magspring.physics.winding import NATURAL_CONVECTION
 
 __all__ = ["device_summary"]
 
@@ -35,12 +38,22 @@ _GAP_ROUND = 1e-4  # [m] gaps are rounded to this (towards the nearer magnet) fo
 
 
 def _spring_of(system: Any):
-    from magspring.physics.spring import MagneticSpring
-
     sp = getattr(system, "suspension_spring", None)
     if sp is None and type(system).__name__ == "PhysicalModel":
         sp = getattr(system, "spring", None)
-    return sp if isinstance(sp, MagneticSpring) else None
+    return sp if isinstance(sp, _spring_class()) else None
+
+
+_CLASSES: list[type] = []
+
+
+def _spring_class() -> type:
+    """:class:`~magspring.physics.spring.MagneticSpring` (imported on first use)."""
+    if not _CLASSES:
+        from magspring.physics.spring import MagneticSpring
+
+        _CLASSES.append(MagneticSpring)
+    return _CLASSES[0]
 
 
 def _identical(spring) -> bool:
@@ -67,6 +80,25 @@ def _margin(spring, gap: float) -> tuple[float, float, str]:
     k = int(np.argmax(h))
     hcj = float(spring.material.coercivity(spring.temperature))
     return 1.0 - float(h[k]) / hcj, float(h[k]), str(MAGNET_NAMES[k])
+
+
+_SPRINGS: dict[int, tuple[Any, dict[float, tuple[float, float, str]]]] = {}
+_SPRINGS_LOCK = threading.Lock()
+_SPRINGS_SIZE = 64  # springs remembered (each with the margins of the gaps its runs reached)
+
+
+def _margins_of(spring) -> dict[float, tuple[float, float, str]]:
+    """The memo of :func:`_margin` for one spring object, by rounded gap (a spring's hash walks all its fields, a
+    dictionary by ``id`` does not; the entry holds the spring, so the id stays its own)."""
+    hit = _SPRINGS.get(id(spring))
+    if hit is not None and hit[0] is spring:
+        return hit[1]
+    with _SPRINGS_LOCK:
+        while len(_SPRINGS) >= _SPRINGS_SIZE:
+            _SPRINGS.pop(next(iter(_SPRINGS)))
+        memo: dict[float, tuple[float, float, str]] = {}
+        _SPRINGS[id(spring)] = (spring, memo)
+    return memo
 
 
 def _rounded(gap: float, travel: float) -> float:
@@ -102,9 +134,15 @@ def device_summary(system: Any, summary: dict[str, Any]) -> tuple[dict[str, Any]
     if spring is None:
         return out, flags
     L = float(spring.travel)
-    gaps = [summary.get("min_gap_m"), summary.get("max_gap_m")]
-    rounded = [_rounded(float(g), L) for g in gaps if g is not None and math.isfinite(g)]
-    checked = [(g, *_margin(spring, g)) for g in rounded]
+    memo = _margins_of(spring)
+    checked = []
+    for g in (summary.get("min_gap_m"), summary.get("max_gap_m")):
+        if g is not None and math.isfinite(g):
+            r = _rounded(float(g), L)
+            m = memo.get(r)
+            if m is None:
+                m = memo[r] = _margin(spring, r)
+            checked.append((r, *m))
     if checked:
         gap, margin, h_rev, magnet = min(checked, key=lambda c: c[1])
         out.update({"demag_margin_min": margin, "demag_reverse_field_A_per_m": h_rev, "demag_worst_gap_m": gap,
@@ -126,11 +164,28 @@ def device_summary(system: Any, summary: dict[str, Any]) -> tuple[dict[str, Any]
         device = getattr(system, "device", None)
         winding = getattr(device, "winding", None) if device is not None else None
         if winding is not None:
-            j = float(winding.current_density(i_rms))
-            rise = float(winding.temperature_rise(out["coil_loss_W"]))
+            j, rise, warn = _winding_figures(winding, i_rms, out["coil_loss_W"])
             out["coil_current_density_A_per_mm2"] = j / 1e6
             out["coil_temperature_rise_K"] = rise
-            warn = winding.limit_warnings(i_rms)
             if warn:
                 flags.append(("coil-thermal", "; ".join(warn)))
     return out, flags
+
+
+def _winding_figures(winding, i_rms: float, loss: float) -> tuple[float, float, list[str]]:
+    """``Winding.current_density(i_rms)`` [A/m^2], ``Winding.temperature_rise(loss)`` [K] and
+    ``Winding.limit_warnings(i_rms)`` [-] of an RMS current ``i_rms`` [A] and a copper loss ``loss`` [W].
+
+    The same IEEE operations as those methods, on Python floats (they take arrays and check them: ~10 us for the
+    three); the warnings' text comes from :meth:`~magspring.physics.winding.Winding.limit_warnings` itself, called
+    when a figure is within 1e-9 of its limit or beyond it (tests/test_overhead_identity.py compares all three with
+    the methods)."""
+    area = winding.wire_area
+    j = abs(i_rms) / area
+    cooling = NATURAL_CONVECTION * winding.outer_surface
+    rise = loss / cooling
+    # limit_warnings: the density, and ambient (20 C) + the rise of the winding's own copper loss I^2 R(T)
+    t = 20.0 + (i_rms * i_rms * winding.resistance) / cooling
+    j_lim, t_max = winding.current_density_limit, winding.max_temperature
+    near = j > j_lim * (1.0 - 1e-9) or t > t_max - 1e-9 * max(abs(t_max), 1.0)
+    return j, rise, (winding.limit_warnings(i_rms) if near else [])
