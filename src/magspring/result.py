@@ -76,6 +76,19 @@ _QUARTER_CAR_PLOT: tuple[str, ...] = ("gap", "tyre_force", "body_acceleration", 
 _ONE_DOF_PLOT: tuple[str, ...] = ("excitation", "gap", "relative_acceleration", "body_acceleration", "electrical_power")
 
 
+def _frozen(cls, /, **values: Any):
+    """An instance of the frozen dataclass ``cls`` from the values of all its fields, without ``__init__``.
+
+    A frozen dataclass's ``__init__`` sets each field through ``object.__setattr__`` (~0.2 us a field); the hot
+    paths (one per run: :func:`magspring.simulate`, each point of a batch) fill the instance's ``__dict__`` at
+    once instead. Only for classes without ``__slots__`` or ``__post_init__``, given every field
+    (tests/test_overhead_identity.py checks both for the classes it is used on).
+    """
+    obj = object.__new__(cls)
+    obj.__dict__.update(values)
+    return obj
+
+
 def _in_ipython_kernel() -> bool:
     """True inside a Jupyter (IPython) kernel, where the inline backend displays every open pyplot figure."""
     ipy = sys.modules.get("IPython")

@@ -7,6 +7,7 @@ whichever integrator ran (compiled DP5(4) or RK4, or the scipy reference).
 from __future__ import annotations
 
 import math
+import threading
 from bisect import bisect_left
 from functools import cache
 from itertools import pairwise
@@ -14,7 +15,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from magspring.result import SIGNALS, EnergyLedger, SimulationResult
+from magspring.result import SIGNALS, EnergyLedger, SimulationResult, _frozen
 from magspring.solve import kernels as K
 from magspring.solve.compiled import RawRun
 from magspring.solve.device_summary import device_summary
@@ -101,7 +102,7 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     summary = {k: v for k, v in summary.items()
                if (v - v == 0.0 if type(v) is float else v is not None and (type(v) in _PLAIN or not _missing(v)))}
     if raw.time.size:  # rows of the stored block: no copy
-        skip = _irrelevant(psys)
+        skip = _constants(psys).irrelevant
         obs = raw.obs
         signals = {_NAMES[j]: obs[c] for c, j in enumerate(raw.sel.tolist()) if _NAMES[j] not in skip}
     else:
@@ -111,9 +112,8 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
              "output_interval_s": dt_out, **solver_info}
     meta = {"magspring_version": _version(), "method": method, **fresh_meta(psys.meta), **pexc.meta,
             "settle_s": settle, "requested_duration_s": duration}
-    return SimulationResult(status=status, message=msg, time=raw.time, signals=signals, summary=summary,
-                            ledger=ledger, system=system, method=method, stats=stats, meta=meta,
-                            flags=tuple(flags))
+    return _frozen(SimulationResult, status=status, message=msg, time=raw.time, signals=signals, summary=summary,
+                   ledger=ledger, system=system, method=method, stats=stats, meta=meta, flags=tuple(flags))
 
 
 _VERSION: list[str] = []
@@ -177,7 +177,7 @@ def _window(raw: RawRun, ts: float, t_end: float) -> tuple[list[float], float]:
     zeros and 0 when the run never reached the window (its start ``ts`` [s] is -1)."""
     if ts < 0:
         return [0.0] * raw.s_final.size, 0.0
-    return [a - b for a, b in zip(raw.s_final.tolist(), raw.s_settle.tolist(), strict=True)], max(t_end - ts, 0.0)
+    return (raw.s_final - raw.s_settle).tolist(), max(t_end - ts, 0.0)
 
 
 def _window_means(raw: RawRun, psys: PackedSystem, t_end: float) -> tuple[np.ndarray, float]:
@@ -360,10 +360,29 @@ class _Constants(NamedTuple):
     static_tyre: float  # static tyre load k_t x_u0 [N] (quarter car)
     eq9: bool  # the paper's Eq. 9 damping law
     law: int  # force law code
+    irrelevant: frozenset[str]  # the signals that do not apply (:func:`_irrelevant`)
 
 
 def _constants(psys: PackedSystem) -> _Constants:
-    """The :class:`_Constants` of ``psys`` (computed on each call: a caller's own packing may be changed in place)."""
+    """The :class:`_Constants` of ``psys``, memoised by the content of ``p`` and the model code (exact whatever
+    the caller did to its own packing; a miss costs the computation, ~3 us)."""
+    key = (psys.model, psys.p.tobytes())
+    c = _CONSTANTS.get(key)
+    if c is None:
+        c = _compute_constants(psys)
+        with _CONSTANTS_LOCK:
+            while len(_CONSTANTS) >= _CONSTANTS_SIZE:
+                _CONSTANTS.pop(next(iter(_CONSTANTS)), None)
+            _CONSTANTS[key] = c
+    return c
+
+
+_CONSTANTS: dict[tuple[int, bytes], _Constants] = {}
+_CONSTANTS_LOCK = threading.Lock()
+_CONSTANTS_SIZE = 256
+
+
+def _compute_constants(psys: PackedSystem) -> _Constants:
     p = psys.p
     pl = p.tolist()
     two = psys.model == K.MODEL_2DOF
@@ -379,7 +398,8 @@ def _constants(psys: PackedSystem) -> _Constants:
         idiss = (*idiss, ied, ifr)
     coil = pl[K.P_RTOT] > 0
     return _Constants(two, ied, ifr, idiss, coil, p[K.P_RLOAD] / p[K.P_RTOT] if coil else 1.0, pl[K.P_L],
-                      float(p[K.P_KTYRE] * p[K.P_XU0]), int(pl[K.P_DLAW]) == K.DAMP_EQ9, int(pl[K.P_LAW]))
+                      float(p[K.P_KTYRE] * p[K.P_XU0]), int(pl[K.P_DLAW]) == K.DAMP_EQ9, int(pl[K.P_LAW]),
+                      _irrelevant(psys))
 
 
 def _rate_errors(se: dict, bm, iw: int, im: int, ie: int, it: int | None, ied: int | None, ifr: int | None,
@@ -467,13 +487,6 @@ def _peak(hi: float, lo: float) -> float:
     return a if a >= b else b
 
 
-def _device_states(psys: PackedSystem) -> tuple[int | None, int | None]:
-    """State indices of the eddy and friction losses (None, None without device tables)."""
-    if psys.p[K.P_DEV] > 0:
-        return int(psys.p[K.P_SED]), int(psys.p[K.P_SFR])
-    return None, None
-
-
 def _with_se(key: str, value: Any, se: dict[str, float]) -> list[tuple[str, Any]]:
     err = se.get(key)
     if err is None or value is None or not math.isfinite(err):
@@ -488,10 +501,10 @@ def ledger_from(psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, t_end: 
     if tw <= 0:
         return EnergyLedger(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     p = psys.p
-    law = int(p[K.P_LAW])
-    singular = law in (K.LAW_PAPER, K.LAW_DIPOLE)
-    one = psys.model == K.MODEL_1DOF
-    L = float(p[K.P_L])
+    c = _constants(psys)
+    singular = c.law in (K.LAW_PAPER, K.LAW_DIPOLE)
+    one = not c.two
+    L = c.L
 
     def stored(s, t):
         if singular:
@@ -504,8 +517,11 @@ def ledger_from(psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, t_end: 
         return e
 
     change = stored(raw.s_final, t_end) - stored(raw.s_settle, ts)
-    ied, ifr = _device_states(psys)
-    dev = {} if ied is None else {"eddy": ds[ied], "friction": ds[ifr]}
-    if not one:
-        return EnergyLedger(ds[K.S2_WIN], ds[K.S2_EM], ds[K.S2_EE], ds[K.S2_EB], ds[K.S2_ET], change, tw, **dev)
-    return EnergyLedger(ds[K.S1_WIN], ds[K.S1_EM], ds[K.S1_EE], ds[K.S1_EB], 0.0, change, tw, **dev)
+    ied, ifr = c.ied, c.ifr
+    if one:
+        iw, im, ie, ib, tyre = ds[K.S1_WIN], ds[K.S1_EM], ds[K.S1_EE], ds[K.S1_EB], 0.0
+    else:
+        iw, im, ie, ib, tyre = ds[K.S2_WIN], ds[K.S2_EM], ds[K.S2_EE], ds[K.S2_EB], ds[K.S2_ET]
+    return _frozen(EnergyLedger, input_work=iw, mechanical=im, electrical=ie, bump_stops=ib, tyre=tyre,
+                   stored_change=change, duration=tw, eddy=ds[ied] if ied is not None else None,
+                   friction=ds[ifr] if ifr is not None else None)

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from magspring.result import _frozen
 from magspring.solve import kernels as K
 from magspring.solve.jit import announce_compile
 from magspring.solve.packing import PackedExcitation, PackedSystem
@@ -263,8 +264,14 @@ def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration
             one["SF"], one["SS"], one["BAT"], one["FILT"], sel, int(max_steps), K.workspace(sys.n, rows))
     wall = _run(K.entry(method, sys.model, sys.p[K.P_DEV] > 0.0), args, one["INFO"][0], duration, progress)
     k = int(one["INFO"][0][K.I_NOUT]) if store else 0
-    return RawRun(*_stored(out_t, out_obs, k), one["ACC"][0], one["INFO"][0], one["SF"][0], one["SS"][0],
-                  wall, dt_out, _filtered(sos, omit), sel, one["BAT"][0], omit)
+    return _raw_run(*_stored(out_t, out_obs, k), one["ACC"][0], one["INFO"][0], one["SF"][0], one["SS"][0],
+                    wall, dt_out, _filtered(sos, omit), sel, one["BAT"][0], omit)
+
+
+def _raw_run(time, obs, acc, info, s_final, s_settle, wall_s, dt_out, filt_ok, sel, batches, omit) -> RawRun:
+    """``RawRun(...)`` with every field given, built without the frozen ``__init__`` (``result._frozen``)."""
+    return _frozen(RawRun, time=time, obs=obs, acc=acc, info=info, s_final=s_final, s_settle=s_settle, wall_s=wall_s,
+                   dt_out=dt_out, filt_ok=filt_ok, sel=sel, batches=batches, omit=omit)
 
 
 def run_dp54(sys: PackedSystem, exc: PackedExcitation, duration: float, **kw: Any) -> RawRun:
@@ -404,5 +411,5 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
     wall = _run(K.entry("rk4", sys.model, sys.p[K.P_DEV] > 0.0), args, one["INFO"][0], duration, progress)
     info = one["INFO"][0]
     k = int(info[K.I_NOUT]) if store else 0
-    return RawRun(*_stored(out_t, out_obs, k), one["ACC"][0], info, one["SF"][0], one["SS"][0], wall,
+    return _raw_run(*_stored(out_t, out_obs, k), one["ACC"][0], info, one["SF"][0], one["SS"][0], wall,
                   h * decim, _filtered(sos, omit), sel, one["BAT"][0], omit)

@@ -82,23 +82,51 @@ def _margin(spring, gap: float) -> tuple[float, float, str]:
     return 1.0 - float(h[k]) / hcj, float(h[k]), str(MAGNET_NAMES[k])
 
 
-_SPRINGS: dict[int, tuple[Any, dict[float, tuple[float, float, str]]]] = {}
+_SPRINGS: dict[int, tuple[Any, dict]] = {}
 _SPRINGS_LOCK = threading.Lock()
-_SPRINGS_SIZE = 64  # springs remembered (each with the margins of the gaps its runs reached)
+_SPRINGS_SIZE = 64  # springs (and windings) remembered, with the verdicts of the gaps their runs reached
 
 
-def _margins_of(spring) -> dict[float, tuple[float, float, str]]:
-    """The memo of :func:`_margin` for one spring object, by rounded gap (a spring's hash walks all its fields, a
-    dictionary by ``id`` does not; the entry holds the spring, so the id stays its own)."""
-    hit = _SPRINGS.get(id(spring))
-    if hit is not None and hit[0] is spring:
+def _memo_of(obj) -> dict:
+    """A memo for one frozen object (a spring or a winding), found by ``id`` (a dataclass's hash walks all its
+    fields, a dictionary by ``id`` does not; the entry holds the object, so the id stays its own)."""
+    hit = _SPRINGS.get(id(obj))
+    if hit is not None and hit[0] is obj:
         return hit[1]
     with _SPRINGS_LOCK:
         while len(_SPRINGS) >= _SPRINGS_SIZE:
             _SPRINGS.pop(next(iter(_SPRINGS)))
-        memo: dict[float, tuple[float, float, str]] = {}
-        _SPRINGS[id(spring)] = (spring, memo)
+        memo: dict = {}
+        _SPRINGS[id(obj)] = (obj, memo)
     return memo
+
+
+def _demag(spring, gaps: tuple[float, ...]) -> tuple[tuple[tuple[str, Any], ...], tuple[str, str] | None]:
+    """The summary entries and the flag (or None) of the demagnetisation check at the rounded ``gaps`` [m] (the
+    run's extremes, smallest first), memoised per spring: every value is a function of the spring and the gaps."""
+    memo = _memo_of(spring)
+    hit = memo.get(gaps)
+    if hit is not None:
+        return hit
+    checked = []
+    for g in gaps:
+        m = memo.get(g)
+        if m is None:
+            m = memo[g] = _margin(spring, g)
+        checked.append((g, *m))
+    gap, margin, h_rev, magnet = min(checked, key=lambda c: c[1])
+    entries = (("demag_margin_min", margin), ("demag_reverse_field_A_per_m", h_rev), ("demag_worst_gap_m", gap),
+               ("demag_worst_magnet", magnet), ("demag_grade", spring.grade),
+               ("demag_temperature_C", float(spring.temperature)))
+    flag = None
+    if margin < 0.0:
+        flag = ("demagnetisation",
+                f"irreversible demagnetisation expected: the {magnet} magnet's reverse field reaches "
+                f"{h_rev / 1e3:.0f} kA/m at gap {gap * 1e3:.1f} mm, above H_cj of {spring.grade} at "
+                f"{spring.temperature:g} C (margin {margin:+.3f}); a higher-H_cj grade or more travel "
+                f"margin avoids it")
+    memo[gaps] = (entries, flag)
+    return entries, flag
 
 
 def _rounded(gap: float, travel: float) -> float:
@@ -134,26 +162,13 @@ def device_summary(system: Any, summary: dict[str, Any]) -> tuple[dict[str, Any]
     if spring is None:
         return out, flags
     L = float(spring.travel)
-    memo = _margins_of(spring)
-    checked = []
-    for g in (summary.get("min_gap_m"), summary.get("max_gap_m")):
-        if g is not None and math.isfinite(g):
-            r = _rounded(float(g), L)
-            m = memo.get(r)
-            if m is None:
-                m = memo[r] = _margin(spring, r)
-            checked.append((r, *m))
-    if checked:
-        gap, margin, h_rev, magnet = min(checked, key=lambda c: c[1])
-        out.update({"demag_margin_min": margin, "demag_reverse_field_A_per_m": h_rev, "demag_worst_gap_m": gap,
-                    "demag_worst_magnet": magnet, "demag_grade": spring.grade,
-                    "demag_temperature_C": float(spring.temperature)})
-        if margin < 0.0:
-            flags.append(("demagnetisation",
-                          f"irreversible demagnetisation expected: the {magnet} magnet's reverse field reaches "
-                          f"{h_rev / 1e3:.0f} kA/m at gap {gap * 1e3:.1f} mm, above H_cj of {spring.grade} at "
-                          f"{spring.temperature:g} C (margin {margin:+.3f}); a higher-H_cj grade or more travel "
-                          f"margin avoids it"))
+    gaps = tuple(_rounded(float(g), L) for g in (summary.get("min_gap_m"), summary.get("max_gap_m"))
+                 if g is not None and math.isfinite(g))
+    if gaps:
+        entries, flag = _demag(spring, gaps)
+        out.update(entries)
+        if flag is not None:
+            flags.append(flag)
     coil = getattr(system, "coil", None)
     pe = summary.get("mean_electrical_power_W")
     if coil is not None and pe is not None and math.isfinite(pe) and pe >= 0.0:
@@ -180,12 +195,15 @@ def _winding_figures(winding, i_rms: float, loss: float) -> tuple[float, float, 
     three); the warnings' text comes from :meth:`~magspring.physics.winding.Winding.limit_warnings` itself, called
     when a figure is within 1e-9 of its limit or beyond it (tests/test_overhead_identity.py compares all three with
     the methods)."""
-    area = winding.wire_area
+    memo = _memo_of(winding)
+    c = memo.get("figures")
+    if c is None:  # its properties, computed once (the winding is frozen)
+        c = memo["figures"] = (winding.wire_area, NATURAL_CONVECTION * winding.outer_surface, winding.resistance,
+                               winding.current_density_limit, winding.max_temperature)
+    area, cooling, resistance, j_lim, t_max = c
     j = abs(i_rms) / area
-    cooling = NATURAL_CONVECTION * winding.outer_surface
     rise = loss / cooling
     # limit_warnings: the density, and ambient (20 C) + the rise of the winding's own copper loss I^2 R(T)
-    t = 20.0 + (i_rms * i_rms * winding.resistance) / cooling
-    j_lim, t_max = winding.current_density_limit, winding.max_temperature
+    t = 20.0 + (i_rms * i_rms * resistance) / cooling
     near = j > j_lim * (1.0 - 1e-9) or t > t_max - 1e-9 * max(abs(t_max), 1.0)
     return j, rise, (winding.limit_warnings(i_rms) if near else [])
