@@ -151,7 +151,8 @@ def simulate(
     else:
         if isinstance(signals, str):
             signals = [signals]
-        sel = _selection(tuple(signals))
+        signals = tuple(signals)
+        sel = _selection(signals)
     psys = shared_pack(system)  # memoised per system object (read only here)
     if isinstance(excitation, WhiteNoise) and output_rate is not None and excitation.band > output_rate / 2:
         raise InputError(
@@ -193,7 +194,8 @@ def simulate(
         atol_vec = np.broadcast_to(np.asarray(atol, dtype=float), psys.s0.shape).copy()
         if not np.all(np.isfinite(atol_vec)) or np.any(atol_vec <= 0):
             raise InputError(f"atol must be > 0 for every state component ({', '.join(psys.state_names)})")
-    omit = omit_mask(summary, sel, store, stochastic_input(pexc.kind, pexc.meta)) if method != "reference" else 0
+    omit = (_omit(summary, signals if sel is not None else None, bool(store), stochastic_input(pexc.kind, pexc.meta))
+            if method != "reference" else 0)
     if method == "rk4":
         sos, wk_note = _wk_filter(1.0 / dt_out)
         raw = run_rk4(psys, pexc, dur, h=h, decim=decim, settle=st, store=store, progress=progress, sos=sos,
@@ -231,6 +233,12 @@ def _selection(signals: tuple) -> np.ndarray:
     if bad:
         raise InputError(f"unknown signal(s) {bad}; valid signals: {', '.join(SIGNALS)}")
     return np.array([_NAMES.index(x) for x in signals], dtype=np.int64)
+
+
+@lru_cache(maxsize=256)
+def _omit(summary: str, signals: tuple | None, store: bool, stochastic: bool) -> int:
+    """:func:`~magspring.solve.compiled.omit_mask` of a run, memoised per (summary, signal names, store, random)."""
+    return omit_mask(summary, None if signals is None else _selection(signals), store, stochastic)
 
 
 _SINES: dict[int, tuple[Any, PackedExcitation]] = {}

@@ -280,7 +280,7 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
         out["gap_margin_m"] = float(min(g_min, L - g_max))
         # the net spring force is monotonic in the gap, so its largest magnitude is at one of the extreme gaps
         fpk = [abs(float(K.spring_force(g, psys.p, psys.tab)[0])) for g in (g_min, g_max) if 0.0 < g < L]
-        if fpk and all(math.isfinite(f) for f in fpk):
+        if fpk and math.isfinite(fpk[0]) and math.isfinite(fpk[-1]):
             out["peak_magnetic_force_N"] = max(fpk)
         if two:
             ti = _TYRE

@@ -256,16 +256,17 @@ def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration
     sel = _sel(sel)
     n_out = math.floor(duration / dt_out + 1e-9) + 1
     out_t, out_obs = _buffers(store, n_out, sel.size)
-    one = _one_point(sys, exc, sos, omit)
+    model, p, tab, ex, exa, exv, exd, s0, acc, info, sf, ss, bat, filt = _one_point(sys, exc, sos, omit)
     rows = K.WS_ROWS_DOP if method == "dop853" else K.WS_ROWS
-    args = (one["MODEL"], one["P"], one["TAB"], one["EX"], one["EXA"], one["EXV"], one["EXD"], one["S0"],
-            float(duration), float(rtol), np.ascontiguousarray(atol, dtype=float)[None, :], float(max_step),
-            np.array([float(dt_out)]), float(settle), bool(store), out_t, out_obs, one["ACC"], one["INFO"],
-            one["SF"], one["SS"], one["BAT"], one["FILT"], sel, int(max_steps), K.workspace(sys.n, rows))
-    wall = _run(K.entry(method, sys.model, sys.p[K.P_DEV] > 0.0), args, one["INFO"][0], duration, progress)
-    k = int(one["INFO"][0][K.I_NOUT]) if store else 0
-    return _raw_run(*_stored(out_t, out_obs, k), one["ACC"][0], one["INFO"][0], one["SF"][0], one["SS"][0],
-                    wall, dt_out, _filtered(sos, omit), sel, one["BAT"][0], omit)
+    args = (model, p, tab, ex, exa, exv, exd, s0, float(duration), float(rtol),
+            np.ascontiguousarray(atol, dtype=float)[None, :], float(max_step), np.array([float(dt_out)]),
+            float(settle), bool(store), out_t, out_obs, acc, info, sf, ss, bat, filt, sel, int(max_steps),
+            K.workspace(sys.n, rows))
+    info0 = info[0]
+    wall = _run(K.entry(method, sys.model, p[0, K.P_DEV] > 0.0), args, info0, duration, progress)
+    k = int(info0[K.I_NOUT]) if store else 0
+    return _raw_run(*_stored(out_t, out_obs, k), acc[0], info0, sf[0], ss[0], wall, dt_out, _filtered(sos, omit), sel,
+                    bat[0], omit)
 
 
 def _raw_run(time, obs, acc, info, s_final, s_settle, wall_s, dt_out, filt_ok, sel, batches, omit) -> RawRun:
@@ -322,30 +323,22 @@ def _filtered(sos: np.ndarray | None, omit: int) -> bool:
     return sos is not None and not omit & K.OMIT_AW
 
 
-def _one_point(sys: PackedSystem, exc: PackedExcitation, sos, omit: int = 0) -> dict:
+def _one_point(sys: PackedSystem, exc: PackedExcitation, sos, omit: int = 0) -> tuple:
     """The kernels take batches: a single run is a batch of one point (row views of 2-D/3-D arrays); ``omit`` goes
     into the copy of p (``P_OMIT``). The arrays the kernel writes are new; those it only reads are views of the
     packed arrays where these are writable and contiguous (shared between runs, never written), else copies (a
-    read-only array would type a new kernel signature)."""
+    read-only array would type a new kernel signature). Returns (MODEL, P, TAB, EX, EXA, EXV, EXD, S0, ACC, INFO, SF,
+    SS, BAT, FILT)."""
     p = sys.p[None, :].copy()
     p[0, K.P_OMIT] = omit
     n = sys.n
-    return {
-        "MODEL": _model_row(sys.model),
-        "P": p,
-        "TAB": np.ascontiguousarray(sys.tab[None, :, :]),
-        "EX": _read_row(exc.ex),
-        "EXA": _read_row(exc.exa),
-        "EXV": _read_row(exc.exv),
-        "EXD": _read_row(exc.exd),
-        "S0": sys.s0[None, :].copy(),
-        "ACC": np.zeros((1, K.NACC, K.NOBS)),  # (the kernel initialises what it writes)
-        "INFO": np.zeros((1, K.I_SIZE)),
-        "SF": np.zeros((1, n)),
-        "SS": np.zeros((1, n)),
-        "BAT": np.zeros((1, K.NB + 1, K.NBCOL)),
-        "FILT": weighting_rows(sos)[None, :, :],  # (the kernel keeps the filter's state in it)
-    }
+    return (_model_row(sys.model), p, np.ascontiguousarray(sys.tab[None, :, :]), _read_row(exc.ex), _read_row(exc.exa),
+            _read_row(exc.exv), _read_row(exc.exd), sys.s0[None, :].copy(),
+            np.zeros((1, K.NACC, K.NOBS)),  # ACC (the kernel initialises what it writes)
+            np.zeros((1, K.I_SIZE)),  # INFO
+            np.zeros((1, n)), np.zeros((1, n)),  # SF, SS
+            np.zeros((1, K.NB + 1, K.NBCOL)),  # BAT
+            weighting_rows(sos)[None, :, :])  # FILT (the kernel keeps the filter's state in it)
 
 
 def _read_row(a: np.ndarray) -> np.ndarray:
@@ -403,13 +396,12 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
     nsteps = int(np.floor(duration / h * (1 + 1e-12)))
     n_out = nsteps // decim + 1
     out_t, out_obs = _buffers(store, n_out, sel.size)
-    one = _one_point(sys, exc, sos, omit)
-    args = (one["MODEL"], one["P"], one["TAB"], one["EX"], one["EXA"], one["EXV"], one["EXD"], one["S0"],
-            float(duration), np.array([float(h)]), np.array([int(decim)], dtype=np.int64), float(settle),
-            bool(store), out_t, out_obs, one["ACC"], one["INFO"], one["SF"], one["SS"], one["BAT"], one["FILT"], sel,
-            K.workspace(sys.n))
-    wall = _run(K.entry("rk4", sys.model, sys.p[K.P_DEV] > 0.0), args, one["INFO"][0], duration, progress)
-    info = one["INFO"][0]
-    k = int(info[K.I_NOUT]) if store else 0
-    return _raw_run(*_stored(out_t, out_obs, k), one["ACC"][0], info, one["SF"][0], one["SS"][0], wall,
-                  h * decim, _filtered(sos, omit), sel, one["BAT"][0], omit)
+    model, p, tab, ex, exa, exv, exd, s0, acc, info, sf, ss, bat, filt = _one_point(sys, exc, sos, omit)
+    args = (model, p, tab, ex, exa, exv, exd, s0, float(duration), np.array([float(h)]),
+            np.array([int(decim)], dtype=np.int64), float(settle), bool(store), out_t, out_obs, acc, info, sf, ss, bat,
+            filt, sel, K.workspace(sys.n))
+    info0 = info[0]
+    wall = _run(K.entry("rk4", sys.model, p[0, K.P_DEV] > 0.0), args, info0, duration, progress)
+    k = int(info0[K.I_NOUT]) if store else 0
+    return _raw_run(*_stored(out_t, out_obs, k), acc[0], info0, sf[0], ss[0], wall, h * decim, _filtered(sos, omit),
+                    sel, bat[0], omit)
