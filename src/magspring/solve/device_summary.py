@@ -85,6 +85,7 @@ def _margin(spring, gap: float) -> tuple[float, float, str]:
 _SPRINGS: dict[int, tuple[Any, dict]] = {}
 _SPRINGS_LOCK = threading.Lock()
 _SPRINGS_SIZE = 64  # springs (and windings) remembered, with the verdicts of the gaps their runs reached
+_VERDICTS_SIZE = 4096  # margins and verdicts remembered per spring (~1 kB each)
 
 
 def _memo_of(obj) -> dict:
@@ -125,6 +126,8 @@ def _demag(spring, gaps: tuple[float, ...]) -> tuple[tuple[tuple[str, Any], ...]
                 f"{h_rev / 1e3:.0f} kA/m at gap {gap * 1e3:.1f} mm, above H_cj of {spring.grade} at "
                 f"{spring.temperature:g} C (margin {margin:+.3f}); a higher-H_cj grade or more travel "
                 f"margin avoids it")
+    if len(memo) >= _VERDICTS_SIZE:  # a long sweep over many gap pairs: start afresh rather than grow
+        memo.clear()
     memo[gaps] = (entries, flag)
     return entries, flag
 
