@@ -98,9 +98,11 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     for flag, text in device_flags:
         flags.append(flag)
         msg += f"; {text}"
-    # drop what does not apply: None, and non-finite floats (``v - v`` is 0 for a finite float, NaN otherwise)
-    summary = {k: v for k, v in summary.items()
-               if (v - v == 0.0 if type(v) is float else v is not None and (type(v) in _PLAIN or not _missing(v)))}
+    # drop what does not apply: None, and non-finite floats (``v - v`` is 0 for a finite float, NaN otherwise); in
+    # place, so that only the few keys dropped are touched twice (the others keep their order)
+    for k in [k for k, v in summary.items()
+              if not (v - v == 0.0 if type(v) is float else v is not None and (type(v) in _PLAIN or not _missing(v)))]:
+        del summary[k]
     if raw.time.size:  # rows of the stored block: no copy
         skip = _constants(psys).irrelevant
         obs = raw.obs
