@@ -72,7 +72,8 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     il = info.tolist()
     t_end = il[K.I_T]
     summary = summarize(system, psys, raw, settle, t_end, stochastic=stochastic_input(pexc.kind, pexc.meta))
-    ledger = ledger_from(psys, pexc, raw, t_end)
+    c = _constants(psys)
+    ledger = ledger_from(psys, pexc, raw, t_end, constants=c)
     res_rel = ledger.residual_rel
     summary["status"] = status
     summary["duration_s"] = t_end
@@ -104,7 +105,7 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
               if not (v - v == 0.0 if type(v) is float else v is not None and (type(v) in _PLAIN or not _missing(v)))]:
         del summary[k]
     if raw.time.size:  # rows of the stored block: no copy
-        skip = _constants(psys).irrelevant
+        skip = c.irrelevant
         obs = raw.obs
         signals = {_NAMES[j]: obs[c] for c, j in enumerate(raw.sel.tolist()) if _NAMES[j] not in skip}
     else:
@@ -504,14 +505,16 @@ def _with_se(key: str, value: Any, se: dict[str, float]) -> list[tuple[str, Any]
     return [(key, value), (f"{key}_se", float(err))]
 
 
-def ledger_from(psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, t_end: float) -> EnergyLedger:
-    """Energy ledger over the averaging window from the energy states and the stored energy at both ends."""
+def ledger_from(psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, t_end: float, *,
+                constants: _Constants | None = None) -> EnergyLedger:
+    """Energy ledger over the averaging window from the energy states and the stored energy at both ends
+    (``constants``: :func:`_constants` of ``psys``, when the caller has them)."""
     ts = float(raw.info[K.I_SETTLE_T])
     ds, tw = _window(raw, ts, t_end)
     if tw <= 0:
         return EnergyLedger(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     p = psys.p
-    c = _constants(psys)
+    c = _constants(psys) if constants is None else constants
     singular = c.law in (K.LAW_PAPER, K.LAW_DIPOLE)
     one = not c.two
     L = c.L
