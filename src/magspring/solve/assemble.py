@@ -258,21 +258,22 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
     if n > 0:
         # the per-observable statistics: mean, RMS, mean |.|, peak |.|
         a_sum, a_sq, a_abs, a_max, a_min = acc[:5].tolist()
-        rows, order, means, abss, rmss, peaks = _put_rows(raw.omit)  # the per-signal statistics (table _PUT)
-        out.update(dict.fromkeys(order))  # their keys in the table's order, then each kind's values
-        out.update(zip(means[0], [a_sum[i] / n for i in means[1]], strict=True))
-        out.update(zip(abss[0], [a_abs[i] / n for i in abss[1]], strict=True))
-        out.update(zip(rmss[0], [_sqrt0(a_sq[i] / n) for i in rmss[1]], strict=True))
-        out.update(zip(peaks[0], [_peak(a_max[i], a_min[i]) for i in peaks[1]], strict=True))
-        if bm is not None:
-            for i, batched, k_mean, k_abs, k_rms, _k_peak in rows:
-                if batched:
-                    if k_mean is not None:
-                        se[k_mean] = standard_error(bm.mean[:, i])
-                    if k_abs is not None:
-                        se[k_abs] = standard_error(bm.mean_abs[:, i])
-                    if k_rms is not None:
-                        se[k_rms] = rms_standard_error(bm.mean_square[:, i], out[k_rms])
+        for i, batched, k_mean, k_abs, k_rms, k_peak in _put_rows(raw.omit):  # the per-signal statistics (_PUT)
+            if k_mean is not None:
+                out[k_mean] = a_sum[i] / n
+            if k_abs is not None:
+                out[k_abs] = a_abs[i] / n
+            if k_rms is not None:
+                out[k_rms] = _sqrt0(a_sq[i] / n)
+            if k_peak is not None:
+                out[k_peak] = _peak(a_max[i], a_min[i])
+            if batched and bm is not None:
+                if k_mean is not None:
+                    se[k_mean] = standard_error(bm.mean[:, i])
+                if k_abs is not None:
+                    se[k_abs] = standard_error(bm.mean_abs[:, i])
+                if k_rms is not None:
+                    se[k_rms] = rms_standard_error(bm.mean_square[:, i], out[k_rms])
         gi = _GAP
         g_min, g_max = a_min[gi], a_max[gi]
         out["min_gap_m"] = g_min
@@ -430,18 +431,9 @@ def _rate_errors(se: dict, bm, iw: int, im: int, ie: int, it: int | None, ied: i
 
 
 @cache
-def _put_rows(omit: int) -> tuple:
-    """The rows of :data:`_PUT` whose observable group the kernel computed (``omit``: its ``OMIT_*`` bits), their
-    keys in order (mean, mean |.|, RMS, peak of each row) and, for each of the four statistics, its keys and the
-    observable of each."""
-    rows = tuple(row for row in _PUT if not _GROUP[row[0]] & omit)
-    order = tuple(k for row in rows for k in row[2:] if k is not None)
-
-    def kind(col):
-        pairs = [(row[col], row[0]) for row in rows if row[col] is not None]
-        return tuple(k for k, _ in pairs), tuple(i for _, i in pairs)
-
-    return rows, order, kind(2), kind(3), kind(4), kind(5)
+def _put_rows(omit: int) -> tuple[tuple, ...]:
+    """The rows of :data:`_PUT` whose observable group the kernel computed (``omit``: its ``OMIT_*`` bits)."""
+    return tuple(row for row in _PUT if not _GROUP[row[0]] & omit)
 
 
 def _band(scale: str, value: float) -> tuple[str, tuple[str, ...]]:
