@@ -165,8 +165,13 @@ def device_summary(system: Any, summary: dict[str, Any]) -> tuple[dict[str, Any]
     if spring is None:
         return out, flags
     L = float(spring.travel)
-    gaps = tuple(_rounded(float(g), L) for g in (summary.get("min_gap_m"), summary.get("max_gap_m"))
-                 if g is not None and math.isfinite(g))
+    g_lo, g_hi = summary.get("min_gap_m"), summary.get("max_gap_m")
+    lo = g_lo is not None and math.isfinite(g_lo)
+    hi = g_hi is not None and math.isfinite(g_hi)
+    if lo and hi:
+        gaps: tuple[float, ...] = (_rounded(float(g_lo), L), _rounded(float(g_hi), L))
+    else:
+        gaps = (_rounded(float(g_lo), L),) if lo else (_rounded(float(g_hi), L),) if hi else ()
     if gaps:
         entries, flag = _demag(spring, gaps)
         out.update(entries)
