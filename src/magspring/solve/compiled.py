@@ -5,6 +5,7 @@ Each run calls the entry specialised for its integrator, model and device tables
 
 from __future__ import annotations
 
+import math
 import threading
 import time as _time
 from dataclasses import dataclass, field
@@ -12,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from magspring.result import _frozen
 from magspring.solve import kernels as K
 from magspring.solve.jit import announce_compile
 from magspring.solve.packing import PackedExcitation, PackedSystem
@@ -252,18 +254,25 @@ def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration
     RawRun
     """
     sel = _sel(sel)
-    n_out = int(np.floor(duration / dt_out + 1e-9)) + 1
+    n_out = math.floor(duration / dt_out + 1e-9) + 1
     out_t, out_obs = _buffers(store, n_out, sel.size)
-    one = _one_point(sys, exc, sos, omit)
+    model, p, tab, ex, exa, exv, exd, s0, acc, info, sf, ss, bat, filt = _one_point(sys, exc, sos, omit)
     rows = K.WS_ROWS_DOP if method == "dop853" else K.WS_ROWS
-    args = (one["MODEL"], one["P"], one["TAB"], one["EX"], one["EXA"], one["EXV"], one["EXD"], one["S0"],
-            float(duration), float(rtol), np.ascontiguousarray(atol, dtype=float)[None, :], float(max_step),
-            np.array([float(dt_out)]), float(settle), bool(store), out_t, out_obs, one["ACC"], one["INFO"],
-            one["SF"], one["SS"], one["BAT"], one["FILT"], sel, int(max_steps), K.workspace(sys.n, rows))
-    wall = _run(K.entry(method, sys.model, sys.p[K.P_DEV] > 0.0), args, one["INFO"][0], duration, progress)
-    k = int(one["INFO"][0][K.I_NOUT]) if store else 0
-    return RawRun(*_stored(out_t, out_obs, k), one["ACC"][0], one["INFO"][0], one["SF"][0], one["SS"][0],
-                  wall, dt_out, _filtered(sos, omit), sel, one["BAT"][0], omit)
+    args = (model, p, tab, ex, exa, exv, exd, s0, float(duration), float(rtol),
+            np.ascontiguousarray(atol, dtype=float)[None, :], float(max_step), np.array([float(dt_out)]),
+            float(settle), bool(store), out_t, out_obs, acc, info, sf, ss, bat, filt, sel, int(max_steps),
+            K.workspace(sys.n, rows))
+    info0 = info[0]
+    wall = _run(K.entry(method, sys.model, p[0, K.P_DEV] > 0.0), args, info0, duration, progress)
+    k = int(info0[K.I_NOUT]) if store else 0
+    return _raw_run(*_stored(out_t, out_obs, k), acc[0], info0, sf[0], ss[0], wall, dt_out, _filtered(sos, omit), sel,
+                    bat[0], omit)
+
+
+def _raw_run(time, obs, acc, info, s_final, s_settle, wall_s, dt_out, filt_ok, sel, batches, omit) -> RawRun:
+    """``RawRun(...)`` with every field given, built without the frozen ``__init__`` (``result._frozen``)."""
+    return _frozen(RawRun, time=time, obs=obs, acc=acc, info=info, s_final=s_final, s_settle=s_settle, wall_s=wall_s,
+                   dt_out=dt_out, filt_ok=filt_ok, sel=sel, batches=batches, omit=omit)
 
 
 def run_dp54(sys: PackedSystem, exc: PackedExcitation, duration: float, **kw: Any) -> RawRun:
@@ -314,29 +323,39 @@ def _filtered(sos: np.ndarray | None, omit: int) -> bool:
     return sos is not None and not omit & K.OMIT_AW
 
 
-def _one_point(sys: PackedSystem, exc: PackedExcitation, sos, omit: int = 0) -> dict:
+def _one_point(sys: PackedSystem, exc: PackedExcitation, sos, omit: int = 0) -> tuple:
     """The kernels take batches: a single run is a batch of one point (row views of 2-D/3-D arrays); ``omit`` goes
-    into the copy of p (``P_OMIT``). The arrays the kernel writes are new; those it only reads are copies too (the
-    packed system's arrays are shared between runs, and a read-only array would type a new kernel signature)."""
+    into the copy of p (``P_OMIT``). The arrays the kernel writes are new; those it only reads are views of the
+    packed arrays where these are writable and contiguous (shared between runs, never written), else copies (a
+    read-only array would type a new kernel signature). Returns (MODEL, P, TAB, EX, EXA, EXV, EXD, S0, ACC, INFO, SF,
+    SS, BAT, FILT)."""
     p = sys.p[None, :].copy()
     p[0, K.P_OMIT] = omit
     n = sys.n
-    return {
-        "MODEL": np.array([sys.model], dtype=np.int64),
-        "P": p,
-        "TAB": np.ascontiguousarray(sys.tab[None, :, :]),
-        "EX": exc.ex[None, :].copy(),
-        "EXA": exc.exa[None, :].copy(),
-        "EXV": exc.exv[None, :].copy(),
-        "EXD": exc.exd[None, :].copy(),
-        "S0": sys.s0[None, :].copy(),
-        "ACC": np.zeros((1, K.NACC, K.NOBS)),  # (the kernel initialises what it writes)
-        "INFO": np.zeros((1, K.I_SIZE)),
-        "SF": np.zeros((1, n)),
-        "SS": np.zeros((1, n)),
-        "BAT": np.zeros((1, K.NB + 1, K.NBCOL)),
-        "FILT": weighting_rows(sos)[None, :, :],
-    }
+    return (_model_row(sys.model), p, np.ascontiguousarray(sys.tab[None, :, :]), _read_row(exc.ex), _read_row(exc.exa),
+            _read_row(exc.exv), _read_row(exc.exd), sys.s0[None, :].copy(),
+            np.zeros((1, K.NACC, K.NOBS)),  # ACC (the kernel initialises what it writes)
+            np.zeros((1, K.I_SIZE)),  # INFO
+            np.zeros((1, n)), np.zeros((1, n)),  # SF, SS
+            np.zeros((1, K.NB + 1, K.NBCOL)),  # BAT
+            weighting_rows(sos)[None, :, :])  # FILT (the kernel keeps the filter's state in it)
+
+
+def _read_row(a: np.ndarray) -> np.ndarray:
+    """A (1, n) row of a 1-D array the kernel only reads: a view when the array is writable and contiguous."""
+    f = a.flags
+    return a[None, :] if f.c_contiguous and f.writeable else np.array(a, dtype=float)[None, :]
+
+
+_MODEL_ROWS: dict[int, np.ndarray] = {}
+
+
+def _model_row(model: int) -> np.ndarray:
+    """The one-point MODEL array of a model code (shared: the kernels only read it)."""
+    row = _MODEL_ROWS.get(model)
+    if row is None:
+        row = _MODEL_ROWS[model] = np.array([model], dtype=np.int64)
+    return row
 
 
 def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: float, decim: int, settle: float,
@@ -377,13 +396,12 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
     nsteps = int(np.floor(duration / h * (1 + 1e-12)))
     n_out = nsteps // decim + 1
     out_t, out_obs = _buffers(store, n_out, sel.size)
-    one = _one_point(sys, exc, sos, omit)
-    args = (one["MODEL"], one["P"], one["TAB"], one["EX"], one["EXA"], one["EXV"], one["EXD"], one["S0"],
-            float(duration), np.array([float(h)]), np.array([int(decim)], dtype=np.int64), float(settle),
-            bool(store), out_t, out_obs, one["ACC"], one["INFO"], one["SF"], one["SS"], one["BAT"], one["FILT"], sel,
-            K.workspace(sys.n))
-    wall = _run(K.entry("rk4", sys.model, sys.p[K.P_DEV] > 0.0), args, one["INFO"][0], duration, progress)
-    info = one["INFO"][0]
-    k = int(info[K.I_NOUT]) if store else 0
-    return RawRun(*_stored(out_t, out_obs, k), one["ACC"][0], info, one["SF"][0], one["SS"][0], wall,
-                  h * decim, _filtered(sos, omit), sel, one["BAT"][0], omit)
+    model, p, tab, ex, exa, exv, exd, s0, acc, info, sf, ss, bat, filt = _one_point(sys, exc, sos, omit)
+    args = (model, p, tab, ex, exa, exv, exd, s0, float(duration), np.array([float(h)]),
+            np.array([int(decim)], dtype=np.int64), float(settle), bool(store), out_t, out_obs, acc, info, sf, ss, bat,
+            filt, sel, K.workspace(sys.n))
+    info0 = info[0]
+    wall = _run(K.entry("rk4", sys.model, p[0, K.P_DEV] > 0.0), args, info0, duration, progress)
+    k = int(info0[K.I_NOUT]) if store else 0
+    return _raw_run(*_stored(out_t, out_obs, k), acc[0], info0, sf[0], ss[0], wall, h * decim, _filtered(sos, omit),
+                    sel, bat[0], omit)

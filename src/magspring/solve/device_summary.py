@@ -26,8 +26,11 @@ Coil
 from __future__ import annotations
 
 import math
+import threading
 from functools import lru_cache
 from typing import Any
+
+from magspring.physics.winding import NATURAL_CONVECTION
 
 __all__ = ["device_summary"]
 
@@ -35,12 +38,22 @@ _GAP_ROUND = 1e-4  # [m] gaps are rounded to this (towards the nearer magnet) fo
 
 
 def _spring_of(system: Any):
-    from magspring.physics.spring import MagneticSpring
-
     sp = getattr(system, "suspension_spring", None)
     if sp is None and type(system).__name__ == "PhysicalModel":
         sp = getattr(system, "spring", None)
-    return sp if isinstance(sp, MagneticSpring) else None
+    return sp if isinstance(sp, _spring_class()) else None
+
+
+_CLASSES: list[type] = []
+
+
+def _spring_class() -> type:
+    """:class:`~magspring.physics.spring.MagneticSpring` (imported on first use)."""
+    if not _CLASSES:
+        from magspring.physics.spring import MagneticSpring
+
+        _CLASSES.append(MagneticSpring)
+    return _CLASSES[0]
 
 
 def _identical(spring) -> bool:
@@ -67,6 +80,56 @@ def _margin(spring, gap: float) -> tuple[float, float, str]:
     k = int(np.argmax(h))
     hcj = float(spring.material.coercivity(spring.temperature))
     return 1.0 - float(h[k]) / hcj, float(h[k]), str(MAGNET_NAMES[k])
+
+
+_SPRINGS: dict[int, tuple[Any, dict]] = {}
+_SPRINGS_LOCK = threading.Lock()
+_SPRINGS_SIZE = 64  # springs (and windings) remembered, with the verdicts of the gaps their runs reached
+_VERDICTS_SIZE = 4096  # margins and verdicts remembered per spring (~1 kB each)
+
+
+def _memo_of(obj) -> dict:
+    """A memo for one frozen object (a spring or a winding), found by ``id`` (a dataclass's hash walks all its
+    fields, a dictionary by ``id`` does not; the entry holds the object, so the id stays its own)."""
+    hit = _SPRINGS.get(id(obj))
+    if hit is not None and hit[0] is obj:
+        return hit[1]
+    with _SPRINGS_LOCK:
+        while len(_SPRINGS) >= _SPRINGS_SIZE:
+            _SPRINGS.pop(next(iter(_SPRINGS)))
+        memo: dict = {}
+        _SPRINGS[id(obj)] = (obj, memo)
+    return memo
+
+
+def _demag(spring, gaps: tuple[float, ...]) -> tuple[tuple[tuple[str, Any], ...], tuple[str, str] | None]:
+    """The summary entries and the flag (or None) of the demagnetisation check at the rounded ``gaps`` [m] (the
+    run's extremes, smallest first), memoised per spring: every value is a function of the spring and the gaps."""
+    memo = _memo_of(spring)
+    hit = memo.get(gaps)
+    if hit is not None:
+        return hit
+    checked = []
+    for g in gaps:
+        m = memo.get(g)
+        if m is None:
+            m = memo[g] = _margin(spring, g)
+        checked.append((g, *m))
+    gap, margin, h_rev, magnet = min(checked, key=lambda c: c[1])
+    entries = (("demag_margin_min", margin), ("demag_reverse_field_A_per_m", h_rev), ("demag_worst_gap_m", gap),
+               ("demag_worst_magnet", magnet), ("demag_grade", spring.grade),
+               ("demag_temperature_C", float(spring.temperature)))
+    flag = None
+    if margin < 0.0:
+        flag = ("demagnetisation",
+                f"irreversible demagnetisation expected: the {magnet} magnet's reverse field reaches "
+                f"{h_rev / 1e3:.0f} kA/m at gap {gap * 1e3:.1f} mm, above H_cj of {spring.grade} at "
+                f"{spring.temperature:g} C (margin {margin:+.3f}); a higher-H_cj grade or more travel "
+                f"margin avoids it")
+    if len(memo) >= _VERDICTS_SIZE:  # a long sweep over many gap pairs: start afresh rather than grow
+        memo.clear()
+    memo[gaps] = (entries, flag)
+    return entries, flag
 
 
 def _rounded(gap: float, travel: float) -> float:
@@ -102,20 +165,18 @@ def device_summary(system: Any, summary: dict[str, Any]) -> tuple[dict[str, Any]
     if spring is None:
         return out, flags
     L = float(spring.travel)
-    gaps = [summary.get("min_gap_m"), summary.get("max_gap_m")]
-    rounded = [_rounded(float(g), L) for g in gaps if g is not None and math.isfinite(g)]
-    checked = [(g, *_margin(spring, g)) for g in rounded]
-    if checked:
-        gap, margin, h_rev, magnet = min(checked, key=lambda c: c[1])
-        out.update({"demag_margin_min": margin, "demag_reverse_field_A_per_m": h_rev, "demag_worst_gap_m": gap,
-                    "demag_worst_magnet": magnet, "demag_grade": spring.grade,
-                    "demag_temperature_C": float(spring.temperature)})
-        if margin < 0.0:
-            flags.append(("demagnetisation",
-                          f"irreversible demagnetisation expected: the {magnet} magnet's reverse field reaches "
-                          f"{h_rev / 1e3:.0f} kA/m at gap {gap * 1e3:.1f} mm, above H_cj of {spring.grade} at "
-                          f"{spring.temperature:g} C (margin {margin:+.3f}); a higher-H_cj grade or more travel "
-                          f"margin avoids it"))
+    g_lo, g_hi = summary.get("min_gap_m"), summary.get("max_gap_m")
+    lo = g_lo is not None and math.isfinite(g_lo)
+    hi = g_hi is not None and math.isfinite(g_hi)
+    if lo and hi:
+        gaps: tuple[float, ...] = (_rounded(float(g_lo), L), _rounded(float(g_hi), L))
+    else:
+        gaps = (_rounded(float(g_lo), L),) if lo else (_rounded(float(g_hi), L),) if hi else ()
+    if gaps:
+        entries, flag = _demag(spring, gaps)
+        out.update(entries)
+        if flag is not None:
+            flags.append(flag)
     coil = getattr(system, "coil", None)
     pe = summary.get("mean_electrical_power_W")
     if coil is not None and pe is not None and math.isfinite(pe) and pe >= 0.0:
@@ -126,11 +187,31 @@ def device_summary(system: Any, summary: dict[str, Any]) -> tuple[dict[str, Any]
         device = getattr(system, "device", None)
         winding = getattr(device, "winding", None) if device is not None else None
         if winding is not None:
-            j = float(winding.current_density(i_rms))
-            rise = float(winding.temperature_rise(out["coil_loss_W"]))
+            j, rise, warn = _winding_figures(winding, i_rms, out["coil_loss_W"])
             out["coil_current_density_A_per_mm2"] = j / 1e6
             out["coil_temperature_rise_K"] = rise
-            warn = winding.limit_warnings(i_rms)
             if warn:
                 flags.append(("coil-thermal", "; ".join(warn)))
     return out, flags
+
+
+def _winding_figures(winding, i_rms: float, loss: float) -> tuple[float, float, list[str]]:
+    """``Winding.current_density(i_rms)`` [A/m^2], ``Winding.temperature_rise(loss)`` [K] and
+    ``Winding.limit_warnings(i_rms)`` [-] of an RMS current ``i_rms`` [A] and a copper loss ``loss`` [W].
+
+    The same IEEE operations as those methods, on Python floats (they take arrays and check them: ~10 us for the
+    three); the warnings' text comes from :meth:`~magspring.physics.winding.Winding.limit_warnings` itself, called
+    when a figure is within 1e-9 of its limit or beyond it (tests/test_overhead_identity.py compares all three with
+    the methods)."""
+    memo = _memo_of(winding)
+    c = memo.get("figures")
+    if c is None:  # its properties, computed once (the winding is frozen)
+        c = memo["figures"] = (winding.wire_area, NATURAL_CONVECTION * winding.outer_surface, winding.resistance,
+                               winding.current_density_limit, winding.max_temperature)
+    area, cooling, resistance, j_lim, t_max = c
+    j = abs(i_rms) / area
+    rise = loss / cooling
+    # limit_warnings: the density, and ambient (20 C) + the rise of the winding's own copper loss I^2 R(T)
+    t = 20.0 + (i_rms * i_rms * resistance) / cooling
+    near = j > j_lim * (1.0 - 1e-9) or t > t_max - 1e-9 * max(abs(t_max), 1.0)
+    return j, rise, (winding.limit_warnings(i_rms) if near else [])
