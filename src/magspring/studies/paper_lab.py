@@ -244,6 +244,8 @@ def fig7_white_noise(*, duration: float = 500.0, seed: int = 1, zoom: tuple[floa
     edges = np.linspace(0, t.size, nb + 1).astype(int)
 
     def env(x, fn):
+        if x.size == edges[-1] and np.all(edges[1:] > edges[:-1]):  # every bin holds samples: one ufunc pass
+            return (np.minimum if fn is np.min else np.maximum).reduceat(x, edges[:-1])
         return np.array([fn(x[a:b]) for a, b in itertools.pairwise(edges)])
 
     data: dict[str, Any] = {}
