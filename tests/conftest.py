@@ -59,6 +59,18 @@ def same_values(a, b) -> bool:
     return type(a) is type(b) and a == b
 
 
+def packed(sysm, exc, dur):
+    """The packed system (with the initial state its excitation sets) and the packed excitation of a ``dur`` [s]
+    run, as :func:`magspring.simulate` packs them (import as ``from conftest import packed``)."""
+    from dataclasses import replace
+
+    from magspring.solve.packing import initial_state, pack_excitation, pack_system
+
+    ps = pack_system(sysm)
+    pe = pack_excitation(exc, dur)
+    return replace(ps, s0=initial_state(ps, pe)), pe
+
+
 def run_packed(method, ps, pe, omit, **kw):
     """One packed 1 s run of ``method`` ("rk4": h 1 ms, every 4th step sampled; else rtol 1e-8, 256 Hz output) with
     the observable groups ``omit`` left out [-]; ``kw`` goes to the compiled runner (settle, store, sel).

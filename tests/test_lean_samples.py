@@ -9,10 +9,9 @@ import numpy as np
 import pytest
 
 import magspring as ms
-from conftest import run_packed
+from conftest import packed, run_packed
 from magspring.result import SIGNALS
 from magspring.solve import kernels as K
-from magspring.solve.packing import initial_state, pack_excitation, pack_system
 
 COIL = ms.Coil(k_t=75.0, r_coil=2.0, r_load=2.0)
 SYSTEMS = {
@@ -75,14 +74,6 @@ def test_random_input_in_a_lean_run_keeps_its_batches():
     assert np.array_equal(lean["gap"], full["gap"])
 
 
-def _packed(sysm, exc, dur):
-    ps = pack_system(sysm)
-    pe = pack_excitation(exc, dur)
-    from dataclasses import replace
-
-    return replace(ps, s0=initial_state(ps, pe)), pe
-
-
 @pytest.mark.parametrize("method", ["dp54", "dop853", "rk4"])
 @pytest.mark.parametrize("stored", [("gap", "velocity"), ("gap", "excitation")])
 def test_auxiliary_observables_are_computed_only_when_stored(method, stored):
@@ -90,7 +81,7 @@ def test_auxiliary_observables_are_computed_only_when_stored(method, stored):
     and displacement, coil current and voltage, unsprung displacement) out unless a stored signal is one of them:
     the excitation's accumulators then keep their initial values; the accumulated lean observables, the counters
     and the final and window-start states are the full run's either way."""
-    ps, pe = _packed(SYSTEMS["physical-coil"](), SINE, 1.0)
+    ps, pe = packed(SYSTEMS["physical-coil"](), SINE, 1.0)
     sel = np.array([IDX[s] for s in stored], dtype=np.int64)
     kw = {"settle": 0.2, "store": True, "sel": sel}
 

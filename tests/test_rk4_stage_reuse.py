@@ -12,11 +12,10 @@ import numpy as np
 import pytest
 
 import magspring as ms
-from conftest import run_packed
+from conftest import packed, run_packed
 from magspring.result import SIGNALS
 from magspring.solve import kernels as K
 from magspring.solve.compiled import run_rk4
-from magspring.solve.packing import initial_state, pack_excitation, pack_system
 
 IDX = {n: i for i, n in enumerate(SIGNALS)}
 COIL = ms.Coil(k_t=75.0, r_coil=2.0, r_load=2.0, inductance=5e-3)
@@ -33,14 +32,6 @@ SINE = ms.Sinusoid(frequency=3.0, amplitude=4.0)
 STORED = np.array([IDX["gap"], IDX["velocity"]], dtype=np.int64)
 
 
-def _packed(sysm, exc, dur):
-    from dataclasses import replace
-
-    ps = pack_system(sysm)
-    pe = pack_excitation(exc, dur)
-    return replace(ps, s0=initial_state(ps, pe)), pe
-
-
 def _same_trajectory(full, plain):
     assert np.array_equal(full.s_final, plain.s_final)
     assert np.array_equal(full.s_settle, plain.s_settle)
@@ -54,7 +45,7 @@ def _same_trajectory(full, plain):
 @pytest.mark.parametrize("inp", ["sine", "noise"])
 def test_reused_first_stage_leaves_the_run_unchanged(name, inp):
     exc = NOISE if inp == "noise" else (BUMPY if name.startswith("quarter") else SINE)
-    ps, pe = _packed(SYSTEMS[name](), exc, 1.0)
+    ps, pe = packed(SYSTEMS[name](), exc, 1.0)
     kw = {"settle": 0.3, "store": True, "sel": STORED}
     full = run_packed("rk4", ps, pe, 0, **kw)  # samples evaluate the right-hand side: the next stage reuses it
     plain = run_packed("rk4", ps, pe, K.OMIT_FORCE | K.OMIT_AW | K.OMIT_BATCH, **kw)  # every stage evaluated
@@ -70,7 +61,7 @@ def test_reuse_at_every_step_and_at_the_end_of_a_sampled_record(decim):
     t = np.arange(0.0, 0.5 + 0.5 / rate, 1.0 / rate)
     rng = np.random.default_rng(11)
     rec = ms.SampledSignal.from_arrays(t, acceleration=rng.normal(0.0, 3.0, t.size))
-    ps, pe = _packed(ms.PhysicalModel.from_preset("paper-n52"), rec, float(t[-1]))
+    ps, pe = packed(ms.PhysicalModel.from_preset("paper-n52"), rec, float(t[-1]))
     kw = {"settle": 0.1, "store": True, "sel": STORED}
     full = run_rk4(ps, pe, float(t[-1]), h=1.0 / rate, decim=decim, omit=0, **kw)
     plain = run_rk4(ps, pe, float(t[-1]), h=1.0 / rate, decim=decim, omit=K.OMIT_FORCE | K.OMIT_AW | K.OMIT_BATCH,

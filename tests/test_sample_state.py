@@ -13,10 +13,9 @@ import numpy as np
 import pytest
 
 import magspring as ms
-from conftest import run_packed
+from conftest import packed, run_packed
 from magspring.result import SIGNALS
 from magspring.solve import kernels as K
-from magspring.solve.packing import initial_state, pack_excitation, pack_system
 
 IDX = {n: i for i, n in enumerate(SIGNALS)}
 COIL_L = ms.Coil(k_t=75.0, r_coil=2.0, r_load=2.0, inductance=5e-3)
@@ -31,21 +30,13 @@ STORED = np.array([IDX[n] for n in ("gap", "velocity", "relative_acceleration", 
                                     "electrical_power", "body_acceleration", "tyre_force")], dtype=np.int64)
 
 
-def _packed(sysm, exc, dur):
-    from dataclasses import replace
-
-    ps = pack_system(sysm)
-    pe = pack_excitation(exc, dur)
-    return replace(ps, s0=initial_state(ps, pe)), pe
-
-
 @pytest.mark.parametrize("method", ["dp54", "dop853"])
 @pytest.mark.parametrize("name", list(SYSTEMS))
 def test_samples_without_batches_equal_the_whole_state_samples(name, method):
     sysm = SYSTEMS[name]()
     exc = ms.Sinusoid(frequency=2.0, displacement=0.01) if name.startswith("quarter") else ms.Sinusoid(
         frequency=3.0, amplitude=4.0)
-    ps, pe = _packed(sysm, exc, 1.0)
+    ps, pe = packed(sysm, exc, 1.0)
     kw = {"settle": 0.37, "store": True, "sel": STORED}
     whole = run_packed(method, ps, pe, 0, **kw)  # batch sums on: every sample interpolates all n components
     part = run_packed(method, ps, pe, K.OMIT_BATCH, **kw)  # positions and velocities (and a current state) only

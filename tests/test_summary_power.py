@@ -14,13 +14,12 @@ import numpy as np
 import pytest
 
 import magspring as ms
-from conftest import run_packed
+from conftest import packed, run_packed
 from magspring.errors import InputError
 from magspring.result import SIGNALS
 from magspring.solve import kernels as K
 from magspring.solve.batch import run_batch
 from magspring.solve.compiled import omit_mask
-from magspring.solve.packing import initial_state, pack_excitation, pack_system
 
 COIL = ms.Coil(k_t=75.0, r_coil=2.0, r_load=2.0)
 SYSTEMS = {
@@ -86,19 +85,11 @@ def test_stored_signals_of_a_power_run_are_the_full_runs(method):
     assert "a_w_m_s2" not in acc.summary
 
 
-def _packed(sysm, exc, dur):
-    ps = pack_system(sysm)
-    pe = pack_excitation(exc, dur)
-    from dataclasses import replace
-
-    return replace(ps, s0=initial_state(ps, pe)), pe
-
-
 @pytest.mark.parametrize("method", ["dp54", "dop853", "rk4"])
 def test_omitted_observables_are_not_computed(method):
     """The kernels leave the force group out: its accumulators keep their initial values (0, 0, 0, -inf, +inf, 0),
     its stored rows are 0, the batch sums are not made; the state group is accumulated as in the full run."""
-    ps, pe = _packed(SYSTEMS["physical-coil"](), SINE, 1.0)
+    ps, pe = packed(SYSTEMS["physical-coil"](), SINE, 1.0)
     sel = np.arange(K.NOBS, dtype=np.int64)
     kw = {"settle": 0.0, "store": True, "sel": sel}
 
