@@ -188,7 +188,7 @@ def _coil_coupling(y, p, tab):
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def _state_1dof(acc, vel, dis, fmag, rad, kt, s, p, tab, obs):
+def _state_1dof(acc, vel, dis, fmag, rad, kt, s, p, obs):
     """The 1-DOF state group into obs, from the excitation (acc [m/s^2], vel [m/s], dis [m]), the magnet force
     fmag [N], the Eq. 9 radicand rad [1/s^2] and the coil coupling kt [N/A] at the gap (the right-hand side's, or
     :func:`_coil_coupling`); reads obs[O_PELEC] (set before, or 0)."""
@@ -233,7 +233,7 @@ def observe_1dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     obs[O_PMECH] = work[S1_EM]
     obs[O_PIN] = work[S1_WIN]
     obs[O_DAMP] = c
-    _state_1dof(acc, vel, dis, fmag, rad, kt, s, p, tab, obs)
+    _state_1dof(acc, vel, dis, fmag, rad, kt, s, p, obs)
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
@@ -244,7 +244,7 @@ def observe_state_1dof(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
     acc, vel, dis = excite(t, ex, exa, exv, exd)
     y = p[P_Y0] + s[S1_X]
     fmag, rad = spring_force(y, p, tab)
-    _state_1dof(acc, vel, dis, fmag, rad, _coil_coupling(y, p, tab), s, p, tab, obs)
+    _state_1dof(acc, vel, dis, fmag, rad, _coil_coupling(y, p, tab), s, p, obs)
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
