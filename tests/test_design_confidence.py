@@ -155,8 +155,11 @@ def test_confidence_one_half_judges_the_estimates_themselves():
     half = optimise_design(400.0, "C", confidence=0.5, **kw)
     strict = optimise_design(400.0, "C", confidence=0.99, **kw)
     ev = half.evaluations[half.evaluations["simulated"]]
-    np.testing.assert_allclose(ev["g_comfort"], ev["a_w_m_s2"] / 1.6 - 1.0, rtol=1e-13)
-    np.testing.assert_allclose(ev["g_road_holding"], ev["tyre_load_ratio_rms_worst"] * 3.0 - 1.0, rtol=1e-13)
+    # g = ratio / limit - 1: the subtraction's rounding is a few ulp of 1 (absolute), which is large relative to a
+    # g near 0 (a design at its limit): hence atol, as in the constraint tests above
+    np.testing.assert_allclose(ev["g_comfort"], ev["a_w_m_s2"] / 1.6 - 1.0, rtol=1e-13, atol=4 * np.finfo(float).eps)
+    np.testing.assert_allclose(ev["g_road_holding"], ev["tyre_load_ratio_rms_worst"] * 3.0 - 1.0, rtol=1e-13,
+                               atol=4 * np.finfo(float).eps)
     # the same candidates (same seed, same record); a stricter confidence never admits more of them
     assert strict.evaluations["feasible"].sum() <= half.evaluations["feasible"].sum()
 

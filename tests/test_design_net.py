@@ -188,7 +188,9 @@ def test_the_searched_design_carries_its_net_energy_by_hand(tiny):
     assert tiny.car.unsprung_mass == pytest.approx(40.0 + tiny.unsprung_added_kg, rel=1e-12)
     assert tiny.wheel_hop_Hz == pytest.approx(
         math.sqrt((k + kt) / (40.0 + tiny.unsprung_added_kg)) / (2 * math.pi), rel=1e-9)
-    assert tiny.wheel_hop_Hz < tiny.statics["wheel_hop_frequency_Hz"]  # the runs' 40 kg wheel hops faster
+    # the statics' wheel hop is the run car's (the same 40 kg wheel with the device's unsprung parts, the same tangent
+    # stiffness): equal to round-off (a strict "<" here held only by a rounding accident, and failed with numpy 2.4.6)
+    assert tiny.wheel_hop_Hz == pytest.approx(tiny.statics["wheel_hop_frequency_Hz"], rel=1e-12)
     # the same figures in the evaluations table, the JSON summary and the dataset's attributes
     row = tiny.evaluations[tiny.evaluations["harvest_rank"] == 1].iloc[0]
     assert row["net_wh_per_km"] == pytest.approx(tiny.net_wh_per_km, rel=1e-12)
