@@ -59,6 +59,64 @@ def same_values(a, b) -> bool:
     return type(a) is type(b) and a == b
 
 
+# A lean output sample of the adaptive integrators takes the sinusoid's cos and sin rotated from the previous
+# sample's (magspring.solve.kernels.excitation.sine_at_sample), a full one evaluates them: the values built from
+# them (the base acceleration, the Eq. 11 power, the quarter car's road and tyre force) agree to ~1e-14 of their
+# size (tests/test_sine_rotation.py checks the bound sample by sample); everything else exactly.
+ROTATED_SIGNALS = ("base_acceleration", "eq11_power", "tyre_force")
+ROTATED_KEYS = {"base_acceleration": "peak_base_acceleration_m_s2", "eq11": "peak_eq11_power_W",
+                "tyre_force": "rms_dynamic_tyre_force_N", "tyre_load_ratio": "tyre_load_ratio_rms"}
+"""Summary keys holding one of these names -> the key whose value sizes them (their error scales with it)."""
+ROTATED_TOL = 1e-13
+"""Relative to the size of the rotated values: several times the rotation's bound at these runs' phases [-]."""
+
+
+def assert_same_summary(lean: dict, full: dict) -> None:
+    """Every key of ``lean`` in ``full`` with the same value (exactly, NaN equal to NaN), but the keys of the
+    rotated values (:data:`ROTATED_KEYS`), which agree to :data:`ROTATED_TOL` of their size.
+    (import as ``from conftest import assert_same_summary``)"""
+    for k, v in lean.items():
+        assert k in full, k
+        w = full[k]
+        size = next((key for name, key in ROTATED_KEYS.items() if name in k), None)
+        if isinstance(v, float) and math.isnan(v):
+            assert isinstance(w, float) and math.isnan(w), (k, v, w)
+        elif size is not None and type(v) is float:
+            assert type(w) is float and abs(v - w) <= ROTATED_TOL * abs(full[size]), (k, v, w)
+        else:
+            assert type(v) is type(w) and v == w, (k, v, w)
+
+
+def assert_same_signal(name: str, lean, full) -> None:
+    """Stored signal ``name`` of a lean run equal to the full run's: exactly, or for :data:`ROTATED_SIGNALS` to
+    :data:`ROTATED_TOL` of the full signal's peak plus the tyre's static load it rides on (whose rounding the
+    dynamic tyre force carries). (import as ``from conftest import assert_same_signal``)"""
+    a, b = np.asarray(lean.signals[name]), np.asarray(full.signals[name])
+    if name not in ROTATED_SIGNALS:
+        assert np.array_equal(a, b), name
+        return
+    size = float(np.max(np.abs(b))) + float(full.summary.get("static_tyre_load_N", 0.0))
+    assert a.shape == b.shape and float(np.max(np.abs(a - b))) <= ROTATED_TOL * size, name
+
+
+def assert_same_accumulators(lean_acc, full_acc, n: int, rows=None) -> None:
+    """The kernels' statistics (sum, sum of squares, sum of |.|, max, min: rows 0-4) of the observables ``rows``
+    (default: the lean samples' ``POWER_ACC``) of ``n`` samples: exactly, or for the rotated observables (base
+    acceleration, Eq. 11 power, tyre force) to :data:`ROTATED_TOL` of n x their peak (sums) or their peak.
+    (import as ``from conftest import assert_same_accumulators``)"""
+    from magspring.solve import kernels as K
+
+    rotated = (K.O_ABASE, K.O_PEQ11, K.O_TYRE)
+    for k in (K.POWER_ACC if rows is None else rows).tolist():
+        a, b = lean_acc[:5, k], full_acc[:5, k]
+        if k not in rotated:
+            assert np.array_equal(a, b), k
+            continue
+        peak = max(abs(b[3]), abs(b[4]))
+        scale = np.array([n * peak, n * peak * peak, n * peak, peak, peak])
+        assert np.all(np.abs(a - b) <= ROTATED_TOL * scale), (k, a, b)
+
+
 def packed(sysm, exc, dur):
     """The packed system (with the initial state its excitation sets) and the packed excitation of a ``dur`` [s]
     run, as :func:`magspring.simulate` packs them (import as ``from conftest import packed``)."""

@@ -1,6 +1,7 @@
 """Lean output samples (issue 21): a run without the force group whose stored signals are all read by the power
 summary (``OMIT_AUX``, set by the kernels) computes at each sample only those observables, from the position and
-velocity components of the state, and gives exactly the full run's values for everything it reports or stores.
+velocity components of the state, and gives exactly the full run's values for everything it reports or stores
+(but the sinusoid's values of the adaptive integrators' lean samples, to 1e-13 of their size: ``conftest``).
 """
 
 from __future__ import annotations
@@ -9,7 +10,7 @@ import numpy as np
 import pytest
 
 import magspring as ms
-from conftest import packed, run_packed
+from conftest import assert_same_accumulators, assert_same_signal, assert_same_summary, packed, run_packed
 from magspring.result import SIGNALS
 from magspring.solve import kernels as K
 
@@ -54,9 +55,8 @@ def test_lean_stored_signals_and_summary_are_the_full_runs(name, method):
     assert np.array_equal(lean.time, full.time)
     assert lean.signals and set(lean.signals) <= set(full.signals)
     for s in lean.signals:
-        assert np.array_equal(lean.signals[s], full.signals[s]), s
-    for k, v in lean.summary.items():
-        assert k in full.summary and full.summary[k] == v, (k, v, full.summary.get(k))
+        assert_same_signal(s, lean, full)  # (the sinusoid's values of the adaptive lean samples: to 1e-13)
+    assert_same_summary(lean.summary, full.summary)
     assert lean.ledger.as_dict() == full.ledger.as_dict()
     assert lean.stats["function_evaluations"] == full.stats["function_evaluations"]
 
@@ -87,8 +87,7 @@ def test_auxiliary_observables_are_computed_only_when_stored(method, stored):
 
     full = run_packed(method, ps, pe, 0, **kw)
     lean = run_packed(method, ps, pe, K.OMIT_FORCE | K.OMIT_AW | K.OMIT_BATCH, **kw)
-    ix = K.POWER_ACC
-    assert np.array_equal(lean.acc[:5, ix], full.acc[:5, ix])
+    assert_same_accumulators(lean.acc, full.acc, int(full.info[K.I_NACC]))
     assert np.array_equal(lean.obs, full.obs)
     assert np.array_equal(lean.info, full.info)
     assert np.array_equal(lean.s_final, full.s_final) and np.array_equal(lean.s_settle, full.s_settle)

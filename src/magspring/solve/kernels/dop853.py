@@ -38,6 +38,7 @@ import math
 from numba import njit
 
 from magspring.solve.kernels.dp54_tableau import _ulp
+from magspring.solve.kernels.excitation import sine_at_sample, sine_rotation
 from magspring.solve.kernels.layout import (
     DAMP_EQ9,
     I_EVENT_SIDE,
@@ -422,6 +423,10 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
             s_settle, bat, filt, sel, omit)
     kout = 1
     t_last_out = t_end + 1e-9 * dt_out
+    # the sinusoid's cos and sin at the lean samples: rotated from the previous sample's (sine_at_sample)
+    cd, sd = sine_rotation(ex, dt_out)
+    rc, rs = 1.0, 0.0
+    krot = kout - 2  # the sample (rc, rs) belong to: none yet
     while t < t_end:
         if nstep >= max_steps:
             status = ST_MAXSTEPS
@@ -511,8 +516,10 @@ def _dop853_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_s
                     nr = nk
                 _dense8_part(y, R, theta, ytmp, nk)
                 if lean and nk < n:  # a lean sample that does not open the window (sample_state_size)
+                    rc, rs = sine_at_sample(kout, krot, rc, rs, cd, sd, tk, ex)
+                    krot = kout
                     record_lean(model, tk, ytmp, p, tab, ex, exa, exv, exd, obs, acc, settle, store, out_t,
-                                out_obs, info, kout, sel, omit)
+                                out_obs, info, kout, sel, omit, rc, rs)
                 else:
                     _record(model, tk, ytmp, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t,
                             out_obs, info, kout, s_settle, bat, filt, sel, omit)

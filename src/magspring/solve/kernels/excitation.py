@@ -9,10 +9,60 @@ from numba import njit
 
 from magspring.solve.kernels.layout import X_AMP, X_DT, X_KIND, X_N, X_OMEGA, X_PHASE, X_T0
 
+SINE_ANCHOR = 32
+"""Every SINE_ANCHOR-th output sample (and any sample that does not follow the previous one) evaluates the
+sinusoid's cos and sin afresh; the samples between rotate the previous sample's pair (:func:`sine_at_sample`) [-]."""
+
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True)
 def excite(t, ex, exa, exv, exd):
     """Excitation at time t: (acceleration [m/s^2], velocity [m/s], displacement [m]) of the base."""
+    c, sn = sine_phase(t, ex)
+    return excite_cs(t, ex, exa, exv, exd, c, sn)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def sine_phase(t, ex):
+    """cos and sin of the sinusoid's phase omega t + phi at time t [s] [-]; (1, 0) for an excitation without a
+    sinusoid (``X_KIND`` 2), which never reads them."""
+    kind = int(ex[X_KIND])
+    if kind == 1 or kind == 3:
+        ph = ex[X_OMEGA] * t + ex[X_PHASE]
+        return math.cos(ph), math.sin(ph)
+    return 1.0, 0.0
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def sine_rotation(ex, dt):
+    """cos and sin of the sinusoid's phase advance omega dt over the output interval dt [s] [-]; (1, 0) without a
+    sinusoid."""
+    kind = int(ex[X_KIND])
+    if kind == 1 or kind == 3:
+        a = ex[X_OMEGA] * dt
+        return math.cos(a), math.sin(a)
+    return 1.0, 0.0
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def sine_at_sample(k, k_prev, c, sn, cd, sd, t, ex):
+    """cos and sin of the sinusoid's phase at output sample k (time t = k dt [s]) [-].
+
+    The sample right after sample k_prev = k - 1, whose pair was (c, sn), takes it rotated by the phase advance
+    (cd, sd) = :func:`sine_rotation` (the angle-addition formulas: 4 multiplications instead of a cos and a sin);
+    every :data:`SINE_ANCHOR`-th sample, and a sample that does not follow k_prev, evaluates :func:`sine_phase`
+    afresh. A rotation adds at most ~2 ulp to each value, so between anchors the pair is within
+    ~2 SINE_ANCHOR ulp (1.4e-14 relative) of the fresh one, whose own argument omega t + phi is rounded to
+    ~|omega t| ulp (3.5e-14 at omega t = 314 rad, 5 s at 10 Hz).
+    """
+    if k == k_prev + 1 and k % SINE_ANCHOR != 0:
+        return c * cd - sn * sd, sn * cd + c * sd
+    return sine_phase(t, ex)
+
+
+@njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+def excite_cs(t, ex, exa, exv, exd, c, sn):
+    """:func:`excite` with the sinusoid's cos and sin of its phase at t given (c, sn [-]; :func:`sine_phase`, or
+    :func:`sine_at_sample` at the output samples)."""
     kind = int(ex[X_KIND])
     acc = 0.0
     vel = 0.0
@@ -20,10 +70,8 @@ def excite(t, ex, exa, exv, exd):
     if kind == 1 or kind == 3:
         a = ex[X_AMP]
         w = ex[X_OMEGA]
-        ph = w * t + ex[X_PHASE]
-        c = math.cos(ph)
         acc += a * c
-        vel += a / w * math.sin(ph)
+        vel += a / w * sn
         dis -= a / (w * w) * c
     if kind == 2 or kind == 3:
         n = int(ex[X_N])

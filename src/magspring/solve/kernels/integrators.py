@@ -36,6 +36,7 @@ from magspring.solve.kernels.dp54_tableau import (
     _dp54_stage_input,
     _ulp,
 )
+from magspring.solve.kernels.excitation import sine_at_sample, sine_rotation
 from magspring.solve.kernels.forces import coil_step_omega, device_terms, friction_slope, spring_stiffness
 from magspring.solve.kernels.layout import (
     DAMP_EQ9,
@@ -165,6 +166,10 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
     _record(model, 0.0, y, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs, info, kout,
             s_settle, bat, filt, sel, omit)
     kout += 1
+    # the sinusoid's cos and sin at the lean samples: rotated from the previous sample's (sine_at_sample)
+    cd, sd = sine_rotation(ex, dt_out)
+    rc, rs = 1.0, 0.0
+    krot = kout - 2  # the sample (rc, rs) belong to: none yet
     status = ST_OK
     rule_stop = int(p[P_DLAW]) == DAMP_EQ9 and int(p[P_RULE]) == RULE_STOP
     nstep = 0
@@ -286,8 +291,10 @@ def _dp54_point(model, p, tab, ex, exa, exv, exd, s0, t_end, rtol, atol, max_ste
                 nq = nk
             _dense_part(y, Q, h, theta, ytmp, nk)
             if lean and nk < n:  # a lean sample that does not open the window (sample_state_size)
+                rc, rs = sine_at_sample(kout, krot, rc, rs, cd, sd, tk, ex)
+                krot = kout
                 record_lean(model, tk, ytmp, p, tab, ex, exa, exv, exd, obs, acc, settle, store, out_t, out_obs,
-                            info, kout, sel, omit)
+                            info, kout, sel, omit, rc, rs)
             else:
                 _record(model, tk, ytmp, p, tab, ex, exa, exv, exd, work, obs, acc, settle, store, out_t, out_obs,
                         info, kout, s_settle, bat, filt, sel, omit)

@@ -7,7 +7,7 @@ import math
 
 from numba import njit
 
-from magspring.solve.kernels.excitation import excite
+from magspring.solve.kernels.excitation import excite, excite_cs
 from magspring.solve.kernels.forces import bump, device_terms, spring_force, spring_potential, tyre_force
 from magspring.solve.kernels.layout import (
     DAMP_EQ9,
@@ -99,21 +99,23 @@ def observe_state(model, t, s, p, tab, ex, exa, exv, exd, work, obs):
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=False, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def observe_power(model, t, s, p, tab, ex, exa, exv, exd, obs):
+def observe_power(model, t, s, p, tab, ex, exa, exv, exd, obs, c, sn):
     """:func:`observe_state` less the auxiliary observables (``OBS_AUX``): only those a lean sample accumulates
     (``POWER_ACC``: gap, relative velocity, base acceleration, Eq. 11/13 powers, tyre force) and the event counters
-    read (Eq. 9 radicand, tyre contact), each the value :func:`observe_state` gives; it reads only the first
-    ``LEAN_STATE_1DOF`` / ``LEAN_STATE_2DOF`` state components and writes no other entry of ``obs``."""
+    read (Eq. 9 radicand, tyre contact), each the value :func:`observe_state` gives when (c, sn) are the cos and
+    sin of the sinusoid's phase at t (:func:`~.excitation.sine_phase`; the integrators' lean samples pass
+    :func:`~.excitation.sine_at_sample`'s, within ~1e-14 of them); it reads only the first ``LEAN_STATE_1DOF`` /
+    ``LEAN_STATE_2DOF`` state components and writes no other entry of ``obs``."""
     if model == MODEL_1DOF:
-        observe_power_1dof(model, t, s, p, tab, ex, exa, exv, exd, obs)
+        observe_power_1dof(model, t, s, p, tab, ex, exa, exv, exd, obs, c, sn)
     else:
-        observe_power_2dof(model, t, s, p, tab, ex, exa, exv, exd, obs)
+        observe_power_2dof(model, t, s, p, tab, ex, exa, exv, exd, obs, c, sn)
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def observe_power_1dof(model, t, s, p, tab, ex, exa, exv, exd, obs):
+def observe_power_1dof(model, t, s, p, tab, ex, exa, exv, exd, obs, c, sn):
     """:func:`observe_power` for the 1-DOF models: the force law only for the Eq. 9 damping law (its radicand)."""
-    acc, vel, _dis = excite(t, ex, exa, exv, exd)
+    acc, vel, _dis = excite_cs(t, ex, exa, exv, exd, c, sn)
     m = p[P_MASS]
     x = s[S1_X]
     y = p[P_Y0] + x
@@ -139,9 +141,9 @@ def observe_power_1dof(model, t, s, p, tab, ex, exa, exv, exd, obs):
 
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
-def observe_power_2dof(model, t, s, p, tab, ex, exa, exv, exd, obs):
+def observe_power_2dof(model, t, s, p, tab, ex, exa, exv, exd, obs, c, sn):
     """:func:`observe_power` for the quarter car: the tyre, no force law."""
-    acc, vel, dis = excite(t, ex, exa, exv, exd)
+    acc, vel, dis = excite_cs(t, ex, exa, exv, exd, c, sn)
     ms = p[P_MASS]
     xs = s[S2_XS]
     xu = s[S2_XU]

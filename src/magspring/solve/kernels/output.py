@@ -8,6 +8,7 @@ import math
 import numpy as np
 from numba import njit
 
+from magspring.solve.kernels.excitation import sine_phase
 from magspring.solve.kernels.forces import spring_force
 from magspring.solve.kernels.layout import (
     ACC_IDX,
@@ -191,7 +192,8 @@ def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, stor
     """One output sample at (t [s], s): the observables of the groups ``omit`` (:func:`sample_omit`) does not leave
     out, the event counters, the statistics, the batch sums, and the stored columns sel."""
     if omit & OMIT_AUX:
-        observe_power(model, t, s, p, tab, ex, exa, exv, exd, obs)
+        c, sn = sine_phase(t, ex)
+        observe_power(model, t, s, p, tab, ex, exa, exv, exd, obs, c, sn)
     elif omit & OMIT_FORCE:
         observe_state(model, t, s, p, tab, ex, exa, exv, exd, work, obs)
     else:
@@ -210,12 +212,13 @@ def _record(model, t, s, p, tab, ex, exa, exv, exd, work, obs, acc, settle, stor
 
 @njit(cache=True, nogil=True, _nrt=False, forceinline=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
 def record_lean(model, t, s, p, tab, ex, exa, exv, exd, obs, acc, settle, store, out_t, out_obs, info, k, sel,
-                omit):
+                omit, c, sn):
     """:func:`_record` of a lean sample (``omit`` has OMIT_AUX and OMIT_BATCH) that does not open the averaging
-    window (``info[I_SETTLE_T] >= 0`` or ``t < settle``), with the same results: :func:`observe_power`, the event
-    counters, the statistics and the stored columns; inlined at the integrators' sample loops (fewer arguments,
-    no call)."""
-    observe_power(model, t, s, p, tab, ex, exa, exv, exd, obs)
+    window (``info[I_SETTLE_T] >= 0`` or ``t < settle``): :func:`observe_power` with the sinusoid's cos and sin at
+    t given (c, sn [-]: :func:`~.excitation.sine_at_sample`), the event counters, the statistics and the stored
+    columns, the same as :func:`_record`'s but for the sinusoid's pair (fresh there, rotated here: within ~1e-14);
+    inlined at the integrators' sample loops (fewer arguments, no call)."""
+    observe_power(model, t, s, p, tab, ex, exa, exv, exd, obs, c, sn)
     _tally(model, t, p, obs, acc, settle, info, omit)
     if store:
         _store(t, obs, out_t, out_obs, info, k, sel)
