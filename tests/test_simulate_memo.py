@@ -156,8 +156,8 @@ def test_table_driven_statistics_match_the_previous_code(name, noise, monkeypatc
     seen = []
     original = assemble.summarize
 
-    def spy(system, psys, raw, settle, t_end, *, stochastic=False):
-        out = original(system, psys, raw, settle, t_end, stochastic=stochastic)
+    def spy(system, psys, raw, settle, t_end, *, stochastic=False, **given):  # given: what build_result has
+        out = original(system, psys, raw, settle, t_end, stochastic=stochastic, **given)
         seen.append((raw, t_end, stochastic, out))
         return out
 

@@ -9,8 +9,10 @@ from __future__ import annotations
 import math
 import threading
 from bisect import bisect_left
+from collections.abc import Callable
 from functools import cache
 from itertools import pairwise
+from operator import itemgetter
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -19,7 +21,7 @@ from magspring.result import SIGNALS, EnergyLedger, SimulationResult, _frozen
 from magspring.solve import kernels as K
 from magspring.solve.compiled import RawRun
 from magspring.solve.device_summary import device_summary
-from magspring.solve.packing import PackedExcitation, PackedSystem, fresh_meta
+from magspring.solve.packing import PackedExcitation, PackedSystem
 from magspring.solve.uncertainty import batch_means, rms_standard_error, standard_error, stochastic_input
 
 _STATUS = {K.ST_OK: "ok", K.ST_CONTACT: "contact", K.ST_RADICAND: "radicand-negative",
@@ -71,9 +73,11 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     status = _STATUS.get(code, "non-finite")
     il = info.tolist()
     t_end = il[K.I_T]
-    summary = summarize(system, psys, raw, settle, t_end, stochastic=stochastic_input(pexc.kind, pexc.meta))
     c = _constants(psys)
-    ledger = ledger_from(psys, pexc, raw, t_end, constants=c)
+    window = _window(raw, il[K.I_SETTLE_T], t_end)  # read by both the summary and the ledger
+    summary = summarize(system, psys, raw, settle, t_end, stochastic=stochastic_input(pexc.kind, pexc.meta),
+                        constants=c, window=window)
+    ledger = ledger_from(psys, pexc, raw, t_end, constants=c, window=window)
     res_rel = ledger.residual_rel
     summary["status"] = status
     summary["duration_s"] = t_end
@@ -113,10 +117,49 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     stats = {"steps": int(il[K.I_NSTEP]), "rejected_steps": int(il[K.I_NREJ]),
              "function_evaluations": int(il[K.I_NFEV]), "wall_time_s": raw.wall_s,
              "output_interval_s": dt_out, **solver_info}
-    meta = {"magspring_version": _version(), "method": method, **fresh_meta(psys.meta), **pexc.meta,
+    meta = {"magspring_version": _version(), "method": method, **_fresh_packed_meta(psys.meta), **pexc.meta,
             "settle_s": settle, "requested_duration_s": duration}
     return _frozen(SimulationResult, status=status, message=msg, time=raw.time, signals=signals, summary=summary,
                    ledger=ledger, system=system, method=method, stats=stats, meta=meta, flags=tuple(flags))
+
+
+def _fresh_packed_meta(meta: dict[str, Any]) -> dict[str, Any]:
+    """:func:`~magspring.solve.packing.fresh_meta` of a packing's metadata, which is read only (``shared_pack``'s;
+    a batch's packings): where its nested dicts, lists and tuples are (:func:`_meta_plan`) is found once per dict,
+    and each result gets a C-level ``copy`` of every dict and list on the way to them (the same keys, order and
+    values: tests/test_overhead_identity.py)."""
+    hit = _META_PLANS.get(id(meta))
+    if hit is None or hit[0] is not meta or hit[1] != len(meta):
+        hit = (meta, len(meta), _meta_plan(meta))
+        with _META_PLANS_LOCK:
+            while len(_META_PLANS) >= _META_PLANS_SIZE:
+                _META_PLANS.pop(next(iter(_META_PLANS)), None)
+            _META_PLANS[id(meta)] = hit
+    return _by_plan(meta, hit[2])
+
+
+_META_PLANS: dict[int, tuple[dict, int, tuple]] = {}  # id -> (the dict, held so the id stays its own; len; plan)
+_META_PLANS_LOCK = threading.Lock()
+_META_PLANS_SIZE = 256
+
+
+def _meta_plan(v: Any) -> tuple:
+    """The nested containers of a JSON-like dict or list: ((key or index, kind, plan of the value), ...), kind
+    being its type (dict, list or tuple)."""
+    items = v.items() if type(v) is dict else enumerate(v)
+    return tuple((k, type(x), _meta_plan(x)) for k, x in items if type(x) in _NESTED_TYPES)
+
+
+_NESTED_TYPES = frozenset({dict, list, tuple})
+
+
+def _by_plan(v: Any, plan: tuple) -> Any:
+    """A copy of the dict or list ``v`` whose nested containers (``plan``) are copies too; tuples are rebuilt."""
+    out = v.copy()
+    for k, kind, sub in plan:
+        x = out[k]
+        out[k] = tuple(_by_plan(list(x), sub)) if kind is tuple else _by_plan(x, sub)
+    return out
 
 
 _VERSION: list[str] = []
@@ -191,7 +234,8 @@ def _window_means(raw: RawRun, psys: PackedSystem, t_end: float) -> tuple[np.nda
 
 
 def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: float, *,
-              stochastic: bool = False) -> dict[str, Any]:
+              stochastic: bool = False, constants: _Constants | None = None,
+              window: tuple[list[float], float] | None = None) -> dict[str, Any]:
     """Summary metrics (units in the keys) from the accumulators and the energy integrals.
 
     With ``stochastic`` (random input) every time average that has one gets its batch-means standard error
@@ -202,14 +246,16 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
     The arithmetic is on Python floats (``tolist`` of the kernel's arrays): the same IEEE operations as numpy's on
     its scalars, without their per-operation cost; the two values that are numpy scalars (the load and
     recoverable powers of a system with a coil, scaled by ``p[P_RLOAD] / p[P_RTOT]``) stay numpy scalars.
+    ``constants`` (:func:`_constants` of ``psys``) and ``window`` (:func:`_window` of the run) are those the caller
+    already has (:func:`build_result` computes them once for the summary and the ledger).
     """
     info = raw.info.tolist()
     bm = batch_means(raw, t_end) if stochastic else None
     n = info[K.I_NACC]
     out: dict[str, Any] = {"samples_averaged": int(n)}
-    c = _constants(psys)
+    c = _constants(psys) if constants is None else constants
     two = c.two
-    ds, tw = _window(raw, info[K.I_SETTLE_T], t_end)
+    ds, tw = _window(raw, info[K.I_SETTLE_T], t_end) if window is None else window
     if two:
         iw, im, ie, it = K.S2_WIN, K.S2_EM, K.S2_EE, K.S2_ET
     else:
@@ -227,7 +273,9 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
         # the same total under the name the road bound is stated for: suspension (mechanical + electrical + end
         # stops, and with device tables eddy and friction losses) and tyre damping; on an ISO 8608 road its mean
         # cannot exceed metrics.bound.road_bound
-        out["mean_dissipated_power_W"] = out["mean_total_dissipation_W"] = float(sum([ds[i] / tw for i in idiss]))
+        # sum(ds[i] / tw for i in idiss), without a comprehension: x / tw is tw.__rtruediv__(x)
+        out["mean_dissipated_power_W"] = out["mean_total_dissipation_W"] = float(sum(map(tw.__rtruediv__,
+                                                                                         c.take_diss(ds))))
         if it is not None:
             out["mean_tyre_dissipation_W"] = ds[it] / tw
         out["mean_load_power_W"] = pe * c.load_frac
@@ -242,12 +290,13 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
         out["mean_load_power_W"] = None
     eff = getattr(system, "efficiency", None)
     if eff is not None:
+        tot = eff.total  # a property: once
         if c.coil:
             out["mean_recoverable_power_W"] = (out["mean_load_power_W"] * eff.mppt * eff.system
                                                if pe is not None else None)
             out["recoverable_power_definition"] = "load power x MPPT x system efficiency (coil sets the split)"
         else:
-            out["mean_recoverable_power_W"] = pe * eff.total if pe is not None else None
+            out["mean_recoverable_power_W"] = pe * tot if pe is not None else None
             out["recoverable_power_definition"] = (
                 "electrical dissipation x matching x MPPT x system (the paper's chain, 0.5 x 0.9 x 0.25)"
             )
@@ -283,9 +332,16 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
         L = c.L
         out["gap_margin_m"] = float(min(g_min, L - g_max))
         # the net spring force is monotonic in the gap, so its largest magnitude is at one of the extreme gaps
-        fpk = [abs(float(K.spring_force(g, psys.p, psys.tab)[0])) for g in (g_min, g_max) if 0.0 < g < L]
-        if fpk and math.isfinite(fpk[0]) and math.isfinite(fpk[-1]):
-            out["peak_magnetic_force_N"] = max(fpk)
+        # (those inside the travel; reported when each of them gives a finite force)
+        p, tab = psys.p, psys.tab
+        f_lo = abs(float(K.spring_force(g_min, p, tab)[0])) if 0.0 < g_min < L else None
+        f_hi = abs(float(K.spring_force(g_max, p, tab)[0])) if 0.0 < g_max < L else None
+        if f_lo is None:
+            f_lo = f_hi  # only the other one (or neither) is inside
+        elif f_hi is None:
+            f_hi = f_lo
+        if f_lo is not None and math.isfinite(f_lo) and math.isfinite(f_hi):
+            out["peak_magnetic_force_N"] = max(f_lo, f_hi)
         if two:
             ti = _TYRE
             r_t = _sqrt0(a_sq[ti] / n)
@@ -309,7 +365,6 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
         else:
             out["a_w_m_s2"] = None
         if eff is not None:
-            tot = eff.total
             out["mean_eq11_recoverable_W"] = a_sum[_EQ11] / n * tot
             out["mean_eq13_gap_recoverable_W"] = a_sum[_EQ13G] / n * tot
             out["mean_eq13_deviation_recoverable_W"] = a_sum[_EQ13D] / n * tot
@@ -364,6 +419,7 @@ class _Constants(NamedTuple):
     eq9: bool  # the paper's Eq. 9 damping law
     law: int  # force law code
     irrelevant: frozenset[str]  # the signals that do not apply (:func:`_irrelevant`)
+    take_diss: Callable[[list[float]], tuple[float, ...]]  # itemgetter(*idiss): the dissipation states' values
 
 
 def _constants(psys: PackedSystem) -> _Constants:
@@ -402,7 +458,7 @@ def _compute_constants(psys: PackedSystem) -> _Constants:
     coil = pl[K.P_RTOT] > 0
     return _Constants(two, ied, ifr, idiss, coil, p[K.P_RLOAD] / p[K.P_RTOT] if coil else 1.0, pl[K.P_L],
                       float(p[K.P_KTYRE] * p[K.P_XU0]), int(pl[K.P_DLAW]) == K.DAMP_EQ9, int(pl[K.P_LAW]),
-                      _irrelevant(psys))
+                      _irrelevant(psys), itemgetter(*idiss))
 
 
 def _rate_errors(se: dict, bm, iw: int, im: int, ie: int, it: int | None, ied: int | None, ifr: int | None,
@@ -498,11 +554,12 @@ def _with_se(key: str, value: Any, se: dict[str, float]) -> list[tuple[str, Any]
 
 
 def ledger_from(psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, t_end: float, *,
-                constants: _Constants | None = None) -> EnergyLedger:
+                constants: _Constants | None = None, window: tuple[list[float], float] | None = None) -> EnergyLedger:
     """Energy ledger over the averaging window from the energy states and the stored energy at both ends
-    (``constants``: :func:`_constants` of ``psys``, when the caller has them)."""
+    (``constants``: :func:`_constants` of ``psys``, ``window``: :func:`_window` of the run, when the caller has
+    them)."""
     ts = float(raw.info[K.I_SETTLE_T])
-    ds, tw = _window(raw, ts, t_end)
+    ds, tw = _window(raw, ts, t_end) if window is None else window
     if tw <= 0:
         return EnergyLedger(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     p = psys.p
