@@ -332,13 +332,39 @@ def _one_point(sys: PackedSystem, exc: PackedExcitation, sos, omit: int = 0) -> 
     p = sys.p[None, :].copy()
     p[0, K.P_OMIT] = omit
     n = sys.n
-    return (_model_row(sys.model), p, np.ascontiguousarray(sys.tab[None, :, :]), _read_row(exc.ex), _read_row(exc.exa),
-            _read_row(exc.exv), _read_row(exc.exd), sys.s0[None, :].copy(),
+    return (_model_row(sys.model), p, np.ascontiguousarray(sys.tab[None, :, :]), *_excitation_rows(exc),
+            sys.s0[None, :].copy(),
             np.zeros((1, K.NACC, K.NOBS)),  # ACC (the kernel initialises what it writes)
             np.zeros((1, K.I_SIZE)),  # INFO
             np.zeros((1, n)), np.zeros((1, n)),  # SF, SS
             np.zeros((1, K.NB + 1, K.NBCOL)),  # BAT
-            weighting_rows(sos)[None, :, :])  # FILT (the kernel keeps the filter's state in it)
+            _NO_FILTER if sos is None else weighting_rows(sos)[None, :, :])  # FILT (the kernel keeps the filter's
+    # state in it; without a filter it has no rows, and nothing to write)
+
+
+_NO_FILTER = np.zeros((1, 0, 8))  # the FILT of every run without a weighting filter (empty: shared)
+
+
+def _excitation_rows(exc: PackedExcitation) -> tuple[np.ndarray, ...]:
+    """The (1, n) rows EX, EXA, EXV, EXD of a packed excitation (:func:`_read_row`), memoised per packed sinusoid
+    (``magspring.solve.api`` shares one packing per Sinusoid; its arrays are tiny and never written: a row is a
+    view, which sees any change to its array)."""
+    if exc.kind != "sine":
+        return _read_row(exc.ex), _read_row(exc.exa), _read_row(exc.exv), _read_row(exc.exd)
+    hit = _SINE_ROWS.get(id(exc))
+    if hit is not None and hit[0] is exc:
+        return hit[1]
+    rows = _read_row(exc.ex), _read_row(exc.exa), _read_row(exc.exv), _read_row(exc.exd)
+    with _SINE_ROWS_LOCK:
+        while len(_SINE_ROWS) >= _SINE_ROWS_SIZE:
+            _SINE_ROWS.pop(next(iter(_SINE_ROWS)), None)
+        _SINE_ROWS[id(exc)] = (exc, rows)  # holds the packing, so the id stays its own
+    return rows
+
+
+_SINE_ROWS: dict[int, tuple[PackedExcitation, tuple]] = {}
+_SINE_ROWS_LOCK = threading.Lock()
+_SINE_ROWS_SIZE = 256
 
 
 def _read_row(a: np.ndarray) -> np.ndarray:
