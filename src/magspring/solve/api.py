@@ -7,7 +7,7 @@ import threading
 import weakref
 from dataclasses import replace
 from functools import lru_cache
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -20,6 +20,7 @@ from magspring.solve.assemble import _NAMES, build_result
 from magspring.solve.compiled import SUMMARIES, omit_mask, run_dop853, run_dp54, run_rk4
 from magspring.solve.packing import (
     PackedExcitation,
+    PackedSystem,
     initial_state,
     pack_excitation,
     shared_pack,
@@ -129,6 +130,105 @@ def simulate(
     >>> res.status
     'ok'
     """
+    key = _plan_key(system, excitation, duration, method, rtol, atol, output_rate, settle, store, max_step, step,
+                    signals, near_contact, summary)
+    plan = _PLANS.get(key) if key is not None else None
+    psys = None
+    if plan is not None:  # arguments validated before: the same plan, if the system and sinusoid are those it has
+        psys = shared_pack(system)  # (replays the packing's warnings, as on every run)
+        if plan.psys is not psys or plan.pexc is not _packed_sine(excitation):
+            plan = None  # another object under a recycled id
+    if plan is None:
+        plan = _plan(system, excitation, duration, method, rtol, atol, output_rate, settle, store, max_step, step,
+                     signals, near_contact, summary, psys=psys)
+        if key is not None:
+            with _PLANS_LOCK:
+                while len(_PLANS) >= _PLANS_SIZE:
+                    _PLANS.pop(next(iter(_PLANS)), None)
+                _PLANS[key] = plan
+    st, nc = float(settle), float(near_contact)  # (what the checks return: -0.0 and 0.0 share a plan, not a value)
+    method, run_sys, pexc, dur, sel, omit = plan.method, plan.run_sys, plan.pexc, plan.duration, plan.sel, plan.omit
+    if method == "rk4":
+        h, decim = plan.h, plan.decim
+        raw = run_rk4(run_sys, pexc, dur, h=h, decim=decim, settle=st, store=store, progress=progress, sos=plan.sos,
+                      sel=sel, omit=omit)
+        solver_info: dict[str, Any] = {"step_s": h, "output_decimation": decim,
+                                       "steps_per_sample": (round(pexc.sample_dt / h) if pexc.sample_dt else None),
+                                       "local_substeps": int(raw.info[K.I_SUBSTEPS])}
+    elif method == "reference":
+        from magspring.solve.reference import run_reference
+
+        raw = run_reference(run_sys, pexc, dur, rtol=plan.rtol, atol=plan.atol, max_step=plan.max_step,
+                            dt_out=plan.dt_out, settle=st, store=store, sos=plan.sos, sel=sel)
+        solver_info = {"rtol": plan.rtol, "atol": plan.atol.tolist(), "solver": "scipy.integrate.solve_ivp RK45"}
+    else:
+        run = run_dop853 if method == "dop853" else run_dp54
+        raw = run(run_sys, pexc, dur, rtol=plan.rtol, atol=plan.atol, max_step=plan.max_step, dt_out=plan.dt_out,
+                  settle=st, store=store, max_steps=int(max_steps), progress=progress, sos=plan.sos, sel=sel,
+                  omit=omit)
+        solver_info = {"rtol": plan.rtol, "atol": plan.atol.tolist()}
+        if method == "dop853":
+            solver_info["solver"] = "compiled DOP853 (Hairer's dop853)"
+    solver_info["wk_filter"] = plan.wk_note
+    return build_result(system, run_sys, pexc, raw, method, dur, st, plan.dt_out, solver_info, near_contact=nc)
+
+
+class _Plan(NamedTuple):
+    """What :func:`simulate` derives from its arguments before the run (:func:`_plan`)."""
+
+    psys: PackedSystem  # the shared packing of the system
+    pexc: PackedExcitation  # the packed excitation
+    run_sys: PackedSystem  # the packing the run starts from (the quarter car's initial state on its input)
+    method: str  # the integrator ("auto" resolved)
+    duration: float  # [s]
+    rtol: float  # [-]
+    atol: np.ndarray  # absolute tolerance of each state component (shared by the plan's runs: the kernels read it)
+    max_step: float  # [s]
+    dt_out: float  # output interval [s]
+    h: float | None  # RK4 step [s]
+    decim: int | None  # RK4 output decimation [-]
+    sel: np.ndarray | None  # observable index of each stored signal (None: all)
+    omit: int  # observable groups not computed (compiled.omit_mask)
+    sos: np.ndarray | None  # Wk weighting filter sections
+    wk_note: str  # what the Wk filter is, or why not computed
+
+
+_PLANS: dict[tuple, _Plan] = {}
+_PLANS_LOCK = threading.Lock()
+_PLANS_SIZE = 64  # argument sets remembered (each holds its packing, like packing._MEMO)
+
+
+def _plan_key(system, excitation, duration, method, rtol, atol, output_rate, settle, store, max_step, step, signals,
+              near_contact, summary) -> tuple | None:
+    """The memo key of :func:`_plan`'s arguments for a run of a :class:`Sinusoid` with the default ``atol`` (None for
+    any other run: its plan is derived afresh). The system and the sinusoid enter by ``id`` (a hit is used only if
+    they are the objects the plan was made for); each number with its type (``5`` and ``5.0`` validate differently);
+    the module limits the checks read, too. Unhashable arguments give None (the checks then say what is wrong)."""
+    if type(excitation) is not Sinusoid or atol is not None:
+        return None
+    if signals is not None:
+        if isinstance(signals, str):
+            signals = (signals,)
+        elif type(signals) is list:
+            signals = tuple(signals)
+        elif type(signals) is not tuple:
+            return None  # an iterator: read once, by the checks
+    try:
+        key = (id(system), id(excitation), method, summary, signals, store, type(duration), duration, type(rtol), rtol,
+               type(output_rate), output_rate, type(settle), settle, type(max_step), max_step, type(step), step,
+               type(near_contact), near_contact, MAX_STORED_BYTES, MAX_RUN_WORK, MIN_STEPS_PER_PERIOD,
+               AUTO_DOP853_RTOL, MIN_OUTPUT_RATE)
+        hash(key)
+    except TypeError:
+        return None
+    return key
+
+
+def _plan(system, excitation, duration, method, rtol, atol, output_rate, settle, store, max_step, step, signals,
+          near_contact, summary, *, psys: PackedSystem | None = None) -> _Plan:
+    """Validate :func:`simulate`'s arguments (raising :class:`~magspring.errors.InputError` for the first that is
+    wrong) and derive the run's integrator, grid, tolerances, packing and output selection (``psys``: the shared
+    packing, when the caller has it)."""
     check_choice("method", method, METHODS)
     check_choice("summary", summary, SUMMARIES)
     dur = check_positive("duration", duration, "[s]")
@@ -140,7 +240,7 @@ def simulate(
         raise InputError(f"settle ({st} s) must be shorter than the duration ({dur} s)")
     if not isinstance(max_step, (int, float)) or not max_step > 0:
         raise InputError(f"max_step must be > 0 [s], got {max_step!r}")
-    nc = check_nonnegative("near_contact", near_contact, "[m]")
+    check_nonnegative("near_contact", near_contact, "[m]")
     if not isinstance(excitation, Excitation):
         raise InputError(
             f"excitation must be a magspring excitation (Sinusoid, WhiteNoise, SampledSignal, combine(...)), "
@@ -153,7 +253,8 @@ def simulate(
             signals = [signals]
         signals = tuple(signals)
         sel = _selection(signals)
-    psys = shared_pack(system)  # memoised per system object (read only here)
+    if psys is None:
+        psys = shared_pack(system)  # memoised per system object (read only here)
     if isinstance(excitation, WhiteNoise) and output_rate is not None and excitation.band > output_rate / 2:
         raise InputError(
             f"noise band {excitation.band:g} Hz is above the Nyquist rate of the requested output_rate "
@@ -181,8 +282,9 @@ def simulate(
     check_run_size(dur, dt_out, method, h=h, f_excitation=_forcing_frequency(excitation), f_fast=f_fast,
                    sample_dt=sample_dt, store=store, n_signals=K.NOBS if sel is None else int(sel.size))
     pexc = _packed_sine(excitation) if type(excitation) is Sinusoid else pack_excitation(excitation, dur)
+    run_sys = psys
     if psys.model != K.MODEL_1DOF:  # the 1-DOF models start from the packed state (initial_state is a copy of it)
-        psys = replace(psys, s0=initial_state(psys, pexc))
+        run_sys = replace(psys, s0=initial_state(psys, pexc))
     if pexc.duration_limit is not None and dur > pexc.duration_limit * (1 + 1e-9) + 1e-12:
         raise InputError(
             f"the excitation record covers {pexc.duration_limit:.6g} s but a duration of {dur:.6g} s was "
@@ -191,39 +293,14 @@ def simulate(
     if atol is None:
         atol_vec = 1e-3 * rt * psys.scales
     else:
-        atol_vec = np.broadcast_to(np.asarray(atol, dtype=float), psys.s0.shape).copy()
+        atol_vec = np.broadcast_to(np.asarray(atol, dtype=float), run_sys.s0.shape).copy()
         if not np.all(np.isfinite(atol_vec)) or np.any(atol_vec <= 0):
             raise InputError(f"atol must be > 0 for every state component ({', '.join(psys.state_names)})")
     omit = (_omit(summary, signals if sel is not None else None, bool(store), stochastic_input(pexc.kind, pexc.meta))
             if method != "reference" else 0)
-    if method == "rk4":
-        sos, wk_note = _wk_filter(1.0 / dt_out)
-        raw = run_rk4(psys, pexc, dur, h=h, decim=decim, settle=st, store=store, progress=progress, sos=sos,
-                      sel=sel, omit=omit)
-        solver_info: dict[str, Any] = {"step_s": h, "output_decimation": decim,
-                                       "steps_per_sample": (round(pexc.sample_dt / h) if pexc.sample_dt else None),
-                                       "local_substeps": int(raw.info[K.I_SUBSTEPS])}
-    elif method == "dop853":
-        sos, wk_note = _wk_filter(out_rate)
-        raw = run_dop853(psys, pexc, dur, rtol=rt, atol=atol_vec, max_step=float(max_step), dt_out=dt_out,
-                         settle=st, store=store, max_steps=int(max_steps), progress=progress, sos=sos, sel=sel,
-                         omit=omit)
-        solver_info = {"rtol": rt, "atol": atol_vec.tolist(), "solver": "compiled DOP853 (Hairer's dop853)"}
-    elif method == "dp54":
-        sos, wk_note = _wk_filter(out_rate)
-        raw = run_dp54(psys, pexc, dur, rtol=rt, atol=atol_vec, max_step=float(max_step), dt_out=dt_out,
-                       settle=st, store=store, max_steps=int(max_steps), progress=progress, sos=sos, sel=sel,
-                       omit=omit)
-        solver_info = {"rtol": rt, "atol": atol_vec.tolist()}
-    else:
-        from magspring.solve.reference import run_reference
-
-        sos, wk_note = _wk_filter(out_rate)
-        raw = run_reference(psys, pexc, dur, rtol=rt, atol=atol_vec, max_step=float(max_step), dt_out=dt_out,
-                            settle=st, store=store, sos=sos, sel=sel)
-        solver_info = {"rtol": rt, "atol": atol_vec.tolist(), "solver": "scipy.integrate.solve_ivp RK45"}
-    solver_info["wk_filter"] = wk_note
-    return build_result(system, psys, pexc, raw, method, dur, st, dt_out, solver_info, near_contact=nc)
+    sos, wk_note = _wk_filter(1.0 / dt_out if method == "rk4" else out_rate)
+    return _Plan(psys, pexc, run_sys, method, dur, rt, atol_vec, float(max_step), dt_out, h, decim, sel, omit, sos,
+                 wk_note)
 
 
 @lru_cache(maxsize=256)
