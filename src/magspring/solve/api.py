@@ -17,7 +17,7 @@ from magspring.excitation.signals import Combined, Excitation, SampledSignal, Si
 from magspring.result import SIGNALS, SimulationResult
 from magspring.solve import kernels as K
 from magspring.solve.assemble import _NAMES, build_result
-from magspring.solve.compiled import SUMMARIES, omit_mask, run_dop853, run_dp54, run_rk4
+from magspring.solve.compiled import SUMMARIES, KernelInputs, kernel_inputs, omit_mask, run_dop853, run_dp54, run_rk4
 from magspring.solve.packing import (
     PackedExcitation,
     PackedSystem,
@@ -151,7 +151,7 @@ def simulate(
     if method == "rk4":
         h, decim = plan.h, plan.decim
         raw = run_rk4(run_sys, pexc, dur, h=h, decim=decim, settle=st, store=store, progress=progress, sos=plan.sos,
-                      sel=sel, omit=omit)
+                      sel=sel, omit=omit, inputs=plan.inputs)
         solver_info: dict[str, Any] = {"step_s": h, "output_decimation": decim,
                                        "steps_per_sample": (round(pexc.sample_dt / h) if pexc.sample_dt else None),
                                        "local_substeps": int(raw.info[K.I_SUBSTEPS])}
@@ -165,7 +165,7 @@ def simulate(
         run = run_dop853 if method == "dop853" else run_dp54
         raw = run(run_sys, pexc, dur, rtol=plan.rtol, atol=plan.atol, max_step=plan.max_step, dt_out=plan.dt_out,
                   settle=st, store=store, max_steps=int(max_steps), progress=progress, sos=plan.sos, sel=sel,
-                  omit=omit)
+                  omit=omit, inputs=plan.inputs)
         solver_info = {"rtol": plan.rtol, "atol": plan.atol.tolist()}
         if method == "dop853":
             solver_info["solver"] = "compiled DOP853 (Hairer's dop853)"
@@ -191,6 +191,7 @@ class _Plan(NamedTuple):
     omit: int  # observable groups not computed (compiled.omit_mask)
     sos: np.ndarray | None  # Wk weighting filter sections
     wk_note: str  # what the Wk filter is, or why not computed
+    inputs: KernelInputs | None  # the arrays the compiled kernel only reads (compiled.kernel_inputs)
 
 
 _PLANS: dict[tuple, _Plan] = {}
@@ -299,8 +300,14 @@ def _plan(system, excitation, duration, method, rtol, atol, output_rate, settle,
     omit = (_omit(summary, signals if sel is not None else None, bool(store), stochastic_input(pexc.kind, pexc.meta))
             if method != "reference" else 0)
     sos, wk_note = _wk_filter(1.0 / dt_out if method == "rk4" else out_rate)
+    if method == "reference":
+        inputs = None
+    elif method == "rk4":
+        inputs = kernel_inputs(run_sys, pexc, omit, sel)
+    else:
+        inputs = kernel_inputs(run_sys, pexc, omit, sel, atol=atol_vec, dt_out=dt_out)
     return _Plan(psys, pexc, run_sys, method, dur, rt, atol_vec, float(max_step), dt_out, h, decim, sel, omit, sos,
-                 wk_note)
+                 wk_note, inputs)
 
 
 @lru_cache(maxsize=256)

@@ -9,7 +9,7 @@ import math
 import threading
 import time as _time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -18,7 +18,8 @@ from magspring.solve import kernels as K
 from magspring.solve.jit import announce_compile
 from magspring.solve.packing import PackedExcitation, PackedSystem
 
-__all__ = ["SUMMARIES", "RawRun", "omit_mask", "run_adaptive", "run_dop853", "run_dp54", "run_rk4", "weighting_rows"]
+__all__ = ["SUMMARIES", "KernelInputs", "RawRun", "kernel_inputs", "omit_mask", "run_adaptive", "run_dop853",
+           "run_dp54", "run_rk4", "weighting_rows"]
 
 
 @dataclass(frozen=True)
@@ -212,7 +213,7 @@ def weighting_rows(sos: np.ndarray | None) -> np.ndarray:
 def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration: float, *, rtol: float,
                  atol: np.ndarray, max_step: float, dt_out: float, settle: float, store: bool, max_steps: int,
                  progress: bool = False, sos: np.ndarray | None = None, sel: np.ndarray | None = None,
-                 omit: int = 0) -> RawRun:
+                 omit: int = 0, inputs: KernelInputs | None = None) -> RawRun:
     """Run an adaptive kernel: the DP5(4) clone of scipy's RK45 or Hairer's DOP853 (order 8, 7th-order dense output,
     PI step control).
 
@@ -248,18 +249,22 @@ def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration
         Indices of the observables to store [-] (default: all).
     omit : int, optional
         Observable groups not to compute (:func:`omit_mask`) [-] (default 0: all).
+    inputs : KernelInputs, optional
+        ``kernel_inputs(sys, exc, omit, sel, atol=atol, dt_out=dt_out)``, when the caller keeps it for its runs [-].
 
     Returns
     -------
     RawRun
     """
-    sel = _sel(sel)
+    if inputs is None:
+        inputs = kernel_inputs(sys, exc, omit, sel, atol=atol, dt_out=dt_out)
+    model, p, tab, ex, exa, exv, exd, s0, atol_row, dt_row, sel = inputs
     n_out = math.floor(duration / dt_out + 1e-9) + 1
     out_t, out_obs = _buffers(store, n_out, sel.size)
-    model, p, tab, ex, exa, exv, exd, s0, acc, info, sf, ss, bat, filt = _one_point(sys, exc, sos, omit)
+    acc, info, sf, ss, bat = _outputs(sys.n)
+    filt = _filter_rows(sos)
     rows = K.WS_ROWS_DOP if method == "dop853" else K.WS_ROWS
-    args = (model, p, tab, ex, exa, exv, exd, s0, float(duration), float(rtol),
-            np.ascontiguousarray(atol, dtype=float)[None, :], float(max_step), np.array([float(dt_out)]),
+    args = (model, p, tab, ex, exa, exv, exd, s0, float(duration), float(rtol), atol_row, float(max_step), dt_row,
             float(settle), bool(store), out_t, out_obs, acc, info, sf, ss, bat, filt, sel, int(max_steps),
             K.workspace(sys.n, rows))
     info0 = info[0]
@@ -323,23 +328,68 @@ def _filtered(sos: np.ndarray | None, omit: int) -> bool:
     return sos is not None and not omit & K.OMIT_AW
 
 
-def _one_point(sys: PackedSystem, exc: PackedExcitation, sos, omit: int = 0) -> tuple:
-    """The kernels take batches: a single run is a batch of one point (row views of 2-D/3-D arrays); ``omit`` goes
-    into the copy of p (``P_OMIT``). The arrays the kernel writes are new; those it only reads are views of the
-    packed arrays where these are writable and contiguous (shared between runs, never written), else copies (a
-    read-only array would type a new kernel signature). Returns (MODEL, P, TAB, EX, EXA, EXV, EXD, S0, ACC, INFO, SF,
-    SS, BAT, FILT)."""
+class KernelInputs(NamedTuple):
+    """The arrays a single run's kernel only reads (:func:`kernel_inputs`), as one-point batches [-]."""
+
+    model: np.ndarray  # MODEL, (1,)
+    p: np.ndarray  # P, (1, P_SIZE): the packed p with omit in P_OMIT
+    tab: np.ndarray  # TAB
+    ex: np.ndarray  # EX, EXA, EXV, EXD
+    exa: np.ndarray
+    exv: np.ndarray
+    exd: np.ndarray
+    s0: np.ndarray  # S0
+    atol: np.ndarray | None  # ATOL, (1, n) (adaptive runs)
+    dt_out: np.ndarray | None  # DT_OUT, (1,) (adaptive runs)
+    sel: np.ndarray  # the stored observables
+
+
+def kernel_inputs(sys: PackedSystem, exc: PackedExcitation, omit: int = 0, sel: np.ndarray | None = None, *,
+                  atol: np.ndarray | None = None, dt_out: float | None = None) -> KernelInputs:
+    """The arrays a run's kernel only reads, for a batch of one point (row views of 2-D/3-D arrays).
+
+    ``omit`` goes into the copy of p (``P_OMIT``); the rest are views of the packed arrays where these are writable
+    and contiguous (never written), else copies (a read-only array would type a new kernel signature). A caller that
+    runs the same packing many times (:func:`magspring.simulate`'s plans) may keep them for its runs: nothing
+    writes them.
+
+    Parameters
+    ----------
+    sys : PackedSystem
+        The packed system [-].
+    exc : PackedExcitation
+        The packed excitation [-].
+    omit : int, optional
+        Observable groups not to compute (:func:`omit_mask`) [-].
+    sel : numpy.ndarray, optional
+        Indices of the observables to store [-] (default: all).
+    atol : numpy.ndarray, optional
+        Absolute tolerance per state component (adaptive runs) [-].
+    dt_out : float, optional
+        Output interval [s] (adaptive runs).
+
+    Returns
+    -------
+    KernelInputs
+    """
     p = sys.p[None, :].copy()
     p[0, K.P_OMIT] = omit
-    n = sys.n
-    return (_model_row(sys.model), p, np.ascontiguousarray(sys.tab[None, :, :]), *_excitation_rows(exc),
-            sys.s0[None, :].copy(),
-            np.zeros((1, K.NACC, K.NOBS)),  # ACC (the kernel initialises what it writes)
-            np.zeros((1, K.I_SIZE)),  # INFO
-            np.zeros((1, n)), np.zeros((1, n)),  # SF, SS
-            np.zeros((1, K.NB + 1, K.NBCOL)),  # BAT
-            _NO_FILTER if sos is None else weighting_rows(sos)[None, :, :])  # FILT (the kernel keeps the filter's
-    # state in it; without a filter it has no rows, and nothing to write)
+    return KernelInputs(_model_row(sys.model), p, np.ascontiguousarray(sys.tab[None, :, :]), *_excitation_rows(exc),
+                        sys.s0[None, :].copy(), None if atol is None else np.array(atol, dtype=float)[None, :],
+                        None if dt_out is None else np.array([float(dt_out)]), _sel(sel))
+
+
+def _outputs(n: int) -> tuple[np.ndarray, ...]:
+    """The arrays a one-point run's kernel writes besides the stored samples: ACC, INFO, SF, SS, BAT (new for each
+    run; the kernel initialises what it writes)."""
+    return (np.zeros((1, K.NACC, K.NOBS)), np.zeros((1, K.I_SIZE)), np.zeros((1, n)), np.zeros((1, n)),
+            np.zeros((1, K.NB + 1, K.NBCOL)))
+
+
+def _filter_rows(sos: np.ndarray | None) -> np.ndarray:
+    """FILT of a one-point run: new rows for a filter (the kernel keeps the filter's state in them); without one, no
+    rows and nothing to write (shared)."""
+    return _NO_FILTER if sos is None else weighting_rows(sos)[None, :, :]
 
 
 _NO_FILTER = np.zeros((1, 0, 8))  # the FILT of every run without a weighting filter (empty: shared)
@@ -386,7 +436,7 @@ def _model_row(model: int) -> np.ndarray:
 
 def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: float, decim: int, settle: float,
             store: bool, progress: bool = False, sos: np.ndarray | None = None,
-            sel: np.ndarray | None = None, omit: int = 0) -> RawRun:
+            sel: np.ndarray | None = None, omit: int = 0, inputs: KernelInputs | None = None) -> RawRun:
     """Run the fixed-step RK4 kernel with step ``h`` [s], storing every ``decim``-th step.
 
     Parameters
@@ -413,16 +463,21 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
         Indices of the observables to store [-] (default: all).
     omit : int, optional
         Observable groups not to compute (:func:`omit_mask`) [-] (default 0: all).
+    inputs : KernelInputs, optional
+        ``kernel_inputs(sys, exc, omit, sel)``, when the caller keeps it for its runs [-].
 
     Returns
     -------
     RawRun
     """
-    sel = _sel(sel)
+    if inputs is None:
+        inputs = kernel_inputs(sys, exc, omit, sel)
+    model, p, tab, ex, exa, exv, exd, s0, _atol, _dt, sel = inputs
     nsteps = int(np.floor(duration / h * (1 + 1e-12)))
     n_out = nsteps // decim + 1
     out_t, out_obs = _buffers(store, n_out, sel.size)
-    model, p, tab, ex, exa, exv, exd, s0, acc, info, sf, ss, bat, filt = _one_point(sys, exc, sos, omit)
+    acc, info, sf, ss, bat = _outputs(sys.n)
+    filt = _filter_rows(sos)
     args = (model, p, tab, ex, exa, exv, exd, s0, float(duration), np.array([float(h)]),
             np.array([int(decim)], dtype=np.int64), float(settle), bool(store), out_t, out_obs, acc, info, sf, ss, bat,
             filt, sel, K.workspace(sys.n))
