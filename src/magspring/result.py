@@ -158,8 +158,9 @@ class EnergyLedger:
         as at contact under the dipole force laws)."""
         if not math.isfinite(self.stored_change):
             return math.nan
-        ref = max(abs(self.input_work), self.dissipated, abs(self.stored_change), 1e-300)
-        return abs(self.residual) / ref
+        d = self.dissipated
+        ref = max(abs(self.input_work), d, abs(self.stored_change), 1e-300)
+        return abs(self.input_work - d - self.stored_change) / ref  # abs(self.residual) / ref
 
     def as_dict(self) -> dict[str, float]:
         """Ledger terms with units in the keys (the eddy and friction terms only for a system with device tables)."""

@@ -10,8 +10,8 @@ import math
 import threading
 from bisect import bisect_left
 from collections.abc import Callable
-from functools import cache
-from itertools import pairwise
+from functools import cache, lru_cache
+from itertools import compress, pairwise
 from operator import itemgetter
 from typing import Any, NamedTuple
 
@@ -108,26 +108,36 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     for k in [k for k, v in summary.items()
               if not (v - v == 0.0 if type(v) is float else v is not None and (type(v) in _PLAIN or not _missing(v)))]:
         del summary[k]
-    if raw.time.size:  # rows of the stored block: no copy
-        skip = c.irrelevant
-        obs = raw.obs
-        signals = {_NAMES[j]: obs[c] for c, j in enumerate(raw.sel.tolist()) if _NAMES[j] not in skip}
+    if raw.time.size:  # rows of the stored block (iterating it gives them as views: no copy)
+        names, keep = _stored_names(tuple(raw.sel.tolist()), c.irrelevant)
+        signals = dict(compress(zip(names, raw.obs, strict=True), keep))
     else:
         signals = {}
     stats = {"steps": int(il[K.I_NSTEP]), "rejected_steps": int(il[K.I_NREJ]),
              "function_evaluations": int(il[K.I_NFEV]), "wall_time_s": raw.wall_s,
              "output_interval_s": dt_out, **solver_info}
-    meta = {"magspring_version": _version(), "method": method, **_fresh_packed_meta(psys.meta), **pexc.meta,
-            "settle_s": settle, "requested_duration_s": duration}
+    meta = {"magspring_version": _version(), "method": method}
+    _copy_packed_meta(psys.meta, meta)
+    meta.update(pexc.meta)
+    meta["settle_s"] = settle
+    meta["requested_duration_s"] = duration
     return _frozen(SimulationResult, status=status, message=msg, time=raw.time, signals=signals, summary=summary,
                    ledger=ledger, system=system, method=method, stats=stats, meta=meta, flags=tuple(flags))
 
 
-def _fresh_packed_meta(meta: dict[str, Any]) -> dict[str, Any]:
-    """:func:`~magspring.solve.packing.fresh_meta` of a packing's metadata, which is read only (``shared_pack``'s;
-    a batch's packings): where its nested dicts, lists and tuples are (:func:`_meta_plan`) is found once per dict,
-    and each result gets a C-level ``copy`` of every dict and list on the way to them (the same keys, order and
-    values: tests/test_overhead_identity.py)."""
+@lru_cache(maxsize=256)
+def _stored_names(sel: tuple[int, ...], skip: frozenset[str]) -> tuple[tuple[str, ...], tuple[bool, ...]]:
+    """The name of each stored column (observable indices ``sel``) and whether the result keeps it (not in
+    ``skip``, the signals that do not apply)."""
+    names = tuple(_NAMES[j] for j in sel)
+    return names, tuple(name not in skip for name in names)
+
+
+def _copy_packed_meta(meta: dict[str, Any], into: dict[str, Any]) -> None:
+    """``into.update(fresh_meta(meta))`` (:func:`~magspring.solve.packing.fresh_meta`) for a packing's metadata,
+    which is read only (``shared_pack``'s, a batch's packings): where its nested dicts, lists and tuples are
+    (:func:`_meta_plan`) is found once per dict, and each result gets a C-level ``copy`` of every dict and list on
+    the way to them (the same keys, order and values: tests/test_overhead_identity.py)."""
     hit = _META_PLANS.get(id(meta))
     if hit is None or hit[0] is not meta or hit[1] != len(meta):
         hit = (meta, len(meta), _meta_plan(meta))
@@ -135,7 +145,15 @@ def _fresh_packed_meta(meta: dict[str, Any]) -> dict[str, Any]:
             while len(_META_PLANS) >= _META_PLANS_SIZE:
                 _META_PLANS.pop(next(iter(_META_PLANS)), None)
             _META_PLANS[id(meta)] = hit
-    return _by_plan(meta, hit[2])
+    into.update(meta)
+    _copy_nested(into, hit[2])
+
+
+def _fresh_packed_meta(meta: dict[str, Any]) -> dict[str, Any]:
+    """:func:`~magspring.solve.packing.fresh_meta` of a packing's metadata (:func:`_copy_packed_meta`)."""
+    out: dict[str, Any] = {}
+    _copy_packed_meta(meta, out)
+    return out
 
 
 _META_PLANS: dict[int, tuple[dict, int, tuple]] = {}  # id -> (the dict, held so the id stays its own; len; plan)
@@ -153,12 +171,11 @@ def _meta_plan(v: Any) -> tuple:
 _NESTED_TYPES = frozenset({dict, list, tuple})
 
 
-def _by_plan(v: Any, plan: tuple) -> Any:
-    """A copy of the dict or list ``v`` whose nested containers (``plan``) are copies too; tuples are rebuilt."""
-    out = v.copy()
+def _copy_nested(out: Any, plan: tuple) -> Any:
+    """Replace the nested containers (``plan``) of the dict or list ``out`` by copies (tuples are rebuilt)."""
     for k, kind, sub in plan:
         x = out[k]
-        out[k] = tuple(_by_plan(list(x), sub)) if kind is tuple else _by_plan(x, sub)
+        out[k] = tuple(_copy_nested(list(x), sub)) if kind is tuple else _copy_nested(x.copy(), sub)
     return out
 
 
@@ -202,7 +219,7 @@ _IRRELEVANT = {(two, eq9, coil): frozenset(
 
 def _message(status: str, info: np.ndarray, t_end: float, duration: float) -> str:
     if status == "ok":
-        return f"completed {duration:g} s"
+        return _ok_message(duration)
     if status == "contact":
         side = "bottom" if info[K.I_EVENT_SIDE] < 0 else "top"
         return (f"contact with the {side} magnet at t = {info[K.I_EVENT_T]:.6g} s, relative speed "
@@ -216,6 +233,11 @@ def _message(status: str, info: np.ndarray, t_end: float, duration: float) -> st
     if status == "step-too-small":
         return f"step size underflow at t = {t_end:.6g} s (the response is too stiff or singular)"
     return f"the state became non-finite at t = {t_end:.6g} s (divergence)"
+
+
+@lru_cache(maxsize=256)
+def _ok_message(duration: float) -> str:
+    return f"completed {duration:g} s"
 
 
 def _window(raw: RawRun, ts: float, t_end: float) -> tuple[list[float], float]:

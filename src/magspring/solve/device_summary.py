@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 import threading
+import weakref
 from functools import lru_cache
 from typing import Any
 
@@ -161,10 +162,10 @@ def device_summary(system: Any, summary: dict[str, Any]) -> tuple[dict[str, Any]
     """
     out: dict[str, Any] = {}
     flags: list[tuple[str, str]] = []
-    spring = _spring_of(system)
-    if spring is None:
+    parts = _parts_of(system)
+    if parts is None:
         return out, flags
-    L = float(spring.travel)
+    spring, L, coil, r_tot, r_coil, winding = parts
     g_lo, g_hi = summary.get("min_gap_m"), summary.get("max_gap_m")
     lo = g_lo is not None and math.isfinite(g_lo)
     hi = g_hi is not None and math.isfinite(g_hi)
@@ -177,15 +178,11 @@ def device_summary(system: Any, summary: dict[str, Any]) -> tuple[dict[str, Any]
         out.update(entries)
         if flag is not None:
             flags.append(flag)
-    coil = getattr(system, "coil", None)
     pe = summary.get("mean_electrical_power_W")
     if coil is not None and pe is not None and math.isfinite(pe) and pe >= 0.0:
-        r_tot = float(coil.r_coil) + float(coil.r_load)
         i_rms = math.sqrt(pe / r_tot)
         out["coil_current_rms_A"] = i_rms
-        out["coil_loss_W"] = i_rms * i_rms * float(coil.r_coil)
-        device = getattr(system, "device", None)
-        winding = getattr(device, "winding", None) if device is not None else None
+        out["coil_loss_W"] = i_rms * i_rms * r_coil
         if winding is not None:
             j, rise, warn = _winding_figures(winding, i_rms, out["coil_loss_W"])
             out["coil_current_density_A_per_mm2"] = j / 1e6
@@ -193,6 +190,46 @@ def device_summary(system: Any, summary: dict[str, Any]) -> tuple[dict[str, Any]
             if warn:
                 flags.append(("coil-thermal", "; ".join(warn)))
     return out, flags
+
+
+def _parts_of(system: Any) -> tuple | None:
+    """(spring, travel [m], coil, R_coil + R_L [ohm], R_coil [ohm], winding) of a system (None without a
+    :class:`~magspring.physics.spring.MagneticSpring`), memoised per frozen system object (its parts are frozen
+    too), which the memo holds weakly (like ``magspring.solve.packing.shared_pack``)."""
+    key = id(system)
+    hit = _SYSTEMS.get(key)
+    if hit is not None and hit[0]() is system:
+        return hit[1]
+    parts = _parts(system)
+    if not getattr(getattr(type(system), "__dataclass_params__", None), "frozen", False):
+        return parts  # a mutable object: look again every time
+    try:
+        ref = weakref.ref(system, lambda r, k=key: _SYSTEMS.pop(k, None) if _SYSTEMS.get(k, (None,))[0] is r else None)
+    except TypeError:  # not weak-referenceable: no memo
+        return parts
+    with _SPRINGS_LOCK:
+        while len(_SYSTEMS) >= _SYSTEMS_SIZE:
+            _SYSTEMS.pop(next(iter(_SYSTEMS)), None)
+        _SYSTEMS[key] = (ref, parts)
+    return parts
+
+
+_SYSTEMS: dict[int, tuple[Any, tuple | None]] = {}
+_SYSTEMS_SIZE = 256
+
+
+def _parts(system: Any) -> tuple | None:
+    spring = _spring_of(system)
+    if spring is None:
+        return None
+    coil = getattr(system, "coil", None)
+    r_tot = r_coil = winding = None
+    if coil is not None:
+        r_tot = float(coil.r_coil) + float(coil.r_load)
+        r_coil = float(coil.r_coil)
+        device = getattr(system, "device", None)
+        winding = getattr(device, "winding", None) if device is not None else None
+    return spring, float(spring.travel), coil, r_tot, r_coil, winding
 
 
 def _winding_figures(winding, i_rms: float, loss: float) -> tuple[float, float, list[str]]:
