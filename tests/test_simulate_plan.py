@@ -2,8 +2,8 @@
 
 A sinusoid run's validated plan is kept per argument set (``api._PLANS``): each test compares a run that uses a kept
 plan with one that derives it afresh (the memo emptied), bit for bit, and checks that a new argument set (another
-type, a changed module limit, a recycled id) goes through the checks again. The copies of the metadata, the stored
-signals' table, the device parts and the small rewrites in the summary are compared with the plain computations
+type, a changed module limit, a recycled id) goes through the checks again. The copies of the metadata, the 'completed'
+message, the device parts and the small rewrites in the summary are compared with the plain computations
 they replace.
 """
 
@@ -184,16 +184,7 @@ def test_metadata_copy_is_fresh_meta():
     assert copy["new"] == {"w": 7} and copy["new"] is not grown["new"]
 
 
-def test_stored_signals_table_and_message():
-    skip = assemble._IRRELEVANT[(False, True, False)]
-    for sel in ((0, 1, 2), tuple(range(K.NOBS)), (3, 3), (assemble._NAMES.index("tyre_force"), 0)):
-        obs = np.arange(len(sel) * 4.0).reshape(len(sel), 4)
-        names, keep = assemble._stored_names(sel, skip)
-        got = dict(__import__("itertools").compress(zip(names, obs, strict=True), keep))
-        want = {assemble._NAMES[j]: obs[c] for c, j in enumerate(sel) if assemble._NAMES[j] not in skip}
-        assert list(got) == list(want)
-        for k in want:
-            assert np.array_equal(got[k], want[k]) and np.shares_memory(got[k], obs)
+def test_ok_message():
     for d in (5.0, 0.1, 1e-7, 123456789.0, 5):
         assert assemble._message("ok", np.zeros(K.I_SIZE), 0.0, d) == f"completed {d:g} s"
 

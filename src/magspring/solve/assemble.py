@@ -11,7 +11,7 @@ import threading
 from bisect import bisect_left
 from collections.abc import Callable
 from functools import cache, lru_cache
-from itertools import compress, pairwise
+from itertools import pairwise
 from operator import itemgetter
 from typing import Any, NamedTuple
 
@@ -108,9 +108,10 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     for k in [k for k, v in summary.items()
               if not (v - v == 0.0 if type(v) is float else v is not None and (type(v) in _PLAIN or not _missing(v)))]:
         del summary[k]
-    if raw.time.size:  # rows of the stored block (iterating it gives them as views: no copy)
-        names, keep = _stored_names(tuple(raw.sel.tolist()), c.irrelevant)
-        signals = dict(compress(zip(names, raw.obs, strict=True), keep))
+    if raw.time.size:  # rows of the stored block: no copy
+        skip = c.irrelevant
+        obs = raw.obs
+        signals = {_NAMES[j]: obs[c] for c, j in enumerate(raw.sel.tolist()) if _NAMES[j] not in skip}
     else:
         signals = {}
     stats = {"steps": int(il[K.I_NSTEP]), "rejected_steps": int(il[K.I_NREJ]),
@@ -123,14 +124,6 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     meta["requested_duration_s"] = duration
     return _frozen(SimulationResult, status=status, message=msg, time=raw.time, signals=signals, summary=summary,
                    ledger=ledger, system=system, method=method, stats=stats, meta=meta, flags=tuple(flags))
-
-
-@lru_cache(maxsize=256)
-def _stored_names(sel: tuple[int, ...], skip: frozenset[str]) -> tuple[tuple[str, ...], tuple[bool, ...]]:
-    """The name of each stored column (observable indices ``sel``) and whether the result keeps it (not in
-    ``skip``, the signals that do not apply)."""
-    names = tuple(_NAMES[j] for j in sel)
-    return names, tuple(name not in skip for name in names)
 
 
 def _copy_packed_meta(meta: dict[str, Any], into: dict[str, Any]) -> None:
