@@ -16,7 +16,7 @@ from magspring.errors import InputError
 from magspring.excitation.signals import Combined, Excitation, SampledSignal, Sinusoid, WhiteNoise
 from magspring.result import SIGNALS, SimulationResult
 from magspring.solve import kernels as K
-from magspring.solve.assemble import _NAMES, build_result
+from magspring.solve.assemble import _NAMES, _constants, build_result
 from magspring.solve.compiled import SUMMARIES, KernelInputs, kernel_inputs, omit_mask, run_dop853, run_dp54, run_rk4
 from magspring.solve.packing import (
     PackedExcitation,
@@ -170,7 +170,8 @@ def simulate(
         if method == "dop853":
             solver_info["solver"] = "compiled DOP853 (Hairer's dop853)"
     solver_info["wk_filter"] = plan.wk_note
-    return build_result(system, run_sys, pexc, raw, method, dur, st, plan.dt_out, solver_info, near_contact=nc)
+    return build_result(system, run_sys, pexc, raw, method, dur, st, plan.dt_out, solver_info, near_contact=nc,
+                        constants=plan.constants)
 
 
 class _Plan(NamedTuple):
@@ -192,6 +193,7 @@ class _Plan(NamedTuple):
     sos: np.ndarray | None  # Wk weighting filter sections
     wk_note: str  # what the Wk filter is, or why not computed
     inputs: KernelInputs | None  # the arrays the compiled kernel only reads (compiled.kernel_inputs)
+    constants: Any  # what the summary and the ledger read from the packing (assemble._constants)
 
 
 _PLANS: dict[tuple, _Plan] = {}
@@ -307,7 +309,7 @@ def _plan(system, excitation, duration, method, rtol, atol, output_rate, settle,
     else:
         inputs = kernel_inputs(run_sys, pexc, omit, sel, atol=atol_vec, dt_out=dt_out)
     return _Plan(psys, pexc, run_sys, method, dur, rt, atol_vec, float(max_step), dt_out, h, decim, sel, omit, sos,
-                 wk_note, inputs)
+                 wk_note, inputs, _constants(run_sys))
 
 
 @lru_cache(maxsize=256)

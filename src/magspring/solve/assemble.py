@@ -56,11 +56,12 @@ _PUT: tuple[tuple, ...] = (
 
 def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, method: str, duration: float,
                  settle: float, dt_out: float, solver_info: dict, *,
-                 near_contact: float) -> SimulationResult:
+                 near_contact: float, constants: _Constants | None = None) -> SimulationResult:
     """Turn raw kernel output into a SimulationResult (summary metrics, ledger, provenance).
 
     ``near_contact`` [m] is the caller's near-contact threshold (``simulate``'s, default
-    :data:`magspring.solve.api.NEAR_CONTACT_GAP`).
+    :data:`magspring.solve.api.NEAR_CONTACT_GAP`); ``constants`` are :func:`_constants` of ``psys``, when the caller
+    keeps them (``simulate``'s plans: the shared packing is read only).
 
     Summary keys that do not apply to a run (no contact: no ``contact_time_s``; no Wk filter: no ``a_w_m_s2``;
     a non-finite ledger residual...) are omitted, never None, so JSON output has no null values.
@@ -73,7 +74,7 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
     status = _STATUS.get(code, "non-finite")
     il = info.tolist()
     t_end = il[K.I_T]
-    c = _constants(psys)
+    c = _constants(psys) if constants is None else constants
     window = _window(raw, il[K.I_SETTLE_T], t_end)  # read by both the summary and the ledger
     summary = summarize(system, psys, raw, settle, t_end, stochastic=stochastic_input(pexc.kind, pexc.meta),
                         constants=c, window=window)
