@@ -87,7 +87,8 @@ def test_kept_plan_gives_the_fresh_plans_result(name, case, monkeypatch):
     for field in api._Plan._fields:
         a, b = getattr(plan, field), getattr(again, field)
         if field == "inputs":
-            for x, y in zip(a, b, strict=True):
+            assert a.device == b.device
+            for x, y in zip(a[:-1], b[:-1], strict=True):
                 _same(x, y, field)
         elif field == "run_sys" and plan.run_sys is not plan.psys:  # the quarter car's own start
             assert np.array_equal(a.s0, b.s0) and a.p is b.p
@@ -152,7 +153,8 @@ def test_kernel_inputs_are_the_one_point_arrays():
         p[K.P_OMIT] = 5
         want = (np.array([psys.model]), p[None], psys.tab[None], pexc.ex[None], pexc.exa[None], pexc.exv[None],
                 pexc.exd[None], psys.s0[None], atol[None], np.array([0.002]), np.array([2, 1]))
-        for x, y in zip(got, want, strict=True):
+        assert got.device is bool(psys.p[K.P_DEV] > 0.0)
+        for x, y in zip(got[:-1], want, strict=True):
             assert x.dtype == y.dtype and x.shape == y.shape and np.array_equal(x, y)
             assert x.flags.writeable and x.flags.c_contiguous  # (a read-only array would type another signature)
         assert not np.shares_memory(got.p, psys.p) and not np.shares_memory(got.s0, psys.s0)

@@ -258,7 +258,7 @@ def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration
     """
     if inputs is None:
         inputs = kernel_inputs(sys, exc, omit, sel, atol=atol, dt_out=dt_out)
-    model, p, tab, ex, exa, exv, exd, s0, atol_row, dt_row, sel = inputs
+    model, p, tab, ex, exa, exv, exd, s0, atol_row, dt_row, sel, device = inputs
     n_out = math.floor(duration / dt_out + 1e-9) + 1
     out_t, out_obs = _buffers(store, n_out, sel.size)
     acc, info, sf, ss, bat = _outputs(sys.n)
@@ -268,7 +268,7 @@ def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration
             float(settle), bool(store), out_t, out_obs, acc, info, sf, ss, bat, filt, sel, int(max_steps),
             K.workspace(sys.n, rows))
     info0 = info[0]
-    wall = _run(K.entry(method, sys.model, p[0, K.P_DEV] > 0.0), args, info0, duration, progress)
+    wall = _run(K.entry(method, sys.model, device), args, info0, duration, progress)
     k = int(info0[K.I_NOUT]) if store else 0
     return _raw_run(*_stored(out_t, out_obs, k), acc[0], info0, sf[0], ss[0], wall, dt_out, _filtered(sos, omit), sel,
                     bat[0], omit)
@@ -342,6 +342,7 @@ class KernelInputs(NamedTuple):
     atol: np.ndarray | None  # ATOL, (1, n) (adaptive runs)
     dt_out: np.ndarray | None  # DT_OUT, (1,) (adaptive runs)
     sel: np.ndarray  # the stored observables
+    device: bool  # p[P_DEV] > 0: the packing has device tables (kernels.entry)
 
 
 def kernel_inputs(sys: PackedSystem, exc: PackedExcitation, omit: int = 0, sel: np.ndarray | None = None, *,
@@ -376,7 +377,7 @@ def kernel_inputs(sys: PackedSystem, exc: PackedExcitation, omit: int = 0, sel: 
     p[0, K.P_OMIT] = omit
     return KernelInputs(_model_row(sys.model), p, np.ascontiguousarray(sys.tab[None, :, :]), *_excitation_rows(exc),
                         sys.s0[None, :].copy(), None if atol is None else np.array(atol, dtype=float)[None, :],
-                        None if dt_out is None else np.array([float(dt_out)]), _sel(sel))
+                        None if dt_out is None else np.array([float(dt_out)]), _sel(sel), bool(p[0, K.P_DEV] > 0.0))
 
 
 def _outputs(n: int) -> tuple[np.ndarray, ...]:
@@ -472,7 +473,7 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
     """
     if inputs is None:
         inputs = kernel_inputs(sys, exc, omit, sel)
-    model, p, tab, ex, exa, exv, exd, s0, _atol, _dt, sel = inputs
+    model, p, tab, ex, exa, exv, exd, s0, _atol, _dt, sel, device = inputs
     nsteps = int(np.floor(duration / h * (1 + 1e-12)))
     n_out = nsteps // decim + 1
     out_t, out_obs = _buffers(store, n_out, sel.size)
@@ -482,7 +483,7 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
             np.array([int(decim)], dtype=np.int64), float(settle), bool(store), out_t, out_obs, acc, info, sf, ss, bat,
             filt, sel, K.workspace(sys.n))
     info0 = info[0]
-    wall = _run(K.entry("rk4", sys.model, p[0, K.P_DEV] > 0.0), args, info0, duration, progress)
+    wall = _run(K.entry("rk4", sys.model, device), args, info0, duration, progress)
     k = int(info0[K.I_NOUT]) if store else 0
     return _raw_run(*_stored(out_t, out_obs, k), acc[0], info0, sf[0], ss[0], wall, h * decim, _filtered(sos, omit),
                     sel, bat[0], omit)
