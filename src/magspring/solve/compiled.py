@@ -262,7 +262,7 @@ def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration
     n_out = math.floor(duration / dt_out + 1e-9) + 1
     out_t, out_obs = _buffers(store, n_out, sel.size)
     acc, info, sf, ss, bat = _outputs(sys.n)
-    filt = _filter_rows(sos)
+    filt = _filter_rows(sos, omit)
     rows = K.WS_ROWS_DOP if method == "dop853" else K.WS_ROWS
     args = (model, p, tab, ex, exa, exv, exd, s0, float(duration), float(rtol), atol_row, float(max_step), dt_row,
             float(settle), bool(store), out_t, out_obs, acc, info, sf, ss, bat, filt, sel, int(max_steps),
@@ -387,10 +387,11 @@ def _outputs(n: int) -> tuple[np.ndarray, ...]:
             np.zeros((1, K.NB + 1, K.NBCOL)))
 
 
-def _filter_rows(sos: np.ndarray | None) -> np.ndarray:
-    """FILT of a one-point run: new rows for a filter (the kernel keeps the filter's state in them); without one, no
-    rows and nothing to write (shared)."""
-    return _NO_FILTER if sos is None else weighting_rows(sos)[None, :, :]
+def _filter_rows(sos: np.ndarray | None, omit: int) -> np.ndarray:
+    """FILT of a one-point run: new rows for a filter (the kernel keeps the filter's state in them); without one, or
+    when the run leaves the weighted acceleration out (``OMIT_AW``: the kernel then never reads FILT), no rows and
+    nothing to write (shared)."""
+    return _NO_FILTER if not _filtered(sos, omit) else weighting_rows(sos)[None, :, :]
 
 
 _NO_FILTER = np.zeros((1, 0, 8))  # the FILT of every run without a weighting filter (empty: shared)
@@ -478,7 +479,7 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
     n_out = nsteps // decim + 1
     out_t, out_obs = _buffers(store, n_out, sel.size)
     acc, info, sf, ss, bat = _outputs(sys.n)
-    filt = _filter_rows(sos)
+    filt = _filter_rows(sos, omit)
     args = (model, p, tab, ex, exa, exv, exd, s0, float(duration), np.array([float(h)]),
             np.array([int(decim)], dtype=np.int64), float(settle), bool(store), out_t, out_obs, acc, info, sf, ss, bat,
             filt, sel, K.workspace(sys.n))
