@@ -245,3 +245,31 @@ def _raw_with_gaps(psys, g_lo: float, g_hi: float) -> compiled.RawRun:
     info[K.I_EVENT_T] = info[K.I_BUMP_T] = info[K.I_LIFTOFF_T] = -1.0
     z = np.zeros(psys.n)
     return compiled.RawRun(np.zeros(0), np.zeros((0, 0)), acc, info, z, z.copy(), 0.0, dt_out=0.01, omit=K.OMIT_AW)
+
+
+def test_inlined_rms_and_peak_are_the_helpers():
+    system = _systems()["paper"]
+    psys = packing.shared_pack(system)
+    L = assemble._constants(psys).L
+    vi = assemble._NAMES.index("velocity")
+    cases = [(4.0, 0.3, -0.5), (-0.0, -0.0, 0.0), (0.0, math.nan, 1.0), (math.nan, 1.0, math.nan), (-1e-300, 2.0, -2.0),
+             (math.inf, math.inf, -math.inf), (9.0, -3.0, 3.0)]
+    for sq, hi, lo in cases:
+        raw = _raw_with_gaps(psys, 0.3 * L, 0.6 * L)
+        raw.acc[1, vi], raw.acc[3, vi], raw.acc[4, vi] = sq, hi, lo
+        out = assemble.summarize(system, psys, raw, 0.0, 1.0)
+        _same(out["rms_relative_velocity_m_s"], assemble._sqrt0(sq / 10.0))
+        _same(out["peak_relative_velocity_m_s"], assemble._peak(hi, lo))
+
+
+def test_filter_rows_only_where_the_kernel_reads_them():
+    sos, _note = api._wk_filter(500.0)
+    assert sos is not None
+    rows = compiled._filter_rows(sos, 0)
+    _same(rows, compiled.weighting_rows(sos)[None])
+    assert compiled._filter_rows(sos, 0) is not rows  # each run its own (the kernel keeps the filter's state in it)
+    for omit in (K.OMIT_AW, K.OMIT_AW | K.OMIT_FORCE):
+        assert compiled._filter_rows(sos, omit).shape == (1, 0, 8)
+    assert compiled._filter_rows(None, 0).shape == (1, 0, 8)
+    r = ms.simulate(_systems()["paper"], SINE, 2.0)
+    assert r.summary["a_w_m_s2"] > 0.1 * r.summary["rms_body_acceleration_m_s2"]  # the filter ran

@@ -328,10 +328,12 @@ def summarize(system, psys: PackedSystem, raw: RawRun, settle: float, t_end: flo
                 out[k_mean] = a_sum[i] / n
             if k_abs is not None:
                 out[k_abs] = a_abs[i] / n
-            if k_rms is not None:
-                out[k_rms] = _sqrt0(a_sq[i] / n)
+            if k_rms is not None:  # _sqrt0 and _peak, inlined in this loop
+                msq = a_sq[i] / n
+                out[k_rms] = math.sqrt(msq) if msq > 0.0 else (msq if msq != msq else 0.0)
             if k_peak is not None:
-                out[k_peak] = _peak(a_max[i], a_min[i])
+                hi, lo = abs(a_max[i]), abs(a_min[i])
+                out[k_peak] = math.nan if hi != hi or lo != lo else (hi if hi >= lo else lo)
             if batched and bm is not None:
                 if k_mean is not None:
                     se[k_mean] = standard_error(bm.mean[:, i])
