@@ -329,20 +329,43 @@ def _filtered(sos: np.ndarray | None, omit: int) -> bool:
 
 
 class KernelInputs(NamedTuple):
-    """The arrays a single run's kernel only reads (:func:`kernel_inputs`), as one-point batches [-]."""
+    """The arrays a single run's kernel only reads (:func:`kernel_inputs`), as one-point batches.
 
-    model: np.ndarray  # MODEL, (1,)
-    p: np.ndarray  # P, (1, P_SIZE): the packed p with omit in P_OMIT
-    tab: np.ndarray  # TAB
-    ex: np.ndarray  # EX, EXA, EXV, EXD
+    Parameters
+    ----------
+    model : numpy.ndarray
+        MODEL, shape (1,): the packed model code [-].
+    p : numpy.ndarray
+        P, shape (1, P_SIZE): the packed parameters with the run's omit mask in ``P_OMIT`` (SI unit per entry) [-].
+    tab : numpy.ndarray
+        TAB: the packed force (and device) table [-].
+    ex, exa, exv, exd : numpy.ndarray
+        EX, EXA, EXV, EXD: the excitation header [-] and the sampled base acceleration [m/s^2], velocity [m/s] and
+        displacement [m].
+    s0 : numpy.ndarray
+        S0: the initial state (SI unit of each component) [-].
+    atol : numpy.ndarray or None
+        ATOL, shape (1, n): the absolute tolerance of each state component (adaptive runs; its unit) [-].
+    dt_out : numpy.ndarray or None
+        DT_OUT, shape (1,): the output interval (adaptive runs) [s].
+    sel : numpy.ndarray
+        The observable index of each stored signal [-].
+    device : bool
+        ``p[P_DEV] > 0``: the packing has device tables (which :func:`~magspring.solve.kernels.entry` runs) [-].
+    """
+
+    model: np.ndarray
+    p: np.ndarray
+    tab: np.ndarray
+    ex: np.ndarray
     exa: np.ndarray
     exv: np.ndarray
     exd: np.ndarray
-    s0: np.ndarray  # S0
-    atol: np.ndarray | None  # ATOL, (1, n) (adaptive runs)
-    dt_out: np.ndarray | None  # DT_OUT, (1,) (adaptive runs)
-    sel: np.ndarray  # the stored observables
-    device: bool  # p[P_DEV] > 0: the packing has device tables (kernels.entry)
+    s0: np.ndarray
+    atol: np.ndarray | None
+    dt_out: np.ndarray | None
+    sel: np.ndarray
+    device: bool
 
 
 def kernel_inputs(sys: PackedSystem, exc: PackedExcitation, omit: int = 0, sel: np.ndarray | None = None, *,
