@@ -580,23 +580,9 @@ def ledger_from(psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, t_end: 
     ds, tw = _window(raw, ts, t_end) if window is None else window
     if tw <= 0:
         return EnergyLedger(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    p = psys.p
     c = _constants(psys) if constants is None else constants
-    singular = c.law in (K.LAW_PAPER, K.LAW_DIPOLE)
     one = not c.two
-    L = c.L
-
-    def stored(s, t):
-        if singular:
-            y = float(psys.y0 + (s[0] if one else s[0] - s[2]))
-            if not 0.0 < y < L:
-                return math.inf  # the dipole laws' potential is infinite at contact
-        e = float(K.stored_energy(psys.model, s, p, psys.tab))
-        if not one:
-            e += float(K.tyre_elastic_energy(s, p, t, pexc.ex, pexc.exa, pexc.exv, pexc.exd))
-        return e
-
-    change = stored(raw.s_final, t_end) - stored(raw.s_settle, ts)
+    change = _stored_energy(psys, pexc, c, raw.s_final, t_end) - _stored_energy(psys, pexc, c, raw.s_settle, ts)
     ied, ifr = c.ied, c.ifr
     if one:
         iw, im, ie, ib, tyre = ds[K.S1_WIN], ds[K.S1_EM], ds[K.S1_EE], ds[K.S1_EB], 0.0
@@ -605,3 +591,20 @@ def ledger_from(psys: PackedSystem, pexc: PackedExcitation, raw: RawRun, t_end: 
     return _frozen(EnergyLedger, input_work=iw, mechanical=im, electrical=ie, bump_stops=ib, tyre=tyre,
                    stored_change=change, duration=tw, eddy=ds[ied] if ied is not None else None,
                    friction=ds[ifr] if ifr is not None else None)
+
+
+def _stored_energy(psys: PackedSystem, pexc: PackedExcitation, c: _Constants, s: np.ndarray, t: float) -> float:
+    """Stored energy [J] of state ``s`` at time ``t`` [s] (infinite at contact under the dipole laws)."""
+    one = not c.two
+    if c.law in _SINGULAR:
+        y = float(psys.y0 + (s[0] if one else s[0] - s[2]))
+        if not 0.0 < y < c.L:
+            return math.inf  # the dipole laws' potential is infinite at contact
+    p = psys.p
+    e = float(K.stored_energy(psys.model, s, p, psys.tab))
+    if not one:
+        e += float(K.tyre_elastic_energy(s, p, t, pexc.ex, pexc.exa, pexc.exv, pexc.exd))
+    return e
+
+
+_SINGULAR = (K.LAW_PAPER, K.LAW_DIPOLE)

@@ -266,7 +266,7 @@ def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration
     rows = K.WS_ROWS_DOP if method == "dop853" else K.WS_ROWS
     args = (model, p, tab, ex, exa, exv, exd, s0, float(duration), float(rtol), atol_row, float(max_step), dt_row,
             float(settle), bool(store), out_t, out_obs, acc, info, sf, ss, bat, filt, sel, int(max_steps),
-            K.workspace(sys.n, rows))
+            _workspace(sys.n, rows))
     info0 = info[0]
     wall = _run(K.entry(method, sys.model, device), args, info0, duration, progress)
     k = int(info0[K.I_NOUT]) if store else 0
@@ -406,8 +406,21 @@ def kernel_inputs(sys: PackedSystem, exc: PackedExcitation, omit: int = 0, sel: 
 def _outputs(n: int) -> tuple[np.ndarray, ...]:
     """The arrays a one-point run's kernel writes besides the stored samples: ACC, INFO, SF, SS, BAT (new for each
     run; the kernel initialises what it writes)."""
-    return (np.zeros((1, K.NACC, K.NOBS)), np.zeros((1, K.I_SIZE)), np.zeros((1, n)), np.zeros((1, n)),
-            np.zeros((1, K.NB + 1, K.NBCOL)))
+    return np.zeros(_ACC_SHAPE), np.zeros(_INFO_SHAPE), np.zeros((1, n)), np.zeros((1, n)), np.zeros(_BAT_SHAPE)
+
+
+_ACC_SHAPE, _INFO_SHAPE, _BAT_SHAPE = (1, K.NACC, K.NOBS), (1, K.I_SIZE), (1, K.NB + 1, K.NBCOL)
+
+
+def _workspace(n: int, rows: int) -> np.ndarray:
+    """``K.workspace(n, rows)`` (a new zeroed scratch array), its shape found once per (n, rows)."""
+    shape = _WS_SHAPES.get((n, rows))
+    if shape is None:
+        shape = _WS_SHAPES[(n, rows)] = K.workspace(n, rows).shape
+    return np.zeros(shape)
+
+
+_WS_SHAPES: dict[tuple[int, int], tuple[int, ...]] = {}
 
 
 def _filter_rows(sos: np.ndarray | None, omit: int) -> np.ndarray:
@@ -505,7 +518,7 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
     filt = _filter_rows(sos, omit)
     args = (model, p, tab, ex, exa, exv, exd, s0, float(duration), np.array([float(h)]),
             np.array([int(decim)], dtype=np.int64), float(settle), bool(store), out_t, out_obs, acc, info, sf, ss, bat,
-            filt, sel, K.workspace(sys.n))
+            filt, sel, _workspace(sys.n, K.WS_ROWS))
     info0 = info[0]
     wall = _run(K.entry("rk4", sys.model, device), args, info0, duration, progress)
     k = int(info0[K.I_NOUT]) if store else 0
