@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -273,3 +274,20 @@ def test_filter_rows_only_where_the_kernel_reads_them():
     assert compiled._filter_rows(None, 0).shape == (1, 0, 8)
     r = ms.simulate(_systems()["paper"], SINE, 2.0)
     assert r.summary["a_w_m_s2"] > 0.1 * r.summary["rms_body_acceleration_m_s2"]  # the filter ran
+
+
+def test_packing_warnings_point_at_the_caller(monkeypatch):
+    original = packing._pack_paper
+
+    def warns(m):
+        warnings.warn("packing note", ms.PhysicsWarning, stacklevel=2)
+        return original(m)
+
+    monkeypatch.setattr(packing, "_pack_paper", warns)
+    system = ms.PaperModel.from_preset("paper-n52", mass=402.0)  # a new object: packed by the first run
+    for _ in range(3):  # its plan derived, then kept
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            ms.simulate(system, SINE, 0.5, **ISSUE)
+        notes = [w for w in caught if "packing note" in str(w.message)]
+        assert len(notes) == 1 and notes[0].filename == __file__

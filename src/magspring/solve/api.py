@@ -257,7 +257,8 @@ def _plan(system, excitation, duration, method, rtol, atol, output_rate, settle,
         signals = tuple(signals)
         sel = _selection(signals)
     if psys is None:
-        psys = shared_pack(system)  # memoised per system object (read only here)
+        psys = shared_pack(system, stacklevel=4)  # memoised per system object (read only here); its warnings
+        # point at simulate's caller
     if isinstance(excitation, WhiteNoise) and output_rate is not None and excitation.band > output_rate / 2:
         raise InputError(
             f"noise band {excitation.band:g} Hz is above the Nyquist rate of the requested output_rate "

@@ -169,7 +169,7 @@ _MEMO_LOCK = threading.Lock()
 _MEMO_SIZE = 64  # systems remembered (each entry holds its force table, ~150 kB for the exact law with devices)
 
 
-def shared_pack(system) -> PackedSystem:
+def shared_pack(system, *, stacklevel: int = 3) -> PackedSystem:
     """:func:`pack_system` without the copy: the memo's own PackedSystem, shared by every run of ``system``.
 
     For the solve layer's internal use only (``simulate``, batches): callers must not modify its arrays or its
@@ -180,6 +180,8 @@ def shared_pack(system) -> PackedSystem:
     ----------
     system : PaperModel, PhysicalModel or QuarterCar
         The system [-].
+    stacklevel : int, optional
+        ``stacklevel`` of the packing's warnings, replayed on every call (3: the caller's caller) [-].
 
     Returns
     -------
@@ -189,7 +191,7 @@ def shared_pack(system) -> PackedSystem:
     hit = _MEMO.get(key)
     if hit is not None and hit[0]() is system:
         for message, category in hit[2]:
-            warnings.warn(message, category, stacklevel=3)
+            warnings.warn(message, category, stacklevel=stacklevel)
         return hit[1]
     if not getattr(getattr(type(system), "__dataclass_params__", None), "frozen", False):
         return _pack_uncached(system)  # a mutable object: its packing may change, pack it every time
@@ -207,7 +209,7 @@ def shared_pack(system) -> PackedSystem:
                 _MEMO.pop(next(iter(_MEMO)), None)
             _MEMO[key] = (ref, packed, said)
     for message, category in said:
-        warnings.warn(message, category, stacklevel=3)
+        warnings.warn(message, category, stacklevel=stacklevel)
     return packed
 
 
