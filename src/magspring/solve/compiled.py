@@ -9,7 +9,7 @@ import math
 import threading
 import time as _time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -18,7 +18,8 @@ from magspring.solve import kernels as K
 from magspring.solve.jit import announce_compile
 from magspring.solve.packing import PackedExcitation, PackedSystem
 
-__all__ = ["SUMMARIES", "RawRun", "omit_mask", "run_adaptive", "run_dop853", "run_dp54", "run_rk4", "weighting_rows"]
+__all__ = ["SUMMARIES", "KernelInputs", "RawRun", "kernel_inputs", "omit_mask", "run_adaptive", "run_dop853",
+           "run_dp54", "run_rk4", "weighting_rows"]
 
 
 @dataclass(frozen=True)
@@ -212,7 +213,7 @@ def weighting_rows(sos: np.ndarray | None) -> np.ndarray:
 def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration: float, *, rtol: float,
                  atol: np.ndarray, max_step: float, dt_out: float, settle: float, store: bool, max_steps: int,
                  progress: bool = False, sos: np.ndarray | None = None, sel: np.ndarray | None = None,
-                 omit: int = 0) -> RawRun:
+                 omit: int = 0, inputs: KernelInputs | None = None) -> RawRun:
     """Run an adaptive kernel: the DP5(4) clone of scipy's RK45 or Hairer's DOP853 (order 8, 7th-order dense output,
     PI step control).
 
@@ -248,22 +249,26 @@ def run_adaptive(method: str, sys: PackedSystem, exc: PackedExcitation, duration
         Indices of the observables to store [-] (default: all).
     omit : int, optional
         Observable groups not to compute (:func:`omit_mask`) [-] (default 0: all).
+    inputs : KernelInputs, optional
+        ``kernel_inputs(sys, exc, omit, sel, atol=atol, dt_out=dt_out)``, when the caller keeps it for its runs [-].
 
     Returns
     -------
     RawRun
     """
-    sel = _sel(sel)
+    if inputs is None:
+        inputs = kernel_inputs(sys, exc, omit, sel, atol=atol, dt_out=dt_out)
+    model, p, tab, ex, exa, exv, exd, s0, atol_row, dt_row, sel, device = inputs
     n_out = math.floor(duration / dt_out + 1e-9) + 1
     out_t, out_obs = _buffers(store, n_out, sel.size)
-    model, p, tab, ex, exa, exv, exd, s0, acc, info, sf, ss, bat, filt = _one_point(sys, exc, sos, omit)
+    acc, info, sf, ss, bat = _outputs(sys.n)
+    filt = _filter_rows(sos, omit)
     rows = K.WS_ROWS_DOP if method == "dop853" else K.WS_ROWS
-    args = (model, p, tab, ex, exa, exv, exd, s0, float(duration), float(rtol),
-            np.ascontiguousarray(atol, dtype=float)[None, :], float(max_step), np.array([float(dt_out)]),
+    args = (model, p, tab, ex, exa, exv, exd, s0, float(duration), float(rtol), atol_row, float(max_step), dt_row,
             float(settle), bool(store), out_t, out_obs, acc, info, sf, ss, bat, filt, sel, int(max_steps),
-            K.workspace(sys.n, rows))
+            _workspace(sys.n, rows))
     info0 = info[0]
-    wall = _run(K.entry(method, sys.model, p[0, K.P_DEV] > 0.0), args, info0, duration, progress)
+    wall = _run(K.entry(method, sys.model, device), args, info0, duration, progress)
     k = int(info0[K.I_NOUT]) if store else 0
     return _raw_run(*_stored(out_t, out_obs, k), acc[0], info0, sf[0], ss[0], wall, dt_out, _filtered(sos, omit), sel,
                     bat[0], omit)
@@ -323,22 +328,131 @@ def _filtered(sos: np.ndarray | None, omit: int) -> bool:
     return sos is not None and not omit & K.OMIT_AW
 
 
-def _one_point(sys: PackedSystem, exc: PackedExcitation, sos, omit: int = 0) -> tuple:
-    """The kernels take batches: a single run is a batch of one point (row views of 2-D/3-D arrays); ``omit`` goes
-    into the copy of p (``P_OMIT``). The arrays the kernel writes are new; those it only reads are views of the
-    packed arrays where these are writable and contiguous (shared between runs, never written), else copies (a
-    read-only array would type a new kernel signature). Returns (MODEL, P, TAB, EX, EXA, EXV, EXD, S0, ACC, INFO, SF,
-    SS, BAT, FILT)."""
+class KernelInputs(NamedTuple):
+    """The arrays a single run's kernel only reads (:func:`kernel_inputs`), as one-point batches.
+
+    Parameters
+    ----------
+    model : numpy.ndarray
+        MODEL, shape (1,): the packed model code [-].
+    p : numpy.ndarray
+        P, shape (1, P_SIZE): the packed parameters with the run's omit mask in ``P_OMIT`` (SI unit per entry) [-].
+    tab : numpy.ndarray
+        TAB: the packed force (and device) table [-].
+    ex, exa, exv, exd : numpy.ndarray
+        EX, EXA, EXV, EXD: the excitation header [-] and the sampled base acceleration [m/s^2], velocity [m/s] and
+        displacement [m].
+    s0 : numpy.ndarray
+        S0: the initial state (SI unit of each component) [-].
+    atol : numpy.ndarray or None
+        ATOL, shape (1, n): the absolute tolerance of each state component (adaptive runs; its unit) [-].
+    dt_out : numpy.ndarray or None
+        DT_OUT, shape (1,): the output interval (adaptive runs) [s].
+    sel : numpy.ndarray
+        The observable index of each stored signal [-].
+    device : bool
+        ``p[P_DEV] > 0``: the packing has device tables (which :func:`~magspring.solve.kernels.entry` runs) [-].
+    """
+
+    model: np.ndarray
+    p: np.ndarray
+    tab: np.ndarray
+    ex: np.ndarray
+    exa: np.ndarray
+    exv: np.ndarray
+    exd: np.ndarray
+    s0: np.ndarray
+    atol: np.ndarray | None
+    dt_out: np.ndarray | None
+    sel: np.ndarray
+    device: bool
+
+
+def kernel_inputs(sys: PackedSystem, exc: PackedExcitation, omit: int = 0, sel: np.ndarray | None = None, *,
+                  atol: np.ndarray | None = None, dt_out: float | None = None) -> KernelInputs:
+    """The arrays a run's kernel only reads, for a batch of one point (row views of 2-D/3-D arrays).
+
+    ``omit`` goes into the copy of p (``P_OMIT``); the rest are views of the packed arrays where these are writable
+    and contiguous (never written), else copies (a read-only array would type a new kernel signature). A caller that
+    runs the same packing many times (:func:`magspring.simulate`'s plans) may keep them for its runs: nothing
+    writes them.
+
+    Parameters
+    ----------
+    sys : PackedSystem
+        The packed system [-].
+    exc : PackedExcitation
+        The packed excitation [-].
+    omit : int, optional
+        Observable groups not to compute (:func:`omit_mask`) [-].
+    sel : numpy.ndarray, optional
+        Indices of the observables to store [-] (default: all).
+    atol : numpy.ndarray, optional
+        Absolute tolerance per state component (adaptive runs) [-].
+    dt_out : float, optional
+        Output interval [s] (adaptive runs).
+
+    Returns
+    -------
+    KernelInputs
+    """
     p = sys.p[None, :].copy()
     p[0, K.P_OMIT] = omit
-    n = sys.n
-    return (_model_row(sys.model), p, np.ascontiguousarray(sys.tab[None, :, :]), _read_row(exc.ex), _read_row(exc.exa),
-            _read_row(exc.exv), _read_row(exc.exd), sys.s0[None, :].copy(),
-            np.zeros((1, K.NACC, K.NOBS)),  # ACC (the kernel initialises what it writes)
-            np.zeros((1, K.I_SIZE)),  # INFO
-            np.zeros((1, n)), np.zeros((1, n)),  # SF, SS
-            np.zeros((1, K.NB + 1, K.NBCOL)),  # BAT
-            weighting_rows(sos)[None, :, :])  # FILT (the kernel keeps the filter's state in it)
+    return KernelInputs(_model_row(sys.model), p, np.ascontiguousarray(sys.tab[None, :, :]), *_excitation_rows(exc),
+                        sys.s0[None, :].copy(), None if atol is None else np.array(atol, dtype=float)[None, :],
+                        None if dt_out is None else np.array([float(dt_out)]), _sel(sel), bool(p[0, K.P_DEV] > 0.0))
+
+
+def _outputs(n: int) -> tuple[np.ndarray, ...]:
+    """The arrays a one-point run's kernel writes besides the stored samples: ACC, INFO, SF, SS, BAT (new for each
+    run; the kernel initialises what it writes)."""
+    return np.zeros(_ACC_SHAPE), np.zeros(_INFO_SHAPE), np.zeros((1, n)), np.zeros((1, n)), np.zeros(_BAT_SHAPE)
+
+
+_ACC_SHAPE, _INFO_SHAPE, _BAT_SHAPE = (1, K.NACC, K.NOBS), (1, K.I_SIZE), (1, K.NB + 1, K.NBCOL)
+
+
+def _workspace(n: int, rows: int) -> np.ndarray:
+    """``K.workspace(n, rows)`` (a new zeroed scratch array), its shape found once per (n, rows)."""
+    shape = _WS_SHAPES.get((n, rows))
+    if shape is None:
+        shape = _WS_SHAPES[(n, rows)] = K.workspace(n, rows).shape
+    return np.zeros(shape)
+
+
+_WS_SHAPES: dict[tuple[int, int], tuple[int, ...]] = {}
+
+
+def _filter_rows(sos: np.ndarray | None, omit: int) -> np.ndarray:
+    """FILT of a one-point run: new rows for a filter (the kernel keeps the filter's state in them); without one, or
+    when the run leaves the weighted acceleration out (``OMIT_AW``: the kernel then never reads FILT), no rows and
+    nothing to write (shared)."""
+    return _NO_FILTER if not _filtered(sos, omit) else weighting_rows(sos)[None, :, :]
+
+
+_NO_FILTER = np.zeros((1, 0, 8))  # the FILT of every run without a weighting filter (empty: shared)
+
+
+def _excitation_rows(exc: PackedExcitation) -> tuple[np.ndarray, ...]:
+    """The (1, n) rows EX, EXA, EXV, EXD of a packed excitation (:func:`_read_row`), memoised per packed sinusoid
+    (``magspring.solve.api`` shares one packing per Sinusoid; its arrays are tiny and never written: a row is a
+    view, which sees any change to its array)."""
+    if exc.kind != "sine":
+        return _read_row(exc.ex), _read_row(exc.exa), _read_row(exc.exv), _read_row(exc.exd)
+    hit = _SINE_ROWS.get(id(exc))
+    if hit is not None and hit[0] is exc:
+        return hit[1]
+    rows = _read_row(exc.ex), _read_row(exc.exa), _read_row(exc.exv), _read_row(exc.exd)
+    with _SINE_ROWS_LOCK:
+        while len(_SINE_ROWS) >= _SINE_ROWS_SIZE:
+            _SINE_ROWS.pop(next(iter(_SINE_ROWS)), None)
+        _SINE_ROWS[id(exc)] = (exc, rows)  # holds the packing, so the id stays its own
+    return rows
+
+
+_SINE_ROWS: dict[int, tuple[PackedExcitation, tuple]] = {}
+_SINE_ROWS_LOCK = threading.Lock()
+_SINE_ROWS_SIZE = 256
 
 
 def _read_row(a: np.ndarray) -> np.ndarray:
@@ -360,7 +474,7 @@ def _model_row(model: int) -> np.ndarray:
 
 def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: float, decim: int, settle: float,
             store: bool, progress: bool = False, sos: np.ndarray | None = None,
-            sel: np.ndarray | None = None, omit: int = 0) -> RawRun:
+            sel: np.ndarray | None = None, omit: int = 0, inputs: KernelInputs | None = None) -> RawRun:
     """Run the fixed-step RK4 kernel with step ``h`` [s], storing every ``decim``-th step.
 
     Parameters
@@ -387,21 +501,26 @@ def run_rk4(sys: PackedSystem, exc: PackedExcitation, duration: float, *, h: flo
         Indices of the observables to store [-] (default: all).
     omit : int, optional
         Observable groups not to compute (:func:`omit_mask`) [-] (default 0: all).
+    inputs : KernelInputs, optional
+        ``kernel_inputs(sys, exc, omit, sel)``, when the caller keeps it for its runs [-].
 
     Returns
     -------
     RawRun
     """
-    sel = _sel(sel)
+    if inputs is None:
+        inputs = kernel_inputs(sys, exc, omit, sel)
+    model, p, tab, ex, exa, exv, exd, s0, _atol, _dt, sel, device = inputs
     nsteps = int(np.floor(duration / h * (1 + 1e-12)))
     n_out = nsteps // decim + 1
     out_t, out_obs = _buffers(store, n_out, sel.size)
-    model, p, tab, ex, exa, exv, exd, s0, acc, info, sf, ss, bat, filt = _one_point(sys, exc, sos, omit)
+    acc, info, sf, ss, bat = _outputs(sys.n)
+    filt = _filter_rows(sos, omit)
     args = (model, p, tab, ex, exa, exv, exd, s0, float(duration), np.array([float(h)]),
             np.array([int(decim)], dtype=np.int64), float(settle), bool(store), out_t, out_obs, acc, info, sf, ss, bat,
-            filt, sel, K.workspace(sys.n))
+            filt, sel, _workspace(sys.n, K.WS_ROWS))
     info0 = info[0]
-    wall = _run(K.entry("rk4", sys.model, p[0, K.P_DEV] > 0.0), args, info0, duration, progress)
+    wall = _run(K.entry("rk4", sys.model, device), args, info0, duration, progress)
     k = int(info0[K.I_NOUT]) if store else 0
     return _raw_run(*_stored(out_t, out_obs, k), acc[0], info0, sf[0], ss[0], wall, h * decim, _filtered(sos, omit),
                     sel, bat[0], omit)
