@@ -346,6 +346,9 @@ def one_run(name: str, system, rtol: float, rounds: int, duration: float, peers:
     print(f"    limit: {nfev} DP5(4) evaluations x {cost * 1e9:.1f} ns = {limit * 1e3:.3f} ms (median "
           f"{limit_med * 1e3:.3f} ms); magspring auto / limit {auto / limit:.2f}x (end to end; its integrator "
           f"alone {kernel['auto'] / limit:.2f}x)")
+    lean_min, lean_med = times["magspring auto power"]
+    print(f"    issue 21's target (within 2x of the limit, what the peers compute): magspring auto power / limit "
+          f"{lean_min / limit:.2f}x at the min, {lean_med / limit_med:.2f}x at the median")
 
 
 # ------------------------------------------------------------------------------------------------------------------
