@@ -59,6 +59,37 @@ def same_values(a, b) -> bool:
     return type(a) is type(b) and a == b
 
 
+def assert_bit_identical(a, b, where: str = "") -> None:
+    """Bit-identical: same type, same keys in the same order, same bytes (floats and arrays), recursively through
+    dicts, lists and tuples; ``where`` names the place in the failure message.
+    (import as ``from conftest import assert_bit_identical``)"""
+    assert type(a) is type(b), (where, type(a), type(b))
+    if isinstance(a, dict):
+        assert list(a) == list(b), where
+        for k in a:
+            assert_bit_identical(a[k], b[k], f"{where}.{k}")
+    elif isinstance(a, (list, tuple)):
+        assert len(a) == len(b), where
+        for i, (x, y) in enumerate(zip(a, b, strict=True)):
+            assert_bit_identical(x, y, f"{where}[{i}]")
+    elif isinstance(a, np.ndarray):
+        assert a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes(), where
+    elif isinstance(a, float):
+        assert np.float64(a).tobytes() == np.float64(b).tobytes(), (where, a, b)
+    else:
+        assert a == b, (where, a, b)
+
+
+def assert_same_result(r1, r2) -> None:
+    """Two SimulationResults bit-identical (:func:`assert_bit_identical`) in everything but the wall time.
+    (import as ``from conftest import assert_same_result``)"""
+    for name in ("status", "message", "method", "flags", "time", "signals", "summary", "meta"):
+        assert_bit_identical(getattr(r1, name), getattr(r2, name), name)
+    assert_bit_identical(r1.ledger.as_dict(), r2.ledger.as_dict(), "ledger")
+    assert_bit_identical({k: v for k, v in r1.stats.items() if k != "wall_time_s"},
+                         {k: v for k, v in r2.stats.items() if k != "wall_time_s"}, "stats")
+
+
 # A lean output sample of the adaptive integrators takes the sinusoid's cos and sin rotated from the previous
 # sample's (magspring.solve.kernels.excitation.sine_at_sample), a full one evaluates them: the values built from
 # them (the base acceleration, the Eq. 11 power, the quarter car's road and tyre force) agree to ~1e-14 of their

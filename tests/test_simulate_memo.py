@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 import magspring as ms
+from conftest import assert_bit_identical, assert_same_result
 from magspring.errors import InputError
 from magspring.solve import assemble, packing
 from magspring.solve import kernels as K
@@ -32,39 +33,12 @@ def _systems():
     }
 
 
-def _same(a, b, where=""):
-    """Bit-identical: same type, same keys in the same order, same bytes."""
-    assert type(a) is type(b), (where, type(a), type(b))
-    if isinstance(a, dict):
-        assert list(a) == list(b), where
-        for k in a:
-            _same(a[k], b[k], f"{where}.{k}")
-    elif isinstance(a, (list, tuple)):
-        assert len(a) == len(b), where
-        for i, (x, y) in enumerate(zip(a, b, strict=True)):
-            _same(x, y, f"{where}[{i}]")
-    elif isinstance(a, np.ndarray):
-        assert a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes(), where
-    elif isinstance(a, float):
-        assert np.float64(a).tobytes() == np.float64(b).tobytes(), (where, a, b)
-    else:
-        assert a == b, (where, a, b)
-
-
-def _same_result(r1, r2):
-    for name in ("status", "message", "method", "flags", "time", "signals", "summary", "meta"):
-        _same(getattr(r1, name), getattr(r2, name), name)
-    _same(r1.ledger.as_dict(), r2.ledger.as_dict(), "ledger")
-    _same({k: v for k, v in r1.stats.items() if k != "wall_time_s"},
-          {k: v for k, v in r2.stats.items() if k != "wall_time_s"}, "stats")
-
-
 def _same_packing(a, b):
     assert a.model == b.model and a.state_names == b.state_names
-    _same(a.y0, b.y0, "y0")
+    assert_bit_identical(a.y0, b.y0, "y0")
     for name in ("p", "tab", "s0", "scales"):
-        _same(getattr(a, name), getattr(b, name), name)
-    _same(a.meta, b.meta, "meta")
+        assert_bit_identical(getattr(a, name), getattr(b, name), name)
+    assert_bit_identical(a.meta, b.meta, "meta")
 
 
 @pytest.mark.parametrize("name", list(_systems()))
@@ -99,8 +73,8 @@ def test_repeated_runs_are_bit_identical(name, case):
     first = ms.simulate(system, exc, 3.0, **kw)
     again = ms.simulate(system, exc, 3.0, **kw)
     twin = ms.simulate(dataclasses.replace(system), exc, 3.0, **kw)
-    _same_result(first, again)
-    _same_result(first, twin)
+    assert_same_result(first, again)
+    assert_same_result(first, twin)
     if case == "noise-rk4":
         assert any(k.endswith("_se") for k in first.summary)  # the standard-error branch ran
 
@@ -171,9 +145,9 @@ def test_table_driven_statistics_match_the_previous_code(name, noise, monkeypatc
     keys = [k for k in out if k in ref]
     assert keys == list(ref)  # the same keys, in the same order
     for k in keys:
-        _same(out[k], ref[k], k)
+        assert_bit_identical(out[k], ref[k], k)
         if k in se and math.isfinite(se[k]):
-            _same(out[f"{k}_se"], float(se[k]), f"{k}_se")
+            assert_bit_identical(out[f"{k}_se"], float(se[k]), f"{k}_se")
 
 
 def test_each_result_owns_its_metadata():
@@ -185,7 +159,7 @@ def test_each_result_owns_its_metadata():
         r1.meta[k]["edited"] = True
     r2 = ms.simulate(system, SINE, 1.0)
     assert not any("edited" in r2.meta[k] for k in nested)
-    _same(r2.meta, ms.simulate(dataclasses.replace(system), SINE, 1.0).meta)
+    assert_bit_identical(r2.meta, ms.simulate(dataclasses.replace(system), SINE, 1.0).meta)
 
 
 def test_packing_warnings_are_replayed_on_every_run(monkeypatch):

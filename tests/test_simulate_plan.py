@@ -17,39 +17,13 @@ import numpy as np
 import pytest
 
 import magspring as ms
+from conftest import assert_bit_identical, assert_same_result
 from magspring.errors import InputError
 from magspring.result import EnergyLedger
 from magspring.solve import api, assemble, compiled, device_summary, packing
 from magspring.solve import kernels as K
 
 SINE = ms.Sinusoid(frequency=10.0, amplitude=10.0)
-
-
-def _same(a, b, where=""):
-    """Bit-identical: same type, same keys in the same order, same bytes (as tests/test_simulate_memo.py)."""
-    assert type(a) is type(b), (where, type(a), type(b))
-    if isinstance(a, dict):
-        assert list(a) == list(b), where
-        for k in a:
-            _same(a[k], b[k], f"{where}.{k}")
-    elif isinstance(a, (list, tuple)):
-        assert len(a) == len(b), where
-        for i, (x, y) in enumerate(zip(a, b, strict=True)):
-            _same(x, y, f"{where}[{i}]")
-    elif isinstance(a, np.ndarray):
-        assert a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes(), where
-    elif isinstance(a, float):
-        assert np.float64(a).tobytes() == np.float64(b).tobytes(), (where, a, b)
-    else:
-        assert a == b, (where, a, b)
-
-
-def _same_result(r1, r2):
-    for name in ("status", "message", "method", "flags", "time", "signals", "summary", "meta"):
-        _same(getattr(r1, name), getattr(r2, name), name)
-    _same(r1.ledger.as_dict(), r2.ledger.as_dict(), "ledger")
-    _same({k: v for k, v in r1.stats.items() if k != "wall_time_s"},
-          {k: v for k, v in r2.stats.items() if k != "wall_time_s"}, "stats")
 
 
 ISSUE = {"method": "auto", "rtol": 1e-6, "summary": "power", "signals": ("gap", "velocity")}
@@ -80,7 +54,7 @@ def test_kept_plan_gives_the_fresh_plans_result(name, case, monkeypatch):
     assert len(api._PLANS) == 1
     (plan,) = api._PLANS.values()
     kept = ms.simulate(system, SINE, 2.0, **kw)  # the kept plan
-    _same_result(kept, fresh)
+    assert_same_result(kept, fresh)
     # the plan is the one the checks derive, and its kernel inputs are kernel_inputs of it, unwritten by the runs
     again = api._plan(system, SINE, 2.0, kw.get("method", "auto"), kw.get("rtol", 1e-8), None, None,
                       kw.get("settle", 0.0), kw.get("store", True), math.inf, None, kw.get("signals"), 1e-3,
@@ -90,16 +64,16 @@ def test_kept_plan_gives_the_fresh_plans_result(name, case, monkeypatch):
         if field == "inputs":
             assert a.device == b.device
             for x, y in zip(a[:-1], b[:-1], strict=True):
-                _same(x, y, field)
+                assert_bit_identical(x, y, field)
         elif field == "run_sys" and plan.run_sys is not plan.psys:  # the quarter car's own start
             assert np.array_equal(a.s0, b.s0) and a.p is b.p
         elif isinstance(a, np.ndarray) or field in ("psys", "pexc"):
             assert a is b or np.array_equal(a, b), field
         else:
-            _same(a, b, field)
+            assert_bit_identical(a, b, field)
     # simulate() without the memo at all gives the same again
     monkeypatch.setattr(api, "_plan_key", lambda *a, **k: None)
-    _same_result(ms.simulate(system, SINE, 2.0, **kw), fresh)
+    assert_same_result(ms.simulate(system, SINE, 2.0, **kw), fresh)
 
 
 def test_new_argument_sets_are_checked_again(monkeypatch):
@@ -125,7 +99,7 @@ def test_values_come_from_this_calls_arguments():
     for settle, near in ((0.0, 1e-3), (-0.0, -0.0), (0, np.float64(0.002)), (0.0, 0.0)):
         r = ms.simulate(system, SINE, 1.0, settle=settle, near_contact=near, **ISSUE)
         assert repr(r.meta["settle_s"]) == repr(float(settle))  # -0.0 and 0.0 share a plan, not a value
-        _same(r.summary["near_contact_threshold_m"], float(near))
+        assert_bit_identical(r.summary["near_contact_threshold_m"], float(near))
     # an iterator of signal names is read once, by the checks (no plan for it)
     r = ms.simulate(system, SINE, 1.0, signals=iter(["gap"]))
     assert list(r.signals) == ["gap"]
@@ -141,7 +115,7 @@ def test_a_recycled_id_is_not_trusted():
     fresh = ms.simulate(system, SINE, 1.0, **ISSUE)
     assert api._PLANS[key].psys is packing.shared_pack(system)  # derived again, and replaced
     api._PLANS.clear()
-    _same_result(ms.simulate(system, SINE, 1.0, **ISSUE), fresh)
+    assert_same_result(ms.simulate(system, SINE, 1.0, **ISSUE), fresh)
 
 
 def test_kernel_inputs_are_the_one_point_arrays():
@@ -168,7 +142,7 @@ def test_metadata_copy_is_fresh_meta():
         meta = packing.shared_pack(system).meta
         for _ in range(2):  # the plan found, then kept
             out = assemble._fresh_packed_meta(meta)
-            _same(out, packing.fresh_meta(meta))
+            assert_bit_identical(out, packing.fresh_meta(meta))
             assert list(out) == list(meta)
             stack = [(out, meta)]
             while stack:  # every nested container a copy
@@ -179,7 +153,7 @@ def test_metadata_copy_is_fresh_meta():
                         assert v is not b[k] or (type(v) is tuple and not v)
                         stack.append((v, b[k]))
     nested = {"a": 1.0, "d": {"x": [1, [2, 3]], "t": (4, {"y": 5})}, "l": [{"z": 6}]}
-    _same(assemble._fresh_packed_meta(nested), packing.fresh_meta(nested))
+    assert_bit_identical(assemble._fresh_packed_meta(nested), packing.fresh_meta(nested))
     grown = dict(nested)
     assemble._fresh_packed_meta(grown)
     grown["new"] = {"w": 7}  # a dict that gained a key: its plan is found again
@@ -212,7 +186,7 @@ def test_device_parts_and_ledger_residual():
         v = rng.normal(size=7) * 10.0 ** rng.integers(-8, 8, size=7)
         led = EnergyLedger(*v[:6], duration=1.0, eddy=None if v[6] > 0 else float(v[6]), friction=float(v[5]))
         ref = max(abs(led.input_work), led.dissipated, abs(led.stored_change), 1e-300)
-        _same(led.residual_rel, abs(led.residual) / ref)
+        assert_bit_identical(led.residual_rel, abs(led.residual) / ref)
 
 
 def test_peak_force_and_dissipation_rewrites():
@@ -223,7 +197,7 @@ def test_peak_force_and_dissipation_rewrites():
     ds = list(np.random.default_rng(3).normal(size=psys.n))
     for tw in (0.5, 3.0, 1e-9):
         want = float(sum([ds[i] / tw for i in c.idiss]))
-        _same(float(sum(map(tw.__rtruediv__, c.take_diss(ds)))), want)
+        assert_bit_identical(float(sum(map(tw.__rtruediv__, c.take_diss(ds)))), want)
 
     def summary_force(g_lo, g_hi):
         raw = _raw_with_gaps(psys, g_lo, g_hi)
@@ -259,15 +233,15 @@ def test_inlined_rms_and_peak_are_the_helpers():
         raw = _raw_with_gaps(psys, 0.3 * L, 0.6 * L)
         raw.acc[1, vi], raw.acc[3, vi], raw.acc[4, vi] = sq, hi, lo
         out = assemble.summarize(system, psys, raw, 0.0, 1.0)
-        _same(out["rms_relative_velocity_m_s"], assemble._sqrt0(sq / 10.0))
-        _same(out["peak_relative_velocity_m_s"], assemble._peak(hi, lo))
+        assert_bit_identical(out["rms_relative_velocity_m_s"], assemble._sqrt0(sq / 10.0))
+        assert_bit_identical(out["peak_relative_velocity_m_s"], assemble._peak(hi, lo))
 
 
 def test_filter_rows_only_where_the_kernel_reads_them():
     sos, _note = api._wk_filter(500.0)
     assert sos is not None
     rows = compiled._filter_rows(sos, 0)
-    _same(rows, compiled.weighting_rows(sos)[None])
+    assert_bit_identical(rows, compiled.weighting_rows(sos)[None])
     assert compiled._filter_rows(sos, 0) is not rows  # each run its own (the kernel keeps the filter's state in it)
     for omit in (K.OMIT_AW, K.OMIT_AW | K.OMIT_FORCE):
         assert compiled._filter_rows(sos, omit).shape == (1, 0, 8)
