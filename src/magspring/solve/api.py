@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import threading
-import weakref
 from dataclasses import replace
 from functools import lru_cache
 from typing import Any, NamedTuple
@@ -16,6 +15,7 @@ from magspring.errors import InputError
 from magspring.excitation.signals import Combined, Excitation, SampledSignal, Sinusoid, WhiteNoise
 from magspring.result import SIGNALS, SimulationResult
 from magspring.solve import kernels as K
+from magspring.solve._memo import MISSING, ObjectMemo
 from magspring.solve.assemble import _NAMES, _constants, build_result
 from magspring.solve.compiled import SUMMARIES, KernelInputs, kernel_inputs, omit_mask, run_dop853, run_dp54, run_rk4
 from magspring.solve.packing import (
@@ -328,28 +328,17 @@ def _omit(summary: str, signals: tuple | None, store: bool, stochastic: bool) ->
     return omit_mask(summary, None if signals is None else _selection(signals), store, stochastic)
 
 
-_SINES: dict[int, tuple[Any, PackedExcitation]] = {}
-_SINES_LOCK = threading.Lock()
-_SINES_SIZE = 256  # sinusoids remembered
+_SINES = ObjectMemo(256)  # sinusoid -> its PackedExcitation
 
 
 def _packed_sine(excitation: Sinusoid) -> PackedExcitation:
     """:func:`pack_excitation` of a sinusoid (frozen; its packing does not depend on the duration), memoised per
     object like :func:`magspring.solve.packing.shared_pack`: shared by its runs, which only read it (the kernels
     read the header, :func:`build_result` copies the metadata)."""
-    key = id(excitation)
-    hit = _SINES.get(key)
-    if hit is not None and hit[0]() is excitation:
-        return hit[1]
-    packed = pack_excitation(excitation, 0.0)
-    try:
-        ref = weakref.ref(excitation, lambda r, k=key: _SINES.pop(k, None) if _SINES.get(k, (None,))[0] is r else None)
-    except TypeError:  # not weak-referenceable: no memo
-        return packed
-    with _SINES_LOCK:
-        while len(_SINES) >= _SINES_SIZE:
-            _SINES.pop(next(iter(_SINES)), None)
-        _SINES[key] = (ref, packed)
+    packed = _SINES.lookup(excitation)
+    if packed is MISSING:
+        packed = pack_excitation(excitation, 0.0)
+        _SINES.store(excitation, packed)  # (not weak-referenceable: no memo)
     return packed
 
 

@@ -27,11 +27,11 @@ from __future__ import annotations
 
 import math
 import threading
-import weakref
 from functools import lru_cache
 from typing import Any
 
 from magspring.physics.winding import NATURAL_CONVECTION
+from magspring.solve._memo import MISSING, ObjectMemo
 
 __all__ = ["device_summary"]
 
@@ -196,26 +196,16 @@ def _parts_of(system: Any) -> tuple | None:
     """(spring, travel [m], coil, R_coil + R_L [ohm], R_coil [ohm], winding) of a system (None without a
     :class:`~magspring.physics.spring.MagneticSpring`), memoised per frozen system object (its parts are frozen
     too), which the memo holds weakly (like ``magspring.solve.packing.shared_pack``)."""
-    key = id(system)
-    hit = _SYSTEMS.get(key)
-    if hit is not None and hit[0]() is system:
-        return hit[1]
-    parts = _parts(system)
-    if not getattr(getattr(type(system), "__dataclass_params__", None), "frozen", False):
-        return parts  # a mutable object: look again every time
-    try:
-        ref = weakref.ref(system, lambda r, k=key: _SYSTEMS.pop(k, None) if _SYSTEMS.get(k, (None,))[0] is r else None)
-    except TypeError:  # not weak-referenceable: no memo
+    parts = _SYSTEMS.lookup(system)
+    if parts is not MISSING:
         return parts
-    with _SPRINGS_LOCK:
-        while len(_SYSTEMS) >= _SYSTEMS_SIZE:
-            _SYSTEMS.pop(next(iter(_SYSTEMS)), None)
-        _SYSTEMS[key] = (ref, parts)
+    parts = _parts(system)
+    if getattr(getattr(type(system), "__dataclass_params__", None), "frozen", False):
+        _SYSTEMS.store(system, parts)  # (a mutable object: look again every time)
     return parts
 
 
-_SYSTEMS: dict[int, tuple[Any, tuple | None]] = {}
-_SYSTEMS_SIZE = 256
+_SYSTEMS = ObjectMemo(256)
 
 
 def _parts(system: Any) -> tuple | None:

@@ -8,9 +8,7 @@ table and the per-component absolute-tolerance scales.
 from __future__ import annotations
 
 import math
-import threading
 import warnings
-import weakref
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -20,6 +18,7 @@ from magspring.errors import InputError
 from magspring.excitation.signals import Combined, Excitation, SampledSignal, Sinusoid, WhiteNoise
 from magspring.physics.spring import MagneticSpring
 from magspring.solve import kernels as K
+from magspring.solve._memo import MISSING, ObjectMemo
 from magspring.solve.kernels.forces import coil_step_omega
 
 __all__ = ["PackedExcitation", "PackedSystem", "initial_state", "pack_excitation", "pack_system"]
@@ -164,9 +163,9 @@ def pack_system(system) -> PackedSystem:
     return _copy(shared_pack(system))
 
 
-_MEMO: dict[int, tuple[Any, PackedSystem, tuple]] = {}
-_MEMO_LOCK = threading.Lock()
 _MEMO_SIZE = 64  # systems remembered (each entry holds its force table, ~150 kB for the exact law with devices)
+_PACKS = ObjectMemo(_MEMO_SIZE)  # system -> (its PackedSystem, the warnings its packing gave)
+_MEMO = _PACKS.entries
 
 
 def shared_pack(system, *, stacklevel: int = 3) -> PackedSystem:
@@ -187,27 +186,19 @@ def shared_pack(system, *, stacklevel: int = 3) -> PackedSystem:
     -------
     PackedSystem
     """
-    key = id(system)
-    hit = _MEMO.get(key)
-    if hit is not None and hit[0]() is system:
-        for message, category in hit[2]:
+    hit = _PACKS.lookup(system)
+    if hit is not MISSING:
+        packed, said = hit
+        for message, category in said:
             warnings.warn(message, category, stacklevel=stacklevel)
-        return hit[1]
+        return packed
     if not getattr(getattr(type(system), "__dataclass_params__", None), "frozen", False):
         return _pack_uncached(system)  # a mutable object: its packing may change, pack it every time
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         packed = _pack_uncached(system)
     said = tuple((w.message, w.category) for w in caught)
-    try:
-        ref = weakref.ref(system, lambda r, k=key: _MEMO.pop(k, None) if _MEMO.get(k, (None,))[0] is r else None)
-    except TypeError:  # not weak-referenceable (slots): no memo
-        ref = None
-    if ref is not None:
-        with _MEMO_LOCK:  # threads may pack at once: evict and insert as one step
-            while len(_MEMO) >= _MEMO_SIZE:
-                _MEMO.pop(next(iter(_MEMO)), None)
-            _MEMO[key] = (ref, packed, said)
+    _PACKS.store(system, (packed, said))  # (not weak-referenceable, e.g. slots: no memo)
     for message, category in said:
         warnings.warn(message, category, stacklevel=stacklevel)
     return packed
