@@ -106,7 +106,9 @@ def simulate(
         What the summary covers (:data:`magspring.solve.compiled.SUMMARIES`) [-]: ``"full"`` (default) every
         metric; ``"power"`` the mean powers, ledger, gaps, Eq. 11/13 powers and event counts, without the
         acceleration, a_w and comfort metrics, so that the compiled integrators skip the right-hand side at the
-        output samples unless a stored signal needs it (pair it with ``store=False`` or a short ``signals=``);
+        output samples unless a stored signal needs it (pair it with ``store=False`` or a short ``signals=``;
+        the adaptive integrators' samples then rotate a sinusoid's cos and sin from sample to sample, so its base
+        acceleration, Eq. 11 power and road agree with the full run's to ~1e-14 of their size, all else exactly);
         ``"unweighted"`` every metric but the ISO 2631 Wk-weighted ones (a_w, VDV, crest factor, ISO comfort
         band), skipping the weighting filter.
 
