@@ -148,6 +148,24 @@ def assert_same_accumulators(lean_acc, full_acc, n: int, rows=None) -> None:
         assert np.all(np.abs(a - b) <= ROTATED_TOL * scale), (k, a, b)
 
 
+@pytest.fixture
+def noting_packer(monkeypatch):
+    """The paper model's packing warns "packing note" (a PhysicsWarning) each time it runs, as a packing that has
+    something to say does; the tests then check where the warning points and that each run replays it."""
+    import warnings
+
+    import magspring as ms
+    from magspring.solve import packing
+
+    original = packing._pack_paper
+
+    def warns(m):
+        warnings.warn("packing note", ms.PhysicsWarning, stacklevel=2)
+        return original(m)
+
+    monkeypatch.setattr(packing, "_pack_paper", warns)
+
+
 def packed(sysm, exc, dur):
     """The packed system (with the initial state its excitation sets) and the packed excitation of a ``dur`` [s]
     run, as :func:`magspring.simulate` packs them (import as ``from conftest import packed``)."""

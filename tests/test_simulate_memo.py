@@ -10,7 +10,6 @@ from __future__ import annotations
 import dataclasses
 import gc
 import math
-import warnings
 
 import numpy as np
 import pytest
@@ -162,14 +161,7 @@ def test_each_result_owns_its_metadata():
     assert_bit_identical(r2.meta, ms.simulate(dataclasses.replace(system), SINE, 1.0).meta)
 
 
-def test_packing_warnings_are_replayed_on_every_run(monkeypatch):
-    original = packing._pack_paper
-
-    def warns(m):
-        warnings.warn("packing note", ms.PhysicsWarning, stacklevel=2)
-        return original(m)
-
-    monkeypatch.setattr(packing, "_pack_paper", warns)
+def test_packing_warnings_are_replayed_on_every_run(noting_packer):
     system = ms.PaperModel.from_preset("paper-n52", mass=401.0)  # a new object: not in the memo
     for _ in range(2):
         with pytest.warns(ms.PhysicsWarning, match="packing note"):

@@ -250,14 +250,7 @@ def test_filter_rows_only_where_the_kernel_reads_them():
     assert r.summary["a_w_m_s2"] > 0.1 * r.summary["rms_body_acceleration_m_s2"]  # the filter ran
 
 
-def test_packing_warnings_point_at_the_caller(monkeypatch):
-    original = packing._pack_paper
-
-    def warns(m):
-        warnings.warn("packing note", ms.PhysicsWarning, stacklevel=2)
-        return original(m)
-
-    monkeypatch.setattr(packing, "_pack_paper", warns)
+def test_packing_warnings_point_at_the_caller(noting_packer):
     system = ms.PaperModel.from_preset("paper-n52", mass=402.0)  # a new object: packed by the first run
     for _ in range(3):  # its plan derived, then kept
         with warnings.catch_warnings(record=True) as caught:
