@@ -1,5 +1,5 @@
-"""The solve layer's weak per-object memo (magspring.solve._memo.ObjectMemo): found by identity, bounded, oldest out
-first, never keeping an object alive nor mistaking another object for it."""
+"""The solve layer's memos (magspring.solve._memo): BoundedMemo, by key, bounded, oldest out first; ObjectMemo, the weak
+per-object memo on it, found by identity, never keeping an object alive nor mistaking another object for it."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import threading
 
 import pytest
 
-from magspring.solve._memo import MISSING, ObjectMemo
+from magspring.solve._memo import MISSING, BoundedMemo, ObjectMemo
 
 
 class Thing:
@@ -85,3 +85,39 @@ def test_threads_storing_at_once_keep_the_bound():
 def test_a_memo_holds_at_least_one_entry():
     with pytest.raises(ValueError, match="at least one entry"):
         ObjectMemo(0)
+
+
+@pytest.mark.parametrize("size", [0, -1, 2.0, True, "4"])
+def test_a_bounded_memo_needs_a_positive_int_size(size):
+    with pytest.raises(ValueError, match="size must be an int > 0"):
+        BoundedMemo(size)
+
+
+def test_a_bounded_memo_keeps_the_newest_entries_and_gets_them_by_key():
+    memo = BoundedMemo(3)
+    for i in range(5):
+        memo.put(("k", i), i * 10)
+    assert len(memo) == 3
+    assert list(memo.entries) == [("k", 2), ("k", 3), ("k", 4)]  # the oldest went first
+    assert memo.get(("k", 4)) == 40 and memo.get(("k", 0)) is None and memo.get(("k", 0), MISSING) is MISSING
+    memo.put(("k", 3), "again")  # replacing an entry in a full memo still evicts the oldest first
+    assert memo.get(("k", 3)) == "again" and len(memo) <= 3
+    memo.clear()
+    assert len(memo) == 0 and memo.get(("k", 4)) is None
+    memo.put("after", 1)  # get is still the live dictionary's after clear()
+    assert memo.get("after") == 1
+
+
+def test_threads_putting_at_once_keep_the_bound_of_a_bounded_memo():
+    memo = BoundedMemo(8)
+
+    def work(lo):
+        for k in range(lo, lo + 500):
+            memo.put(k, -k)
+
+    ts = [threading.Thread(target=work, args=(1000 * i,)) for i in range(4)]
+    for t in ts:
+        t.start()
+    for t in ts:
+        t.join()
+    assert len(memo) <= 8 and all(memo.get(k) == -k for k in memo.entries)

@@ -52,7 +52,7 @@ def test_kept_plan_gives_the_fresh_plans_result(name, case, monkeypatch):
     api._PLANS.clear()
     fresh = ms.simulate(system, SINE, 2.0, **kw)
     assert len(api._PLANS) == 1
-    (plan,) = api._PLANS.values()
+    (plan,) = api._PLANS.entries.values()
     kept = ms.simulate(system, SINE, 2.0, **kw)  # the kept plan
     assert_same_result(kept, fresh)
     # the plan is the one the checks derive, and its kernel inputs are kernel_inputs of it, unwritten by the runs
@@ -109,11 +109,11 @@ def test_a_recycled_id_is_not_trusted():
     system = _systems()["paper"]
     api._PLANS.clear()
     ms.simulate(system, SINE, 1.0, **ISSUE)
-    (key, plan), = api._PLANS.items()
+    (key, plan), = api._PLANS.entries.items()
     other = ms.PaperModel.from_preset("paper-n52", radicand_rule="abs", mass=401.0)
-    api._PLANS[key] = plan._replace(psys=packing.shared_pack(other))  # as if the id were another object's
+    api._PLANS.entries[key] = plan._replace(psys=packing.shared_pack(other))  # as if the id were another object's
     fresh = ms.simulate(system, SINE, 1.0, **ISSUE)
-    assert api._PLANS[key].psys is packing.shared_pack(system)  # derived again, and replaced
+    assert api._PLANS.entries[key].psys is packing.shared_pack(system)  # derived again, and replaced
     api._PLANS.clear()
     assert_same_result(ms.simulate(system, SINE, 1.0, **ISSUE), fresh)
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import threading
 from dataclasses import replace
 from functools import lru_cache
 from typing import Any, NamedTuple
@@ -15,7 +14,7 @@ from magspring.errors import InputError
 from magspring.excitation.signals import Combined, Excitation, SampledSignal, Sinusoid, WhiteNoise
 from magspring.result import SIGNALS, SimulationResult
 from magspring.solve import kernels as K
-from magspring.solve._memo import MISSING, ObjectMemo
+from magspring.solve._memo import MISSING, BoundedMemo, ObjectMemo
 from magspring.solve.assemble import _NAMES, _constants, build_result
 from magspring.solve.compiled import SUMMARIES, KernelInputs, kernel_inputs, omit_mask, run_dop853, run_dp54, run_rk4
 from magspring.solve.packing import (
@@ -144,10 +143,7 @@ def simulate(
         plan = _plan(system, excitation, duration, method, rtol, atol, output_rate, settle, store, max_step, step,
                      signals, near_contact, summary, psys=psys)
         if key is not None:
-            with _PLANS_LOCK:
-                while len(_PLANS) >= _PLANS_SIZE:
-                    _PLANS.pop(next(iter(_PLANS)), None)
-                _PLANS[key] = plan
+            _PLANS.put(key, plan)
     st, nc = float(settle), float(near_contact)  # (what the checks return: -0.0 and 0.0 share a plan, not a value)
     method, run_sys, pexc, dur, sel, omit = plan.method, plan.run_sys, plan.pexc, plan.duration, plan.sel, plan.omit
     if method == "rk4":
@@ -198,9 +194,7 @@ class _Plan(NamedTuple):
     constants: Any  # what the summary and the ledger read from the packing (assemble._constants)
 
 
-_PLANS: dict[tuple, _Plan] = {}
-_PLANS_LOCK = threading.Lock()
-_PLANS_SIZE = 64  # argument sets remembered (each holds its packing, like packing._MEMO)
+_PLANS = BoundedMemo(64)  # argument set -> its _Plan (each holds its packing, like packing._PACKS)
 
 
 def _plan_key(system, excitation, duration, method, rtol, atol, output_rate, settle, store, max_step, step, signals,

@@ -7,7 +7,6 @@ whichever integrator ran (compiled DP5(4) or RK4, or the scipy reference).
 from __future__ import annotations
 
 import math
-import threading
 from bisect import bisect_left
 from collections.abc import Callable
 from functools import cache, lru_cache
@@ -19,6 +18,7 @@ import numpy as np
 
 from magspring.result import SIGNALS, EnergyLedger, SimulationResult, _frozen
 from magspring.solve import kernels as K
+from magspring.solve._memo import BoundedMemo
 from magspring.solve.compiled import RawRun
 from magspring.solve.device_summary import device_summary
 from magspring.solve.packing import PackedExcitation, PackedSystem
@@ -135,10 +135,7 @@ def _copy_packed_meta(meta: dict[str, Any], into: dict[str, Any]) -> None:
     hit = _META_PLANS.get(id(meta))
     if hit is None or hit[0] is not meta or hit[1] != len(meta):
         hit = (meta, len(meta), _meta_plan(meta))
-        with _META_PLANS_LOCK:
-            while len(_META_PLANS) >= _META_PLANS_SIZE:
-                _META_PLANS.pop(next(iter(_META_PLANS)), None)
-            _META_PLANS[id(meta)] = hit
+        _META_PLANS.put(id(meta), hit)
     into.update(meta)
     _copy_nested(into, hit[2])
 
@@ -150,9 +147,7 @@ def _fresh_packed_meta(meta: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-_META_PLANS: dict[int, tuple[dict, int, tuple]] = {}  # id -> (the dict, held so the id stays its own; len; plan)
-_META_PLANS_LOCK = threading.Lock()
-_META_PLANS_SIZE = 256
+_META_PLANS = BoundedMemo(256)  # id -> (the dict, held so the id stays its own; its len; its plan)
 
 
 def _meta_plan(v: Any) -> tuple:
@@ -447,16 +442,11 @@ def _constants(psys: PackedSystem) -> _Constants:
     c = _CONSTANTS.get(key)
     if c is None:
         c = _compute_constants(psys)
-        with _CONSTANTS_LOCK:
-            while len(_CONSTANTS) >= _CONSTANTS_SIZE:
-                _CONSTANTS.pop(next(iter(_CONSTANTS)), None)
-            _CONSTANTS[key] = c
+        _CONSTANTS.put(key, c)
     return c
 
 
-_CONSTANTS: dict[tuple[int, bytes], _Constants] = {}
-_CONSTANTS_LOCK = threading.Lock()
-_CONSTANTS_SIZE = 256
+_CONSTANTS = BoundedMemo(256)  # (model code, bytes of p) -> _Constants
 
 
 def _compute_constants(psys: PackedSystem) -> _Constants:

@@ -15,6 +15,7 @@ import numpy as np
 
 from magspring.result import _frozen
 from magspring.solve import kernels as K
+from magspring.solve._memo import BoundedMemo
 from magspring.solve.jit import announce_compile
 from magspring.solve.packing import PackedExcitation, PackedSystem
 
@@ -443,16 +444,11 @@ def _excitation_rows(exc: PackedExcitation) -> tuple[np.ndarray, ...]:
     if hit is not None and hit[0] is exc:
         return hit[1]
     rows = _read_row(exc.ex), _read_row(exc.exa), _read_row(exc.exv), _read_row(exc.exd)
-    with _SINE_ROWS_LOCK:
-        while len(_SINE_ROWS) >= _SINE_ROWS_SIZE:
-            _SINE_ROWS.pop(next(iter(_SINE_ROWS)), None)
-        _SINE_ROWS[id(exc)] = (exc, rows)  # holds the packing, so the id stays its own
+    _SINE_ROWS.put(id(exc), (exc, rows))  # holds the packing, so the id stays its own
     return rows
 
 
-_SINE_ROWS: dict[int, tuple[PackedExcitation, tuple]] = {}
-_SINE_ROWS_LOCK = threading.Lock()
-_SINE_ROWS_SIZE = 256
+_SINE_ROWS = BoundedMemo(256)  # id of a packed sinusoid -> (it, its rows)
 
 
 def _read_row(a: np.ndarray) -> np.ndarray:

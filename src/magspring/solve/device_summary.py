@@ -26,12 +26,11 @@ Coil
 from __future__ import annotations
 
 import math
-import threading
 from functools import lru_cache
 from typing import Any
 
 from magspring.physics.winding import NATURAL_CONVECTION
-from magspring.solve._memo import MISSING, ObjectMemo
+from magspring.solve._memo import MISSING, BoundedMemo, ObjectMemo
 
 __all__ = ["device_summary"]
 
@@ -83,9 +82,7 @@ def _margin(spring, gap: float) -> tuple[float, float, str]:
     return 1.0 - float(h[k]) / hcj, float(h[k]), str(MAGNET_NAMES[k])
 
 
-_SPRINGS: dict[int, tuple[Any, dict]] = {}
-_SPRINGS_LOCK = threading.Lock()
-_SPRINGS_SIZE = 64  # springs (and windings) remembered, with the verdicts of the gaps their runs reached
+_SPRINGS = BoundedMemo(64)  # id -> (a spring or winding, its memo: the verdicts of the gaps its runs reached)
 _VERDICTS_SIZE = 4096  # margins and verdicts remembered per spring (~1 kB each)
 
 
@@ -95,11 +92,8 @@ def _memo_of(obj) -> dict:
     hit = _SPRINGS.get(id(obj))
     if hit is not None and hit[0] is obj:
         return hit[1]
-    with _SPRINGS_LOCK:
-        while len(_SPRINGS) >= _SPRINGS_SIZE:
-            _SPRINGS.pop(next(iter(_SPRINGS)))
-        memo: dict = {}
-        _SPRINGS[id(obj)] = (obj, memo)
+    memo: dict = {}
+    _SPRINGS.put(id(obj), (obj, memo))
     return memo
 
 
