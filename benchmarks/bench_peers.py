@@ -62,6 +62,7 @@ from magspring.solve.reference import _Model
 
 SKIP_METHODS = ("reference", "rk4")
 LADDER = 10.0 ** (-np.arange(6, 25) / 2.0)  # 1e-3 ... 1e-12 in steps of sqrt(10)
+ISSUE_DURATION = 20.0  # [s] the one-run case of issue 21's targets (10,001 output samples); --quick runs 5 s
 
 
 def _load() -> str:
@@ -347,8 +348,11 @@ def one_run(name: str, system, rtol: float, rounds: int, duration: float, peers:
           f"{limit_med * 1e3:.3f} ms); magspring auto / limit {auto / limit:.2f}x (end to end; its integrator "
           f"alone {kernel['auto'] / limit:.2f}x)")
     lean_min, lean_med = times["magspring auto power"]
+    where = ("" if duration == ISSUE_DURATION else
+             f"; the issue's runs are {ISSUE_DURATION:g} s: at {duration:g} s the fixed Python cost of a call weighs "
+             f"{ISSUE_DURATION / duration:g}x more against the limit")
     print(f"    issue 21's target (within 2x of the limit, what the peers compute): magspring auto power / limit "
-          f"{lean_min / limit:.2f}x at the min, {lean_med / limit_med:.2f}x at the median")
+          f"{lean_min / limit:.2f}x at the min, {lean_med / limit_med:.2f}x at the median{where}")
 
 
 # ------------------------------------------------------------------------------------------------------------------
@@ -489,7 +493,9 @@ def grid_case(n: int, rounds: int, peers: dict, scipy_points: int) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="5 s runs and a 20 x 20 grid")
+    ap.add_argument("--quick", action="store_true",
+                    help="5 s runs and a 20 x 20 grid (a quick look; issue 21's targets are on the 20 s runs and "
+                         "the 50 x 50 grid)")
     ap.add_argument("--rounds", type=int, default=5, help="interleaved timing rounds (>= 5 for a report)")
     ap.add_argument("--only", default="one,grid", help="comma-separated sections: one, grid")
     args = ap.parse_args()
