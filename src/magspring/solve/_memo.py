@@ -69,18 +69,9 @@ class BoundedMemo:
 
 
 class ObjectMemo(BoundedMemo):
-    """Values derived from objects, one per object, at most ``size`` (the oldest goes first), held weakly.
-
-    Parameters
-    ----------
-    size : int
-        Largest number of entries [-], > 0.
-
-    Attributes
-    ----------
-    entries : dict
-        ``id(obj) -> (weak reference to obj, value)``, oldest first.
-    """
+    """Values derived from objects, one per object, held weakly: a :class:`BoundedMemo` (same ``size``) whose
+    ``entries`` map ``id(obj)`` to (a weak reference to obj, the value), used through :meth:`lookup` and
+    :meth:`store`."""
 
     def lookup(self, obj: Any) -> Any:
         """The value stored for ``obj``, or :data:`MISSING`."""
