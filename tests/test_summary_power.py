@@ -54,8 +54,10 @@ def test_power_summary_is_the_full_runs_values_less_the_acceleration_metrics(nam
                 "rms_relative_velocity_m_s", "peak_magnetic_force_N"):
         assert key in lean.summary
     assert lean.ledger.as_dict() == full.ledger.as_dict()
-    assert {k: v for k, v in lean.stats.items() if "wall" not in k} == \
-        {k: v for k, v in full.stats.items() if "wall" not in k}
+    assert {k: v for k, v in lean.stats.items() if "wall" not in k and k != "wk_filter"} == \
+        {k: v for k, v in full.stats.items() if "wall" not in k and k != "wk_filter"}
+    # the lean run does not design the filter it would not apply, and says so (test below)
+    assert lean.stats["wk_filter"].startswith("not computed") and full.stats["wk_filter"].startswith("ISO 2631-1 Wk")
 
 
 @pytest.mark.parametrize("method", ["dp54", "dop853", "rk4"])
@@ -135,3 +137,29 @@ def test_batch_power_summary_matches_single_power_runs():
         assert_same_summary(a.summary, single.summary)
         assert_same_summary(a.summary, b.summary)
         assert "rms_body_acceleration_m_s2" in b.summary and "rms_body_acceleration_m_s2" not in a.summary
+
+
+def test_a_run_that_does_not_read_the_weighting_does_not_design_its_filter(monkeypatch):
+    from magspring.solve import api
+
+    designed = []
+    real = api._wk_filter
+    monkeypatch.setattr(api, "_wk_filter", lambda fs: designed.append(fs) or real(fs))
+    system, sine = SYSTEMS["paper"](), ms.Sinusoid(frequency=3.0, amplitude=2.0)
+    for summary in ("power", "unweighted"):
+        (b,) = run_batch([(system, sine)], 1.0, workers=1, summary=summary)
+        r = ms.simulate(system, sine, 1.0, store=False, summary=summary)
+        r2 = ms.simulate(system, sine, 1.0, summary=summary, signals=("gap",))
+        assert designed == []  # none of them reads the weighted acceleration
+        for res in (b, r, r2):
+            assert res.stats["wk_filter"] == (f"not computed: summary={summary!r} does not read the ISO 2631-1 "
+                                              f"weighted acceleration")
+    # what reads it designs it: a full summary (single and batched), and a stored weighted acceleration
+    full = ms.simulate(system, sine, 1.0, store=False)
+    (bfull,) = run_batch([(system, sine)], 1.0, workers=1)
+    aw = ms.simulate(system, sine, 1.0, summary="power", signals=("weighted_body_acceleration",))
+    assert len(designed) == 3
+    for res in (full, bfull, aw):
+        assert res.stats["wk_filter"].startswith("ISO 2631-1 Wk")
+    assert np.any(np.asarray(aw["weighted_body_acceleration"]) != 0.0)
+    assert full.summary["a_w_m_s2"] > 0.0 and bfull.summary["a_w_m_s2"] == full.summary["a_w_m_s2"]

@@ -298,7 +298,7 @@ def _plan(system, excitation, duration, method, rtol, atol, output_rate, settle,
             raise InputError(f"atol must be > 0 for every state component ({', '.join(psys.state_names)})")
     omit = (_omit(summary, signals if sel is not None else None, bool(store), stochastic_input(pexc.kind, pexc.meta))
             if method != "reference" else 0)
-    sos, wk_note = _wk_filter(1.0 / dt_out if method == "rk4" else out_rate)
+    sos, wk_note = wk_filter_for(1.0 / dt_out if method == "rk4" else out_rate, omit, summary)
     if method == "reference":
         inputs = None
     elif method == "rk4":
@@ -393,6 +393,15 @@ is flagged ``"near-contact"`` (``summary["near_contact"]``, ``result.flags``, th
 
 
 _MIN_RTOL = 100 * float(np.finfo(float).eps)
+
+
+def wk_filter_for(fs: float, omit: int, summary: str) -> tuple[np.ndarray | None, str]:
+    """The Wk weighting filter of a run at the output rate ``fs`` [Hz] (:func:`_wk_filter`), or None with the reason
+    when the run leaves the weighted acceleration out (``omit`` has ``OMIT_AW``: the kernels never read the filter
+    then, so it is not designed; a design costs ~40 ms at each new rate)."""
+    if omit & K.OMIT_AW:
+        return None, f"not computed: summary={summary!r} does not read the ISO 2631-1 weighted acceleration"
+    return _wk_filter(fs)
 
 
 @lru_cache(maxsize=64)

@@ -29,9 +29,9 @@ from magspring.solve.api import (
     _forcing_frequency,
     _rk4_grid,
     _sample_interval,
-    _wk_filter,
     auto_method,
     check_run_size,
+    wk_filter_for,
 )
 from magspring.solve.assemble import build_result
 from magspring.solve.compiled import SUMMARIES, RawRun, omit_mask, weighting_rows
@@ -79,8 +79,9 @@ class _Prepared:
 
 
 def _prepare(pt: BatchPoint, duration: float, method: str, rtol: float, output_rate: float | None,
-             atol_scale: float, cache: dict) -> _Prepared:
-    """Pack one point; ``cache`` keeps the packed systems and excitations its points share (one pack each)."""
+             atol_scale: float, cache: dict, omit: int, summary: str) -> _Prepared:
+    """Pack one point; ``cache`` keeps the packed systems and excitations its points share (one pack each); the
+    weighting filter only where the batch's ``omit`` mask (of its ``summary``) keeps the weighted acceleration."""
     try:
         key = ("sys", pt.system)
         psys = cache.get(key)
@@ -126,7 +127,7 @@ def _prepare(pt: BatchPoint, duration: float, method: str, rtol: float, output_r
             f"an excitation record covers {pexc.duration_limit:.6g} s but the batch duration is {duration:.6g} s; "
             f"shorten the duration or give a longer record (a longer road, or a lower speed)"
         )
-    sos, note = _wk_filter(1.0 / dt_out)
+    sos, note = wk_filter_for(1.0 / dt_out, omit, summary)
     return _Prepared(psys, pexc, m, h, decim, dt_out, sos, note, atol_scale * rtol * psys.scales)
 
 
@@ -236,7 +237,7 @@ def _plan(points, duration: float, nw: int, *, method: str = "auto", rtol: float
     omit = omit_mask(summary) | (0 if standard_errors else K.OMIT_BATCH)
     pts = [p if isinstance(p, BatchPoint) else BatchPoint(*p) for p in points]
     cache = {} if cache is None else cache  # systems and excitations shared by many points are packed once
-    prep = [_prepare(p, dur, method, rt, output_rate, 1e-3, cache) for p in pts]
+    prep = [_prepare(p, dur, method, rt, output_rate, 1e-3, cache, omit, summary) for p in pts]
     # group points that share a kernel configuration (integrator, state size, model, device tables), keep their order
     groups: dict[tuple, list[int]] = {}
     for i, p in enumerate(prep):
