@@ -187,7 +187,8 @@ def warmup_cmd(
     json_out: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
 ) -> None:
     """Compile (or load from the cache) every compiled kernel once with a tiny run of each path, and say how long
-    each took: run it once after installing so that the first real command does not spend minutes compiling."""
+    each took: run it once after installing so that the first real command does not spend
+    12-25 s compiling each integrator it needs."""
     from magspring.cli.info import numba_cache_status
     from magspring.solve.jit import background_compile, compile_pending
 
