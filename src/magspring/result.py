@@ -56,8 +56,18 @@ FLAGS: dict[str, str] = {
         "the run completed but came closer to a fixed magnet than the near-contact threshold (simulate's "
         "near_contact, default 1 mm); summary: near_contact, gap_margin_m, near_contact_side, peak_magnetic_force_N"
     ),
+    "ledger-open": (
+        "the energy ledger does not close: its residual is above LEDGER_OPEN_REL (1 %) of its largest term, so the "
+        "integration is too coarse for the powers and energies the run reports (lower rtol, or the RK4 step); "
+        "summary: ledger_residual_rel"
+    ),
 }
 """Warnings a run can carry beside its status (``SimulationResult.flags``) -> meaning."""
+
+LEDGER_OPEN_REL = 1e-2
+"""Relative ledger residual [-] above which a run is flagged ``"ledger-open"``. At the default tolerances a run
+closes to 1e-7 or better, and RK4 on white noise at its sample rate to ~1e-3; the paper model at rtol 1e-2 leaves
+0.5 and at rtol 0.1 17 times the input work unaccounted for."""
 
 _REPR_KEYS: tuple[tuple[str, str, float, str], ...] = (
     # (summary key, label, scale, unit)

@@ -16,7 +16,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from magspring.result import SIGNALS, EnergyLedger, SimulationResult, _frozen
+from magspring.result import LEDGER_OPEN_REL, SIGNALS, EnergyLedger, SimulationResult, _frozen
 from magspring.solve import kernels as K
 from magspring.solve._memo import BoundedMemo
 from magspring.solve.compiled import RawRun
@@ -98,6 +98,10 @@ def build_result(system, psys: PackedSystem, pexc: PackedExcitation, raw: RawRun
             force = f" (peak magnet force {_fmt_force(fpk)})" if fpk is not None else ""
             msg += (f"; came within {margin * 1e3:.3g} mm of contact with the {side} magnet{force} - below the "
                     f"near-contact threshold of {near_contact * 1e3:g} mm")
+    if res_rel > LEDGER_OPEN_REL:  # (False for NaN: no finite ledger to judge)
+        flags.append("ledger-open")
+        msg += (f"; the energy ledger closes only to {res_rel:.2g} of its largest term (above {LEDGER_OPEN_REL:g}): "
+                f"the integration is too coarse for these powers and energies - lower rtol or the RK4 step")
     extra, device_flags = device_summary(system, summary)  # demagnetisation margin reached, coil current and heat
     if extra:
         summary.update(extra)
