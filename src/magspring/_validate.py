@@ -26,6 +26,7 @@ __all__ = [
     "UnitsWarning",
     "as_finite_array",
     "check_choice",
+    "check_count",
     "check_finite",
     "check_fraction",
     "check_keywords",
@@ -99,6 +100,21 @@ def check_choice(name: str, value: Any, choices: Iterable[str]) -> str:
     return value
 
 
+def check_count(name: str, value: Any, *, minimum: int = 1, hint: str = "") -> int:
+    """Return ``value`` as an int if it is an integer (not a bool, not a float such as 2.5 or 5e7) >= ``minimum``.
+
+    ``hint`` is the fix shown in the message (default ``"e.g. {name}={minimum}"``) [-].
+    """
+    if type(value) is int and value >= minimum:  # the common case, without the abstract-class checks
+        return value
+    fix = hint or f"e.g. {name}={minimum}"
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise InputError(f"{name} must be an integer >= {minimum}, got {value!r} ({type(value).__name__}); {fix}")
+    if value < minimum:
+        raise InputError(f"{name} must be an integer >= {minimum}, got {value!r}; {fix}")
+    return int(value)
+
+
 def check_seed(seed: Any, *, name: str = "seed") -> Any:
     """A random seed: an int >= 0 or a ``numpy.random.Generator`` (returned unchanged) [-]."""
     if isinstance(seed, np.random.Generator):
@@ -162,6 +178,53 @@ def as_finite_array(name: str, value: Any, unit: str = "") -> np.ndarray:
         bad = arr[~np.isfinite(arr)].ravel()[0]
         raise InputError(f"{name} contains a non-finite value ({bad}); remove NaN/inf values")
     return arr
+
+
+def check_names(name: str, value: Any, valid: Iterable[str], *, example: str = "") -> tuple[str, ...]:
+    """Return ``value`` (one name, or an iterable of names) as a tuple of str, refusing anything else.
+
+    Whether each name is one of ``valid`` is the caller's check; ``valid`` is listed in the message as the fix.
+    """
+    if isinstance(value, str):
+        return (value,)
+    listed = f"valid {name}: {', '.join(valid)}"
+    if isinstance(value, (bytes, bytearray)) or not isinstance(value, Iterable):
+        eg = f"e.g. {example} " if example else ""
+        raise InputError(f"{name} must be a name or a sequence of names, got {value!r}; {eg}({listed})")
+    names = tuple(value)
+    for i, x in enumerate(names):
+        if not isinstance(x, str):
+            raise InputError(f"{name} must be names (str), got {x!r} ({type(x).__name__}) at index {i}; {listed}")
+    return names
+
+
+def check_atol(value: Any, n: int, names: Iterable[str]) -> np.ndarray:
+    """Return ``atol`` as one absolute tolerance per state component (a scalar applies to all ``n``), > 0 each.
+
+    ``names`` are the state components (for the message) [-].
+    """
+    names = ", ".join(names)
+    want = f"a number > 0, or {n} of them, one per state component ({names})"
+    fix = "e.g. atol=1e-9, or atol=None for the default (1e-3 x rtol x each component's scale)"
+    try:
+        arr = as_finite_array("atol", value)
+    except InputError:
+        raise InputError(f"atol must be {want}, got {value!r}; {fix}") from None
+    if arr.ndim > 1 or arr.size not in (1, n):
+        raise InputError(f"atol must be {want}, got {arr.size} value(s) of shape {arr.shape} ({value!r}); {fix}")
+    if np.any(arr <= 0):
+        raise InputError(f"atol must be > 0 for every state component ({names}), got {value!r}; {fix}")
+    return np.broadcast_to(arr, (n,)).copy()
+
+
+def check_max_step(value: Any) -> float:
+    """Return ``max_step`` [s] as a float: > 0, ``math.inf`` for no limit."""
+    if type(value) is float and value > 0.0:  # the common case (inf included; NaN fails the comparison)
+        return value
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (Real, np.floating, np.integer)) or not value > 0:
+        raise InputError(f"max_step must be > 0 [s] (math.inf: no limit), got {value!r}; give the largest adaptive "
+                         f"step in seconds, e.g. max_step=1e-3")
+    return float(value)
 
 
 def check_keywords(where: str, given: Iterable[str], valid: Iterable[str], *, what: str = "field") -> None:

@@ -9,7 +9,15 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from magspring._validate import check_choice, check_nonnegative, check_positive
+from magspring._validate import (
+    check_atol,
+    check_choice,
+    check_count,
+    check_max_step,
+    check_names,
+    check_nonnegative,
+    check_positive,
+)
 from magspring.errors import InputError
 from magspring.excitation.signals import Combined, Excitation, SampledSignal, Sinusoid, WhiteNoise
 from magspring.result import SIGNALS, SimulationResult
@@ -88,9 +96,11 @@ def simulate(
     max_step : float, optional
         Largest adaptive step [s].
     step : float, optional
-        RK4 step [s]; default the input's sample interval (sampled inputs) or 1/(100 f) for sinusoids.
+        RK4 step [s], shorter than the duration; default the input's sample interval (sampled inputs) or 1/(100 f)
+        for sinusoids.
     max_steps : int, optional
-        Step limit of the adaptive integrator [-].
+        Step limit of the adaptive integrator [-], an int >= 1; a run whose ``max_step`` cannot cover the duration
+        in that many steps is refused.
     progress : bool, optional
         Show a progress bar when the run takes longer than half a second [-].
     signals : sequence of str, optional
@@ -132,7 +142,7 @@ def simulate(
     'ok'
     """
     key = _plan_key(system, excitation, duration, method, rtol, atol, output_rate, settle, store, max_step, step,
-                    signals, near_contact, summary)
+                    signals, near_contact, summary, max_steps)
     plan = _PLANS.get(key) if key is not None else None
     psys = None
     if plan is not None:  # arguments validated before: the same plan, if the system and sinusoid are those it has
@@ -141,7 +151,7 @@ def simulate(
             plan = None  # another object under a recycled id
     if plan is None:
         plan = _plan(system, excitation, duration, method, rtol, atol, output_rate, settle, store, max_step, step,
-                     signals, near_contact, summary, psys=psys)
+                     signals, near_contact, summary, max_steps, psys=psys)
         if key is not None:
             _PLANS.put(key, plan)
     st, nc = float(settle), float(near_contact)  # (what the checks return: -0.0 and 0.0 share a plan, not a value)
@@ -198,7 +208,7 @@ _PLANS = BoundedMemo(64)  # argument set -> its _Plan (each holds its packing, l
 
 
 def _plan_key(system, excitation, duration, method, rtol, atol, output_rate, settle, store, max_step, step, signals,
-              near_contact, summary) -> tuple | None:
+              near_contact, summary, max_steps) -> tuple | None:
     """The memo key of :func:`_plan`'s arguments for a run of a :class:`Sinusoid` with the default ``atol`` (None for
     any other run: its plan is derived afresh). The system and the sinusoid enter by ``id`` (a hit is used only if
     they are the objects the plan was made for); each number with its type (``5`` and ``5.0`` validate differently);
@@ -215,8 +225,8 @@ def _plan_key(system, excitation, duration, method, rtol, atol, output_rate, set
     try:
         key = (id(system), id(excitation), method, summary, signals, store, type(duration), duration, type(rtol), rtol,
                type(output_rate), output_rate, type(settle), settle, type(max_step), max_step, type(step), step,
-               type(near_contact), near_contact, MAX_STORED_BYTES, MAX_RUN_WORK, MIN_STEPS_PER_PERIOD,
-               AUTO_DOP853_RTOL, MIN_OUTPUT_RATE)
+               type(near_contact), near_contact, type(max_steps), max_steps, MAX_STORED_BYTES, MAX_RUN_WORK,
+               MIN_STEPS_PER_PERIOD, AUTO_DOP853_RTOL, MIN_OUTPUT_RATE)
         hash(key)
     except TypeError:
         return None
@@ -224,22 +234,22 @@ def _plan_key(system, excitation, duration, method, rtol, atol, output_rate, set
 
 
 def _plan(system, excitation, duration, method, rtol, atol, output_rate, settle, store, max_step, step, signals,
-          near_contact, summary, *, psys: PackedSystem | None = None) -> _Plan:
+          near_contact, summary, max_steps=50_000_000, *, psys: PackedSystem | None = None) -> _Plan:
     """Validate :func:`simulate`'s arguments (raising :class:`~magspring.errors.InputError` for the first that is
     wrong) and derive the run's integrator, grid, tolerances, packing and output selection (``psys``: the shared
     packing, when the caller has it)."""
     check_choice("method", method, METHODS)
     check_choice("summary", summary, SUMMARIES)
     dur = check_positive("duration", duration, "[s]")
-    rt = check_positive("rtol", rtol, "[-]")
-    if rt < _MIN_RTOL:
-        raise InputError(f"rtol must be >= {_MIN_RTOL:.3g} (100 machine epsilons), got {rtol!r}")
+    rt = _check_rtol(rtol)
     st = check_nonnegative("settle", settle, "[s]")
     if st >= dur:
         raise InputError(f"settle ({st} s) must be shorter than the duration ({dur} s)")
-    if not isinstance(max_step, (int, float)) or not max_step > 0:
-        raise InputError(f"max_step must be > 0 [s], got {max_step!r}")
+    mx = check_max_step(max_step)
+    n_steps = check_count("max_steps", max_steps, hint="e.g. max_steps=50_000_000 (the default)")
     check_nonnegative("near_contact", near_contact, "[m]")
+    if output_rate is not None:
+        output_rate = check_positive("output_rate", output_rate, "[Hz]")
     if not isinstance(excitation, Excitation):
         raise InputError(
             f"excitation must be a magspring excitation (Sinusoid, WhiteNoise, SampledSignal, combine(...)), "
@@ -248,9 +258,7 @@ def _plan(system, excitation, duration, method, rtol, atol, output_rate, settle,
     if signals is None:
         sel = None
     else:
-        if isinstance(signals, str):
-            signals = [signals]
-        signals = tuple(signals)
+        signals = check_names("signals", signals, SIGNALS, example="signals=['gap', 'electrical_power']")
         sel = _selection(signals)
     if psys is None:
         psys = shared_pack(system, stacklevel=4)  # memoised per system object (read only here); its warnings
@@ -265,6 +273,13 @@ def _plan(system, excitation, duration, method, rtol, atol, output_rate, settle,
     sample_dt = _sample_interval(excitation)
     if method == "auto":
         method = auto_method(excitation, psys, rt)
+    if method in ("dp54", "dop853"):
+        _check_step_budget(dur, mx, n_steps)
+    if method == "rk4" and step is not None:
+        hs = check_positive("step", step, "[s]")
+        if hs >= dur:
+            raise InputError(f"the RK4 step ({hs:g} s) must be shorter than the duration ({dur:g} s); give a fraction "
+                             f"of the shortest period, or step=None for the default (1/(100 f) for a sinusoid)")
     f_exc = float(excitation.frequency) if isinstance(excitation, Sinusoid) else 0.0
     f_n = float(psys.p[K.P_WN]) / (2 * math.pi)
     f_fast = float(psys.meta.get("fastest_frequency_Hz", f_n))
@@ -293,9 +308,7 @@ def _plan(system, excitation, duration, method, rtol, atol, output_rate, settle,
     if atol is None:
         atol_vec = 1e-3 * rt * psys.scales
     else:
-        atol_vec = np.broadcast_to(np.asarray(atol, dtype=float), run_sys.s0.shape).copy()
-        if not np.all(np.isfinite(atol_vec)) or np.any(atol_vec <= 0):
-            raise InputError(f"atol must be > 0 for every state component ({', '.join(psys.state_names)})")
+        atol_vec = check_atol(atol, run_sys.s0.size, psys.state_names)
     omit = (_omit(summary, signals if sel is not None else None, bool(store), stochastic_input(pexc.kind, pexc.meta))
             if method != "reference" else 0)
     sos, wk_note = wk_filter_for(1.0 / dt_out if method == "rk4" else out_rate, omit, summary)
@@ -305,7 +318,7 @@ def _plan(system, excitation, duration, method, rtol, atol, output_rate, settle,
         inputs = kernel_inputs(run_sys, pexc, omit, sel)
     else:
         inputs = kernel_inputs(run_sys, pexc, omit, sel, atol=atol_vec, dt_out=dt_out)
-    return _Plan(psys, pexc, run_sys, method, dur, rt, atol_vec, float(max_step), dt_out, h, decim, sel, omit, sos,
+    return _Plan(psys, pexc, run_sys, method, dur, rt, atol_vec, mx, dt_out, h, decim, sel, omit, sos,
                  wk_note, inputs, _constants(run_sys))
 
 
@@ -395,6 +408,27 @@ is flagged ``"near-contact"`` (``summary["near_contact"]``, ``result.flags``, th
 _MIN_RTOL = 100 * float(np.finfo(float).eps)
 
 
+def _check_rtol(rtol: Any) -> float:
+    """``rtol`` [-] as a float: finite, > 0 and at least 100 machine epsilons (:func:`simulate`, ``run_batch``)."""
+    rt = check_positive("rtol", rtol, "[-]")
+    if rt < _MIN_RTOL:
+        raise InputError(f"rtol must be >= {_MIN_RTOL:.3g} (100 machine epsilons), got {rtol!r}; give rtol=1e-12 "
+                         f"or looser")
+    return rt
+
+
+def _check_step_budget(duration: float, max_step: float, max_steps: int) -> None:
+    """Refuse an adaptive run whose ``max_step`` [s] cannot cover ``duration`` [s] within ``max_steps`` steps.
+
+    Every step is at most ``max_step`` long, so ``duration / max_step`` is a true lower bound of the steps; above
+    ``max_steps`` the run could only stop early with status ``"max-steps"`` (or an earlier event).
+    """
+    need = duration / max_step
+    if need > max_steps * (1.0 + 1e-9):
+        raise InputError(f"max_step={max_step:g} s over a duration of {duration:g} s needs at least {need:.4g} steps, "
+                         f"above max_steps={max_steps}: raise max_steps or max_step, or shorten the duration")
+
+
 def wk_filter_for(fs: float, omit: int, summary: str) -> tuple[np.ndarray | None, str]:
     """The Wk weighting filter of a run at the output rate ``fs`` [Hz] (:func:`_wk_filter`), or None with the reason
     when the run leaves the weighted acceleration out (``omit`` has ``OMIT_AW``: the kernels never read the filter
@@ -471,8 +505,9 @@ MAX_RUN_WORK: float = 1e10
 :func:`check_run_size`."""
 
 MIN_STEPS_PER_PERIOD: int = 10
-"""Fewest integration steps per period of the fastest motion [-] that the work estimate of the adaptive methods
-assumes (the DP5(4) engine takes about 35 at the default rtol, so the estimate is a lower bound)."""
+"""Integration steps per period of the fastest motion [-] that the work estimate of the adaptive methods assumes: an
+order of magnitude, not a bound (20 s at 10 Hz / 10 m/s^2 on the paper model, per period: DP5(4) 39 at the default
+rtol 1e-8, 2.1 at rtol 1e-2; DOP853 9.0 and 1.8), so it refuses only runs far too long, never one by max_steps."""
 
 # steps or samples per second, for the message only
 _NOMINAL_RATE = {"dp54": 1e6, "dop853": 1e6, "rk4": 1e6, "reference": 2e4}
