@@ -10,6 +10,7 @@ import pytest
 
 import magspring as ms
 from magspring.errors import InputError
+from magspring.solve.batch import BatchPoint, run_batch, run_batches
 
 P = ms.PaperModel.from_preset("paper-n52")
 S = ms.Sinusoid(frequency=10, amplitude=10)
@@ -44,6 +45,44 @@ def test_signals_names_still_accepted():
     assert list(r.signals) == ["gap"]
     r = ms.simulate(P, S, 0.1, signals=iter(["gap", "velocity"]))  # any iterable of names
     assert list(r.signals) == ["gap", "velocity"]
+
+
+# 2. run_batch's options are checked as simulate's
+
+
+@pytest.mark.parametrize("kw, words", [
+    ({"output_rate": 0}, ("output_rate must be > 0", "got 0")),
+    ({"output_rate": math.inf}, ("output_rate must be finite", "got inf")),
+    ({"output_rate": math.nan}, ("output_rate must be finite", "got nan")),
+    ({"max_step": 0}, ("max_step must be > 0 [s]", "got 0", "math.inf: no limit")),
+    ({"max_step": "x"}, ("max_step must be > 0 [s]", "got 'x'")),
+    ({"rtol": 1e-20}, ("rtol must be >=", "100 machine epsilons", "got 1e-20")),
+    ({"workers": 2.5}, ("workers must be an integer >= 1", "got 2.5 (float)", "workers=None")),
+    ({"workers": 0}, ("workers must be an integer >= 1", "got 0")),
+    ({"workers": True}, ("workers must be an integer >= 1", "got True (bool)")),
+    ({"chunk_size": 0}, ("chunk_size must be an integer >= 1", "got 0", "chunk_size=None")),
+    ({"chunk_size": 1.5}, ("chunk_size must be an integer >= 1", "got 1.5")),
+    ({"max_steps": 0}, ("max_steps must be an integer >= 1", "got 0")),
+])
+def test_run_batch_options_are_refused(kw, words):
+    _refused(lambda: run_batch([(P, S)], 0.1, **kw), *words)
+
+
+def test_run_batches_options_are_refused():
+    _refused(lambda: run_batches([([(P, S)], 0.1, {"output_rate": 0})]), "output_rate must be > 0")
+    _refused(lambda: run_batches([([(P, S)], 0.1, {})], workers=0), "workers must be an integer >= 1, got 0")
+
+
+def test_run_batch_points_must_be_pairs():
+    _refused(lambda: run_batch([P, S], 0.1), "each point must be a BatchPoint or a (system, excitation) pair",
+             "got PaperModel at index 0")
+    _refused(lambda: run_batch([(P, S), (P, S, S)], 0.1), "got tuple at index 1")
+    _refused(lambda: run_batch(P, 0.1), "points must be a sequence", "got PaperModel")
+
+
+def test_run_batch_valid_options_still_run():
+    rs = run_batch([BatchPoint(P, S), [P, S]], 0.1, workers=1, chunk_size=1, max_steps=10**6, output_rate=1000)
+    assert [r.status for r in rs] == ["ok", "ok"]
 
 
 # 3. atol
@@ -87,6 +126,7 @@ def test_max_step_that_cannot_cover_the_duration_within_max_steps_is_refused():
     # returned status "max-steps")
     _refused(lambda: ms.simulate(P, S, 1.0, max_step=1e-4, max_steps=1000), "max_step=0.0001 s",
              "at least 1e+04 steps", "max_steps=1000", "raise max_steps")
+    _refused(lambda: run_batch([(P, S)], 1.0, max_step=1e-4, max_steps=1000, method="dp54"), "max_steps=1000")
     r = ms.simulate(P, S, 0.1, max_step=1e-4, max_steps=1000, store=False)  # 1000 steps of 1e-4 s: may finish
     assert r.status == "ok"
     assert ms.simulate(P, S, 1.0, method="rk4", max_step=1e-4, max_steps=1000).status == "ok"  # RK4: unused

@@ -10,14 +10,14 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
-from magspring._validate import check_choice, check_nonnegative, check_positive
+from magspring._validate import check_choice, check_count, check_max_step, check_nonnegative, check_positive
 from magspring.errors import InputError
 from magspring.excitation.signals import Sinusoid, WhiteNoise
 from magspring.result import SimulationResult
@@ -26,6 +26,8 @@ from magspring.solve.api import (
     METHODS,
     MIN_OUTPUT_RATE,
     NEAR_CONTACT_GAP,
+    _check_rtol,
+    _check_step_budget,
     _forcing_frequency,
     _rk4_grid,
     _sample_interval,
@@ -228,16 +230,24 @@ def _plan(points, duration: float, nw: int, *, method: str = "auto", rtol: float
     (:func:`_prepare`'s) may be shared by the batches of one :func:`run_batches` call."""
     check_choice("method", method, METHODS)
     dur = check_positive("duration", duration, "[s]")
-    rt = check_positive("rtol", rtol, "[-]")
+    rt = _check_rtol(rtol)
     st = check_nonnegative("settle", settle, "[s]")
     if st >= dur:
         raise InputError(f"settle ({st} s) must be shorter than the duration ({dur} s)")
     nc = check_nonnegative("near_contact", near_contact, "[m]")
     check_choice("summary", summary, SUMMARIES)
+    if output_rate is not None:
+        output_rate = check_positive("output_rate", output_rate, "[Hz]")
+    max_step = check_max_step(max_step)
+    max_steps = check_count("max_steps", max_steps, hint="e.g. max_steps=50_000_000 (the default)")
+    if chunk_size is not None:
+        chunk_size = check_count("chunk_size", chunk_size, hint="or chunk_size=None for the automatic size")
     omit = omit_mask(summary) | (0 if standard_errors else K.OMIT_BATCH)
-    pts = [p if isinstance(p, BatchPoint) else BatchPoint(*p) for p in points]
+    pts = _points(points)
     cache = {} if cache is None else cache  # systems and excitations shared by many points are packed once
     prep = [_prepare(p, dur, method, rt, output_rate, 1e-3, cache, omit, summary) for p in pts]
+    if any(p.method != "rk4" for p in prep):
+        _check_step_budget(dur, max_step, max_steps)  # (every adaptive point would stop at max_steps)
     # group points that share a kernel configuration (integrator, state size, model, device tables), keep their order
     groups: dict[tuple, list[int]] = {}
     for i, p in enumerate(prep):
@@ -252,6 +262,23 @@ def _plan(points, duration: float, nw: int, *, method: str = "auto", rtol: float
         nch = math.ceil(len(idx) / cs)
         tasks.extend(idx[c::nch] for c in range(nch))
     return _Job(pts, prep, dur, rt, st, max_step, max_steps, omit, nc, tasks, [None] * len(pts))
+
+
+def _points(points: Any) -> list[BatchPoint]:
+    """``points`` as a list of :class:`BatchPoint`, refusing anything but BatchPoints and (system, excitation) pairs."""
+    if isinstance(points, (BatchPoint, str, bytes)) or not isinstance(points, Iterable):
+        raise InputError(f"points must be a sequence of BatchPoints or (system, excitation) pairs, got "
+                         f"{type(points).__name__}; e.g. points=[(system, excitation)]")
+    pts = []
+    for i, p in enumerate(points):
+        if isinstance(p, BatchPoint):
+            pts.append(p)
+        elif isinstance(p, (tuple, list)) and len(p) == 2:
+            pts.append(BatchPoint(*p))
+        else:
+            raise InputError(f"each point must be a BatchPoint or a (system, excitation) pair, got "
+                             f"{type(p).__name__} at index {i}; e.g. points=[(system, excitation), ...]")
+    return pts
 
 
 def _cost(p: _Prepared, duration: float) -> float:
@@ -301,10 +328,9 @@ def _execute(jobs: list[_Job], nw: int, on_chunk: Callable[[int, int], None] | N
 
 
 def _workers(workers: int | None) -> int:
-    nw = int(workers or os.cpu_count() or 1)
-    if nw < 1:
-        raise InputError(f"workers must be >= 1, got {workers!r}")
-    return nw
+    if workers is None:
+        return int(os.cpu_count() or 1)
+    return check_count("workers", workers, hint="or workers=None for one per CPU")
 
 
 def run_batch(
@@ -329,14 +355,14 @@ def run_batch(
     Parameters
     ----------
     points : sequence of BatchPoint or (system, excitation)
-        The parameter points [-].
+        The parameter points [-]: each a BatchPoint or a (system, excitation) tuple or list.
     duration : float
         Simulated time of every point [s].
     method : {"auto", "dp54", "dop853", "rk4"}, optional
         Integrator (as :func:`magspring.simulate`, ``"auto"`` by :func:`magspring.solve.api.auto_method`; no
         "reference" in batches) [-].
     rtol : float, optional
-        Relative tolerance [-] (absolute tolerances as simulate's defaults).
+        Relative tolerance [-], at least 100 machine epsilons (absolute tolerances as simulate's defaults).
     output_rate : float, optional
         Sample rate of the metrics [Hz] (default as :func:`magspring.simulate`).
     settle : float, optional
@@ -344,11 +370,12 @@ def run_batch(
     max_step : float, optional
         Largest adaptive step [s].
     max_steps : int, optional
-        Step limit per point [-].
+        Step limit per point [-], an int >= 1 (a ``max_step`` that cannot cover the duration in that many steps is
+        refused).
     workers : int, optional
-        Threads (default: the number of CPUs) [-].
+        Threads, an int >= 1 (default None: the number of CPUs) [-].
     chunk_size : int, optional
-        Points per compiled call (default: enough for several chunks per worker) [-].
+        Points per compiled call, an int >= 1 (default None: enough for several chunks per worker) [-].
     on_chunk : callable, optional
         Called as ``on_chunk(done, total)`` after each chunk (progress bars) [-].
     near_contact : float, optional
@@ -398,7 +425,7 @@ def run_batches(
         :func:`run_batch`'s per-batch keywords (``method``, ``rtol``, ``output_rate``, ``settle``, ``max_step``,
         ``max_steps``, ``chunk_size``, ``near_contact``, ``summary``, ``standard_errors``) [-].
     workers : int, optional
-        Threads (default: the number of CPUs) [-].
+        Threads, an int >= 1 (default None: the number of CPUs) [-].
     on_chunk : callable, optional
         Called as ``on_chunk(done, total)`` after each chunk, counting the points of every job [-].
 
