@@ -570,7 +570,7 @@ def check_run_size(duration: float, dt_out: float, method: str, *, h: float | No
         if method == "rk4":
             how = f"{steps:.3g} RK4 steps of {h:.3g} s"
         else:
-            how = (f"at least {steps:.3g} integration steps ({MIN_STEPS_PER_PERIOD} per period of the fastest "
+            how = (f"about {steps:.3g} integration steps ({MIN_STEPS_PER_PERIOD} per period of the fastest "
                    f"motion, {max(f_excitation, f_fast):.4g} Hz, over {duration:g} s)")
         fix = ["shorten the duration (CLI --duration)"]
         if f_excitation > 0 and f_excitation >= 10.0 * f_fast:
