@@ -153,3 +153,17 @@ def test_output_rate_is_checked_before_the_noise_band():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         _refused(lambda: ms.simulate(P, noise, 0.1, output_rate="x"), "output_rate must be a real number", "'x'")
+
+
+def test_requested_signals_that_will_not_be_stored_are_named_in_a_warning():
+    paper = ms.PaperModel.from_preset("paper-n52")
+    sine = ms.Sinusoid(frequency=10.0, amplitude=10.0)
+    with pytest.warns(UserWarning, match=r"signals \['tyre_force'\] do not apply to this system"):
+        r = ms.simulate(paper, sine, 0.2, signals=("gap", "tyre_force"))
+    assert list(r.signals) == ["gap"]
+    with pytest.warns(UserWarning, match=r"signals=\['gap'\] has no effect with store=False"):
+        r = ms.simulate(paper, sine, 0.2, signals=("gap",), store=False)
+    assert r.signals == {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # signals that apply and are stored: no warning
+        ms.simulate(ms.QuarterCar.from_preset("medium-car"), sine, 0.2, signals=("gap", "tyre_force"))

@@ -44,6 +44,7 @@ def test_the_lean_groups_are_what_the_power_summary_reads():
 
 @pytest.mark.parametrize("method", ["dp54", "dop853", "rk4"])
 @pytest.mark.parametrize("name", list(SYSTEMS))
+@pytest.mark.filterwarnings("ignore:signals .* do not apply to this system")  # one list for every model
 def test_lean_stored_signals_and_summary_are_the_full_runs(name, method):
     """Stored lean signals, summary, ledger and counters equal the full run's, with an averaging window that opens
     inside the run (the sample that opens it reads the whole state)."""

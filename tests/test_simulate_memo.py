@@ -57,6 +57,7 @@ def test_memoised_packing_is_the_fresh_packing(name):
 
 @pytest.mark.parametrize("name", list(_systems()))
 @pytest.mark.parametrize("case", ["auto", "rtol-1e-8", "no-store", "signals", "noise-rk4"])
+@pytest.mark.filterwarnings("ignore:signals .* do not apply to this system")  # one list for every model
 def test_repeated_runs_are_bit_identical(name, case):
     """A fresh system (memo miss), the same object again (memo hit) and an equal copy (another miss) agree."""
     exc, kw = SINE, {"rtol": 1e-6}

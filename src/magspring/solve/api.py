@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import replace
 from functools import lru_cache
 from typing import Any, NamedTuple
@@ -114,12 +115,15 @@ def simulate(
     summary : {"full", "power", "unweighted"}, optional
         What the summary covers (:data:`magspring.solve.compiled.SUMMARIES`) [-]: ``"full"`` (default) every
         metric; ``"power"`` the mean powers, ledger, gaps, Eq. 11/13 powers and event counts, without the
-        acceleration, a_w and comfort metrics, so that the compiled integrators skip the right-hand side at the
-        output samples unless a stored signal needs it (pair it with ``store=False`` or a short ``signals=``;
-        the adaptive integrators' samples then rotate a sinusoid's cos and sin from sample to sample, so its base
-        acceleration, Eq. 11 power and road agree with the full run's to ~1e-14 of their size, all else exactly);
-        ``"unweighted"`` every metric but the ISO 2631 Wk-weighted ones (a_w, VDV, crest factor, ISO comfort
-        band), skipping the weighting filter.
+        acceleration, a_w and comfort metrics and the peak electrical power (each needs the right-hand side at
+        every sample), so that the compiled integrators skip the right-hand side at the output samples (pair it
+        with ``store=False`` or a short ``signals=``; the adaptive integrators' samples then rotate a sinusoid's
+        cos and sin from sample to sample, so its base acceleration, Eq. 11 power and road agree with the full
+        run's to ~1e-14 of their size, all else exactly); ``"unweighted"`` every metric but the ISO 2631
+        Wk-weighted ones (a_w, VDV, crest factor, ISO comfort band), skipping the weighting filter. A summary
+        leaves out only what no stored signal needs: the default ``store=True`` stores every signal, so its
+        summary is the full one whatever ``summary`` says, and a stored signal brings back the metrics of its
+        group (``signals=("body_acceleration",)`` the acceleration metrics).
 
     Returns
     -------
@@ -263,6 +267,8 @@ def _plan(system, excitation, duration, method, rtol, atol, output_rate, settle,
     if psys is None:
         psys = shared_pack(system, stacklevel=4)  # memoised per system object (read only here); its warnings
         # point at simulate's caller
+    if sel is not None:
+        _warn_unstored(signals, store, _constants(psys).irrelevant)
     if isinstance(excitation, WhiteNoise) and output_rate is not None and excitation.band > output_rate / 2:
         raise InputError(
             f"noise band {excitation.band:g} Hz is above the Nyquist rate of the requested output_rate "
@@ -320,6 +326,20 @@ def _plan(system, excitation, duration, method, rtol, atol, output_rate, settle,
         inputs = kernel_inputs(run_sys, pexc, omit, sel, atol=atol_vec, dt_out=dt_out)
     return _Plan(psys, pexc, run_sys, method, dur, rt, atol_vec, mx, dt_out, h, decim, sel, omit, sos,
                  wk_note, inputs, _constants(run_sys))
+
+
+def _warn_unstored(signals: tuple, store: bool, irrelevant: frozenset[str]) -> None:
+    """Warn (at simulate's caller) about requested signals a run will not store: all of them with
+    ``store=False``, else those that do not apply to the system (a tyre on a 1-DOF model, a coil current without a
+    coil circuit, the Eq. 9 radicand under another damping law)."""
+    if not store:
+        warnings.warn(f"signals={list(signals)} has no effect with store=False (nothing is stored); pass "
+                      f"store=True to keep them", UserWarning, stacklevel=4)
+        return
+    absent = [x for x in signals if x in irrelevant]
+    if absent:
+        warnings.warn(f"signals {absent} do not apply to this system and are not stored; signals that do not apply "
+                      f"to it: {sorted(irrelevant)}", UserWarning, stacklevel=4)
 
 
 @lru_cache(maxsize=256)
