@@ -167,3 +167,12 @@ def test_requested_signals_that_will_not_be_stored_are_named_in_a_warning():
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # signals that apply and are stored: no warning
         ms.simulate(ms.QuarterCar.from_preset("medium-car"), sine, 0.2, signals=("gap", "tyre_force"))
+
+
+def test_an_rk4_step_given_to_an_adaptive_run_is_named_in_a_warning():
+    with pytest.warns(UserWarning, match=r"step=0.001 is the fixed step of method='rk4'; the dop853 run ignores it"):
+        r = ms.simulate(P, S, 0.2, method="dop853", step=1e-3)
+    assert r.status == "ok"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the step of an RK4 run: no warning
+        ms.simulate(P, S, 0.2, method="rk4", step=1e-3)

@@ -281,6 +281,9 @@ def _plan(system, excitation, duration, method, rtol, atol, output_rate, settle,
         method = auto_method(excitation, psys, rt)
     if method in ("dp54", "dop853"):
         _check_step_budget(dur, mx, n_steps)
+        if step is not None:
+            warnings.warn(f"step={step!r} is the fixed step of method='rk4'; the {method} run ignores it (bound its "
+                          f"steps with max_step=, or pass method='rk4')", UserWarning, stacklevel=3)
     if method == "rk4" and step is not None:
         hs = check_positive("step", step, "[s]")
         if hs >= dur:
