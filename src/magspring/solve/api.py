@@ -20,7 +20,7 @@ from magspring._validate import (
     check_positive,
 )
 from magspring.errors import InputError
-from magspring.excitation.signals import Combined, Excitation, SampledSignal, Sinusoid, WhiteNoise
+from magspring.excitation.signals import Combined, Excitation, SampledSignal, Sinusoid, WhiteNoise, _fmt_bytes
 from magspring.result import SIGNALS, SimulationResult
 from magspring.solve import kernels as K
 from magspring.solve._memo import MISSING, BoundedMemo, ObjectMemo
@@ -615,13 +615,6 @@ def check_run_size(duration: float, dt_out: float, method: str, *, h: float | No
     if problems:
         raise InputError("refusing a run too large to carry out: " + "; and ".join(problems))
     return est
-
-
-def _fmt_bytes(n: float) -> str:
-    for unit, scale in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6)):
-        if n >= scale:
-            return f"{n / scale:.3g} {unit}"
-    return f"{n:.3g} bytes"
 
 
 _ = SampledSignal  # re-exported type for annotations in docs
