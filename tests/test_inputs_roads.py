@@ -344,3 +344,9 @@ def test_cli_synthesis_defaults_to_seed_1_and_prints_it(tmp_path, capsys):
     assert "seed" in text and "1 (default)" in text
     assert main(["road", "--iso", "C", "--length", "200m", "--seed", "7", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["seed"] == 7
+
+
+def test_sizes_in_messages_use_the_largest_unit_reached():
+    from magspring._text import fmt_bytes
+
+    assert [fmt_bytes(n) for n in (12.0, 1e6, 2.5e9, 4e9, 1.2e13)] == ["12 bytes", "1 MB", "2.5 GB", "4 GB", "12 TB"]

@@ -1,4 +1,4 @@
-"""Helpers for quoting user input (file lines, tokens, names) in messages without printing megabytes.
+"""Helpers for messages: quoting user input (file lines, tokens, names) without printing megabytes, and sizes.
 
 An error that quotes a 3-million-column line would otherwise print the whole line. :func:`quote` keeps the
 ``repr`` style of the messages (``'abc'``) but cuts long text to ``limit`` characters, ends it with an ellipsis and
@@ -11,7 +11,7 @@ from typing import Any
 
 from magspring.errors import InputError
 
-__all__ = ["DEFAULT_LIMIT", "quote"]
+__all__ = ["DEFAULT_LIMIT", "fmt_bytes", "quote"]
 
 DEFAULT_LIMIT: int = 80
 """Default number of characters of user input kept by :func:`quote` [-]."""
@@ -54,3 +54,11 @@ def quote(value: Any, limit: int = DEFAULT_LIMIT) -> str:
         return repr(text)
     head = repr(text[:limit])
     return f"{head[:-1]}...{head[-1]} ({len(text)} characters)"
+
+
+def fmt_bytes(n: float) -> str:
+    """A size in bytes for a message, in the largest unit it reaches: ``fmt_bytes(4e9)`` is ``'4 GB'`` [-]."""
+    for unit, scale in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6)):
+        if n >= scale:
+            return f"{n / scale:.3g} {unit}"
+    return f"{n:.3g} bytes"

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 from scipy import fft as sp_fft
 
+from magspring._text import fmt_bytes
 from magspring._validate import (
     as_finite_array,
     check_nonnegative,
@@ -51,13 +52,6 @@ RECORD_BYTES_PER_SAMPLE: int = 48
 displacement the solvers derive from it (float64)."""
 
 
-def _fmt_bytes(n: float) -> str:
-    for unit, scale in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6)):
-        if n >= scale:
-            return f"{n / scale:.3g} {unit}"
-    return f"{n:.3g} bytes"
-
-
 def check_record_size(n: float, what: str, fix: str) -> int:
     """Refuse a sampled record too large to build in memory (more than :data:`MAX_RECORD_SAMPLES` samples).
 
@@ -83,8 +77,8 @@ def check_record_size(n: float, what: str, fix: str) -> int:
     """
     if not n <= MAX_RECORD_SAMPLES:
         raise InputError(
-            f"{what} needs {n:.3g} samples ({_fmt_bytes(8.0 * n)} per float64 array, about "
-            f"{_fmt_bytes(RECORD_BYTES_PER_SAMPLE * n)} while it is built), above the limit of "
+            f"{what} needs {n:.3g} samples ({fmt_bytes(8.0 * n)} per float64 array, about "
+            f"{fmt_bytes(RECORD_BYTES_PER_SAMPLE * n)} while it is built), above the limit of "
             f"{MAX_RECORD_SAMPLES:.3g} samples (magspring.excitation.signals.MAX_RECORD_SAMPLES); {fix}"
         )
     return int(n)

@@ -10,6 +10,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from magspring._text import fmt_bytes
 from magspring._validate import (
     check_atol,
     check_choice,
@@ -20,7 +21,7 @@ from magspring._validate import (
     check_positive,
 )
 from magspring.errors import InputError
-from magspring.excitation.signals import Combined, Excitation, SampledSignal, Sinusoid, WhiteNoise, _fmt_bytes
+from magspring.excitation.signals import Combined, Excitation, SampledSignal, Sinusoid, WhiteNoise
 from magspring.result import SIGNALS, SimulationResult
 from magspring.solve import kernels as K
 from magspring.solve._memo import MISSING, BoundedMemo, ObjectMemo
@@ -608,7 +609,7 @@ def check_run_size(duration: float, dt_out: float, method: str, *, h: float | No
     if stored > MAX_STORED_BYTES:
         problems.append(
             f"storing {n_out:.3g} samples of {n_signals} signals and time (duration {duration:g} s x output rate "
-            f"{1.0 / dt_out:g} Hz) needs {_fmt_bytes(stored)}, above the limit of {_fmt_bytes(MAX_STORED_BYTES)} "
+            f"{1.0 / dt_out:g} Hz) needs {fmt_bytes(stored)}, above the limit of {fmt_bytes(MAX_STORED_BYTES)} "
             f"(magspring.solve.api.MAX_STORED_BYTES): shorten the duration, lower output_rate (CLI --output-rate), "
             f"store fewer signals (signals=[...]) or pass store=False to keep only the summary metrics"
         )
