@@ -243,18 +243,8 @@ def _plan(system, excitation, duration, method, rtol, atol, output_rate, settle,
     """Validate :func:`simulate`'s arguments (raising :class:`~magspring.errors.InputError` for the first that is
     wrong) and derive the run's integrator, grid, tolerances, packing and output selection (``psys``: the shared
     packing, when the caller has it)."""
-    check_choice("method", method, METHODS)
-    check_choice("summary", summary, SUMMARIES)
-    dur = check_positive("duration", duration, "[s]")
-    rt = _check_rtol(rtol)
-    st = check_nonnegative("settle", settle, "[s]")
-    if st >= dur:
-        raise InputError(f"settle ({st} s) must be shorter than the duration ({dur} s)")
-    mx = check_max_step(max_step)
-    n_steps = check_count("max_steps", max_steps, hint="e.g. max_steps=50_000_000 (the default)")
-    check_nonnegative("near_contact", near_contact, "[m]")
-    if output_rate is not None:
-        output_rate = check_positive("output_rate", output_rate, "[Hz]")
+    dur, rt, _st, mx, n_steps, _nc, output_rate = _check_run_options(method, summary, duration, rtol, settle,
+                                                                    max_step, max_steps, near_contact, output_rate)
     if not isinstance(excitation, Excitation):
         raise InputError(
             f"excitation must be a magspring excitation (Sinusoid, WhiteNoise, SampledSignal, combine(...)), "
@@ -430,6 +420,27 @@ is flagged ``"near-contact"`` (``summary["near_contact"]``, ``result.flags``, th
 
 
 _MIN_RTOL = 100 * float(np.finfo(float).eps)
+
+
+def _check_run_options(method: Any, summary: Any, duration: Any, rtol: Any, settle: Any, max_step: Any,
+                      max_steps: Any, near_contact: Any, output_rate: Any) -> tuple:
+    """The run options :func:`simulate` and ``run_batch`` share, checked (the first wrong one raises InputError):
+    ``method``, ``summary``, ``duration`` [s] > 0, ``rtol`` [-] (:func:`_check_rtol`), ``settle`` [s] in [0,
+    duration), ``max_step`` [s] > 0, ``max_steps`` an int >= 1, ``near_contact`` [m] >= 0, ``output_rate`` [Hz] > 0
+    or None; returns (duration, rtol, settle, max_step, max_steps, near_contact, output_rate) as checked."""
+    check_choice("method", method, METHODS)
+    check_choice("summary", summary, SUMMARIES)
+    dur = check_positive("duration", duration, "[s]")
+    rt = _check_rtol(rtol)
+    st = check_nonnegative("settle", settle, "[s]")
+    if st >= dur:
+        raise InputError(f"settle ({st} s) must be shorter than the duration ({dur} s)")
+    mx = check_max_step(max_step)
+    n_steps = check_count("max_steps", max_steps, hint="e.g. max_steps=50_000_000 (the default)")
+    nc = check_nonnegative("near_contact", near_contact, "[m]")
+    if output_rate is not None:
+        output_rate = check_positive("output_rate", output_rate, "[Hz]")
+    return dur, rt, st, mx, n_steps, nc, output_rate
 
 
 def _check_rtol(rtol: Any) -> float:

@@ -17,16 +17,15 @@ from typing import Any
 
 import numpy as np
 
-from magspring._validate import check_choice, check_count, check_max_step, check_nonnegative, check_positive
+from magspring._validate import check_count
 from magspring.errors import InputError
 from magspring.excitation.signals import Sinusoid, WhiteNoise
 from magspring.result import SimulationResult
 from magspring.solve import kernels as K
 from magspring.solve.api import (
-    METHODS,
     MIN_OUTPUT_RATE,
     NEAR_CONTACT_GAP,
-    _check_rtol,
+    _check_run_options,
     _check_step_budget,
     _forcing_frequency,
     _rk4_grid,
@@ -36,7 +35,7 @@ from magspring.solve.api import (
     wk_filter_for,
 )
 from magspring.solve.assemble import build_result
-from magspring.solve.compiled import SUMMARIES, RawRun, omit_mask, weighting_rows
+from magspring.solve.compiled import RawRun, omit_mask, weighting_rows
 from magspring.solve.jit import announce_compile, wait_background
 from magspring.solve.packing import (
     PackedExcitation,
@@ -228,18 +227,8 @@ def _plan(points, duration: float, nw: int, *, method: str = "auto", rtol: float
           summary: str = "full", standard_errors: bool = True, cache: dict | None = None) -> _Job:
     """Check the arguments of one batch, pack its points and cut them into chunks (:func:`run_batch`); ``cache``
     (:func:`_prepare`'s) may be shared by the batches of one :func:`run_batches` call."""
-    check_choice("method", method, METHODS)
-    dur = check_positive("duration", duration, "[s]")
-    rt = _check_rtol(rtol)
-    st = check_nonnegative("settle", settle, "[s]")
-    if st >= dur:
-        raise InputError(f"settle ({st} s) must be shorter than the duration ({dur} s)")
-    nc = check_nonnegative("near_contact", near_contact, "[m]")
-    check_choice("summary", summary, SUMMARIES)
-    if output_rate is not None:
-        output_rate = check_positive("output_rate", output_rate, "[Hz]")
-    max_step = check_max_step(max_step)
-    max_steps = check_count("max_steps", max_steps, hint="e.g. max_steps=50_000_000 (the default)")
+    dur, rt, st, max_step, max_steps, nc, output_rate = _check_run_options(
+        method, summary, duration, rtol, settle, max_step, max_steps, near_contact, output_rate)
     if chunk_size is not None:
         chunk_size = check_count("chunk_size", chunk_size, hint="or chunk_size=None for the automatic size")
     omit = omit_mask(summary) | (0 if standard_errors else K.OMIT_BATCH)
